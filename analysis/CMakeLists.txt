@@ -1,0 +1,11 @@
+# Pure numerics and the interchange formats' text: no files, no logging, no SQLite.
+add_library(rotary_analysis
+  coefficients.cpp
+  coefficient_table.cpp
+  csv_reader.cpp
+  number_text.cpp
+  validation.cpp)
+add_library(rotary::analysis ALIAS rotary_analysis)
+target_include_directories(rotary_analysis PUBLIC "${PROJECT_SOURCE_DIR}")
+target_link_libraries(rotary_analysis PUBLIC Eigen3::Eigen)
+rotary_configure_target(rotary_analysis)

@@ -1,0 +1,7 @@
+# Migrations are listed explicitly (no GLOB): adding one is a reviewed change.
+rotary_embed_files(rotary_schema
+  NAMESPACE rotary::schema
+  FUNCTION migration_files
+  FILES
+    0001_init.sql)
+add_library(rotary::schema ALIAS rotary_schema)

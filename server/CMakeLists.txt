@@ -1,0 +1,5 @@
+add_subdirectory(store)
+add_subdirectory(asio)
+add_subdirectory(api)
+add_subdirectory(net)
+add_subdirectory(daemon)

@@ -1,0 +1,31 @@
+# Request handling as pure functions: routing, auth, validation, JSON, problems.
+# No sockets and no Asio/Beast here, so it compiles fast and tests without a network.
+rotary_embed_files(rotary_api_assets
+  NAMESPACE rotary::api
+  FUNCTION api_asset_files
+  FILES
+    openapi.json)
+
+add_library(rotary_api
+  assets.cpp
+  auth.cpp
+  handlers_admin.cpp
+  handlers_aircraft.cpp
+  handlers_datasets.cpp
+  handlers_import.cpp
+  handlers_system.cpp
+  http_types.cpp
+  json_codec.cpp
+  json_input.cpp
+  json_text.cpp
+  metrics.cpp
+  problem.cpp
+  router.cpp
+  routes.cpp
+  url.cpp)
+add_library(rotary::api ALIAS rotary_api)
+target_include_directories(rotary_api PUBLIC "${PROJECT_SOURCE_DIR}")
+target_link_libraries(rotary_api
+  PUBLIC rotary::store rotary::analysis Boost::json spdlog::spdlog
+  PRIVATE rotary_api_assets OpenSSL::Crypto)
+rotary_configure_target(rotary_api)

@@ -1,0 +1,53 @@
+#pragma once
+// Small helpers shared by the handler files.
+#include <boost/json/object.hpp>
+#include "server/api/json_text.hpp"
+
+#include <string>
+#include <vector>
+
+#include "server/api/json_codec.hpp"
+#include "server/api/problem.hpp"
+#include "server/api/router.hpp"
+#include "server/store/records.hpp"
+
+namespace rotary::api {
+
+inline constexpr store::Role role_admin = store::Role::admin;
+inline constexpr store::Role role_operator = store::Role::operator_;
+inline constexpr store::Role role_engineer = store::Role::engineer;
+
+// An audit entry for the caller of `ctx`.
+inline store::AuditEntry audit_entry(const RouteContext& ctx, std::string action, std::string target,
+                                     const boost::json::object& detail = {}) {
+  store::AuditEntry e;
+  if (ctx.principal) {
+    e.token_id = ctx.principal->token_id;
+    e.role = ctx.principal->role;
+  }
+  e.action = std::move(action);
+  e.target = std::move(target);
+  e.detail_json = to_json_text(detail);
+  return e;
+}
+
+inline Response created(const boost::json::object& body, const std::string& location) {
+  Response r = json_response(201, body);
+  r.with_header("location", location);
+  return r;
+}
+
+inline Response no_content() {
+  Response r;
+  r.status = 204;
+  r.content_type.clear();
+  return r;
+}
+
+void add_system_routes(std::vector<Route>& routes);
+void add_aircraft_routes(std::vector<Route>& routes);
+void add_import_routes(std::vector<Route>& routes);
+void add_dataset_routes(std::vector<Route>& routes);
+void add_admin_routes(std::vector<Route>& routes);
+
+}  // namespace rotary::api

@@ -1,0 +1,52 @@
+#pragma once
+// HTTP requests and responses as plain values, so that request handling is a function
+// from one to the other with no socket (and no Beast) in sight.
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace rotary::api {
+
+enum class Method { get, head, post, put, patch, delete_, options, other };
+Method method_from_name(std::string_view name);
+std::string_view method_name(Method m);
+
+struct Header {
+  std::string name;  // lower case
+  std::string value;
+};
+
+struct Request {
+  Method method = Method::get;
+  std::string target;  // as received: path and query
+  std::vector<Header> headers;
+  std::string body;
+  std::string request_id;
+  bool body_expected = false;  // Content-Length or chunked framing was given
+
+  [[nodiscard]] std::optional<std::string_view> header(std::string_view lower_name) const;
+};
+
+// A body too big to build in memory is produced in chunks: each call appends the next
+// piece to `out` and returns false after the last one.
+using BodyWriter = std::function<bool(std::string& out)>;
+
+struct Response {
+  int status = 200;
+  std::string content_type = "application/json";
+  std::vector<Header> headers;
+  std::string body;
+  BodyWriter stream;  // when set, the body is streamed (chunked) and `body` is unused
+  std::string route;  // the route pattern that answered, for metrics ("" if none)
+
+  Response& with_header(std::string name, std::string value) {
+    headers.push_back({std::move(name), std::move(value)});
+    return *this;
+  }
+};
+
+}  // namespace rotary::api

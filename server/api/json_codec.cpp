@@ -1,0 +1,213 @@
+#include "server/api/json_codec.hpp"
+
+#include "server/api/json_text.hpp"
+
+#include <algorithm>
+
+#include "analysis/validation.hpp"
+#include "server/api/problem.hpp"
+
+namespace rotary::api {
+namespace {
+
+void raise(const std::string& prefix, const std::optional<analysis::FieldProblem>& problem) {
+  if (problem) throw invalid_field(prefix.empty() ? problem->field : prefix + "." + problem->field, problem->message);
+}
+
+std::string check_name(FieldReader& r, std::string_view key, std::size_t max_len) {
+  std::string name = r.string(key);
+  if (name.size() > max_len) {
+    throw invalid_field(r.path_of(key), "is longer than " + std::to_string(max_len) + " characters");
+  }
+  if (std::any_of(name.begin(), name.end(), [](unsigned char c) { return c < 0x20; })) {
+    throw invalid_field(r.path_of(key), "contains control characters");
+  }
+  return name;
+}
+
+}  // namespace
+
+boost::json::object to_json(const analysis::ReferenceGeometry& ref) {
+  return {{"span_m", ref.span_m},
+          {"area_m2", ref.area_m2},
+          {"chord_m", ref.chord_m},
+          {"mrc_x_frac_chord", ref.mrc_x_frac_chord}};
+}
+
+boost::json::object to_json(const analysis::ControlSetting& c) {
+  return {{"de_deg", c.de_deg}, {"da_deg", c.da_deg}, {"dr_deg", c.dr_deg}};
+}
+
+boost::json::object to_json(const store::AircraftRecord& a) {
+  return {{"id", a.id}, {"name", a.name}, {"reference", to_json(a.reference)}, {"created_at", a.created_at}};
+}
+
+boost::json::object to_json(const store::MassCaseRecord& r) {
+  const auto& m = r.mass_case;
+  return {{"id", r.id},
+          {"aircraft_id", r.aircraft_id},
+          {"name", m.name},
+          {"mass_kg", m.mass_kg},
+          {"ixx_kg_m2", m.ixx_kg_m2},
+          {"iyy_kg_m2", m.iyy_kg_m2},
+          {"izz_kg_m2", m.izz_kg_m2},
+          {"ixz_kg_m2", m.ixz_kg_m2},
+          {"cg_x_frac_chord", m.cg_x_frac_chord},
+          {"altitude_m", m.altitude_m},
+          {"updated_at", r.updated_at}};
+}
+
+boost::json::object to_json(const store::ConfigurationRecord& c) {
+  boost::json::array components;
+  for (const auto& s : c.components) components.emplace_back(s);
+  return {{"id", c.id},
+          {"aircraft_id", c.aircraft_id},
+          {"name", c.name},
+          {"components", std::move(components)},
+          {"created_at", c.created_at}};
+}
+
+boost::json::object to_json(const store::DatasetRecord& d) {
+  return {{"id", d.id},
+          {"configuration_id", d.configuration_id},
+          {"configuration", d.configuration_name},
+          {"aircraft_id", d.aircraft_id},
+          {"controls", to_json(d.controls)},
+          {"source", d.source},
+          {"label", d.label},
+          {"created_at", d.created_at},
+          {"points", d.point_count}};
+}
+
+boost::json::object to_json(const store::StoredPoint& sp) {
+  const auto& p = sp.point;
+  const auto& c = p.coefficients;
+  boost::json::object o{{"seq", sp.seq},
+                        {"alpha_deg", p.alpha_deg},
+                        {"beta_deg", p.beta_deg},
+                        {"omega_b_2v", p.omega_b_2v},
+                        {"de_deg", p.controls.de_deg},
+                        {"da_deg", p.controls.da_deg},
+                        {"dr_deg", p.controls.dr_deg},
+                        {"CX", c.cx},
+                        {"CY", c.cy},
+                        {"CZ", c.cz},
+                        {"Cl", c.cl},
+                        {"Cm", c.cm},
+                        {"Cn", c.cn},
+                        {"CL", p.lift_drag.c_lift},
+                        {"CD", p.lift_drag.c_drag}};
+  if (p.uncertainty) {
+    const auto& u = *p.uncertainty;
+    o["uncertainty"] = {{"CX", u[0]}, {"CY", u[1]}, {"CZ", u[2]}, {"Cl", u[3]}, {"Cm", u[4]}, {"Cn", u[5]}};
+  } else {
+    o["uncertainty"] = nullptr;
+  }
+  o["source"] = sp.source;
+  o["measured_at"] = sp.measured_at;
+  return o;
+}
+
+boost::json::object to_json(const store::TokenRecord& t) {
+  boost::json::object o{{"id", t.id}, {"name", t.name}, {"role", store::role_name(t.role)}, {"created_at", t.created_at}};
+  if (t.revoked_at) {
+    o["revoked_at"] = *t.revoked_at;
+  } else {
+    o["revoked_at"] = nullptr;
+  }
+  return o;
+}
+
+analysis::ReferenceGeometry read_reference(FieldReader r) {
+  analysis::ReferenceGeometry ref;
+  ref.span_m = r.number("span_m");
+  ref.area_m2 = r.number("area_m2");
+  ref.chord_m = r.number("chord_m");
+  ref.mrc_x_frac_chord = r.number("mrc_x_frac_chord");
+  r.finish();
+  raise(r.path(), analysis::check_reference(ref));
+  return ref;
+}
+
+analysis::MassCase read_mass_case(FieldReader r) {
+  analysis::MassCase m;
+  m.name = check_name(r, "name", 200);
+  m.mass_kg = r.number("mass_kg");
+  m.ixx_kg_m2 = r.number("ixx_kg_m2");
+  m.iyy_kg_m2 = r.number("iyy_kg_m2");
+  m.izz_kg_m2 = r.number("izz_kg_m2");
+  m.ixz_kg_m2 = r.optional_number("ixz_kg_m2").value_or(0.0);
+  m.cg_x_frac_chord = r.number("cg_x_frac_chord");
+  m.altitude_m = r.number("altitude_m");
+  r.finish();
+  raise(r.path(), analysis::check_mass_case(m));
+  return m;
+}
+
+analysis::ControlSetting read_controls(FieldReader r) {
+  analysis::ControlSetting c;
+  c.de_deg = r.optional_number("de_deg").value_or(0.0);
+  c.da_deg = r.optional_number("da_deg").value_or(0.0);
+  c.dr_deg = r.optional_number("dr_deg").value_or(0.0);
+  r.finish();
+  raise(r.path(), analysis::check_controls(c));
+  return c;
+}
+
+AircraftInput read_aircraft(const boost::json::value& body) {
+  FieldReader r(body, "");
+  AircraftInput in;
+  in.name = check_name(r, "name", 200);
+  in.reference = read_reference(r.object("reference"));
+  if (const auto* mcs = r.optional_value("mass_cases"); mcs != nullptr && !mcs->is_null()) {
+    const auto* arr = mcs->if_array();
+    if (arr == nullptr) throw invalid_field("mass_cases", "must be an array");
+    for (std::size_t i = 0; i < arr->size(); ++i) {
+      in.mass_cases.push_back(read_mass_case(FieldReader((*arr)[i], "mass_cases[" + std::to_string(i) + "]")));
+    }
+  }
+  r.finish();
+  return in;
+}
+
+std::vector<std::string> components_from_name(const std::string& name) {
+  std::vector<std::string> out;
+  if (name.empty() || !std::all_of(name.begin(), name.end(), [](char c) { return c >= 'A' && c <= 'Z'; })) {
+    return out;
+  }
+  for (char c : name) out.emplace_back(1, c);
+  return out;
+}
+
+ConfigurationInput read_configuration(const boost::json::value& body) {
+  FieldReader r(body, "");
+  ConfigurationInput in;
+  in.name = check_name(r, "name", 100);
+  if (r.has("components")) {
+    in.components = r.string_array("components");
+    for (std::size_t i = 0; i < in.components.size(); ++i) {
+      const auto& c = in.components[i];
+      const bool ok = !c.empty() && c.size() <= 16 && std::all_of(c.begin(), c.end(), [](unsigned char ch) {
+        return std::isalnum(ch) || ch == '_' || ch == '-' || ch == '+';
+      });
+      if (!ok) {
+        throw invalid_field("components[" + std::to_string(i) + "]",
+                            "must be 1 to 16 letters, digits, '_', '-' or '+'");
+      }
+    }
+  } else {
+    in.components = components_from_name(in.name);
+  }
+  r.finish();
+  return in;
+}
+
+Response json_response(int status, const boost::json::value& body) {
+  Response r;
+  r.status = status;
+  r.content_type = "application/json";
+  r.body = to_json_text(body);
+  return r;
+}
+
+}  // namespace rotary::api

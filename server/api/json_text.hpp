@@ -1,0 +1,14 @@
+#pragma once
+// JSON text for responses. Boost.JSON 1.81 prints every double in exponent form
+// ("0E0", "2.08751424E0"); this writes the shortest round-trip form instead ("0",
+// "2.08751424"), which people read and every parser reads back to the same double.
+#include <boost/json/value.hpp>
+
+#include <string>
+
+namespace rotary::api {
+
+void append_json(std::string& out, const boost::json::value& v);
+std::string to_json_text(const boost::json::value& v);
+
+}  // namespace rotary::api

@@ -1,0 +1,15 @@
+#include "server/api/handler_support.hpp"
+
+namespace rotary::api {
+
+std::vector<Route> api_routes() {
+  std::vector<Route> routes;
+  add_system_routes(routes);
+  add_aircraft_routes(routes);
+  add_import_routes(routes);
+  add_dataset_routes(routes);
+  add_admin_routes(routes);
+  return routes;
+}
+
+}  // namespace rotary::api

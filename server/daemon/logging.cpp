@@ -1,0 +1,35 @@
+#include "server/daemon/logging.hpp"
+
+#include <spdlog/async.h>
+#include <spdlog/async_logger.h>
+#include <spdlog/sinks/rotating_file_sink.h>
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+
+namespace rotary::daemon {
+
+Loggers make_loggers(const std::filesystem::path& log_dir, const std::string& level) {
+  Loggers l;
+  constexpr std::size_t queue_items = 8192;
+  l.pool = std::make_shared<spdlog::details::thread_pool>(queue_items, 1);
+  auto console = std::make_shared<spdlog::sinks::stderr_color_sink_mt>();
+  constexpr std::size_t file_bytes = std::size_t{10} << 20;
+  auto file = std::make_shared<spdlog::sinks::rotating_file_sink_mt>((log_dir / "rotaryd.log").string(), file_bytes, 5);
+  const std::vector<spdlog::sink_ptr> sinks{console, file};
+  auto make = [&](const char* name) {
+    // Block rather than drop when the queue is full: a lost access-log line is worse
+    // than a request that waits a moment.
+    auto logger = std::make_shared<spdlog::async_logger>(name, sinks.begin(), sinks.end(), l.pool,
+                                                         spdlog::async_overflow_policy::block);
+    logger->set_level(spdlog::level::from_str(level));
+    logger->set_pattern("%Y-%m-%dT%H:%M:%S.%e%z %^%-5l%$ [%n] %v");
+    logger->flush_on(spdlog::level::info);
+    return logger;
+  };
+  l.main = make("rotaryd");
+  l.http = make("http");
+  l.store = make("store");
+  return l;
+}
+
+}  // namespace rotary::daemon

@@ -1,0 +1,37 @@
+#pragma once
+// rotaryd's command line, and the same keys in an optional --config file
+// ("key = value" lines, '#' comments). The command line wins over the file.
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace rotary::daemon {
+
+struct Endpoint {
+  std::string address;
+  std::uint16_t port = 0;
+};
+
+// "ADDR:PORT", "[v6addr]:PORT"; nullopt with `error` set when malformed.
+std::optional<Endpoint> parse_endpoint(const std::string& text, std::string& error);
+
+struct DaemonOptions {
+  std::string data_dir = "./var";
+  Endpoint http{"127.0.0.1", 8080};
+  Endpoint acquisition{"127.0.0.1", 9090};
+  std::string log_level = "info";
+  int io_threads = 2;
+  int handler_threads = 4;
+  int shutdown_grace_ms = 10'000;
+};
+
+struct ParsedCommandLine {
+  std::optional<DaemonOptions> options;  // empty: print `message` and exit with `exit_code`
+  std::string message;
+  int exit_code = 0;
+};
+
+ParsedCommandLine parse_command_line(int argc, const char* const* argv);
+
+}  // namespace rotary::daemon

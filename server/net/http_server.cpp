@@ -1,0 +1,419 @@
+#include "server/net/http_server.hpp"
+
+#include "server/api/problem.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <boost/asio/as_tuple.hpp>
+#include <boost/asio/co_spawn.hpp>
+#include <boost/asio/detached.hpp>
+#include <boost/asio/this_coro.hpp>
+#include <boost/asio/ip/tcp.hpp>
+#include <boost/asio/steady_timer.hpp>
+#include <boost/asio/strand.hpp>
+#include <boost/asio/thread_pool.hpp>
+#include <boost/asio/use_awaitable.hpp>
+#include <boost/beast/core/flat_buffer.hpp>
+#include <boost/beast/core/tcp_stream.hpp>
+#include <boost/beast/http.hpp>
+
+#include <atomic>
+#include <mutex>
+#include <random>
+#include <unordered_map>
+
+namespace rotary::net {
+
+namespace asio = boost::asio;
+namespace beast = boost::beast;
+namespace http = beast::http;
+using tcp = asio::ip::tcp;
+using Clock = std::chrono::steady_clock;
+constexpr auto use_tuple = asio::as_tuple(asio::use_awaitable);
+
+namespace {
+
+std::string make_request_id_prefix() {
+  std::random_device rd;
+  const auto v = (static_cast<std::uint64_t>(rd()) << 32) ^ rd();
+  static constexpr char digits[] = "0123456789abcdef";
+  std::string s;
+  for (int i = 0; i < 8; ++i) s += digits[(v >> (4 * i)) & 0xf];
+  return s;
+}
+
+bool acceptable_request_id(std::string_view id) {
+  if (id.empty() || id.size() > 64) return false;
+  for (char c : id) {
+    const bool ok = (c >= '0' && c <= '9') || (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || c == '-' ||
+                    c == '_' || c == '.';
+    if (!ok) return false;
+  }
+  return true;
+}
+
+std::string lower(std::string_view s) {
+  std::string out(s);
+  for (auto& c : out) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return out;
+}
+
+}  // namespace
+
+class Session;
+
+struct HttpServer::Impl : std::enable_shared_from_this<HttpServer::Impl> {
+  Impl(IoRuntime& io_runtime, const api::Router& r, HttpServerOptions o, RequestObserver obs,
+       std::shared_ptr<spdlog::logger> l)
+      : io(io_runtime.context()),
+        router(r),
+        options(std::move(o)),
+        observer(std::move(obs)),
+        log(std::move(l)),
+        acceptor(asio::make_strand(io)),
+        handlers(static_cast<std::size_t>(options.handler_threads)),
+        id_prefix(make_request_id_prefix()) {}
+
+  asio::awaitable<void> accept_loop();
+  void add(const std::shared_ptr<Session>& s);
+  void remove(Session* s);
+  std::string next_request_id() { return id_prefix + "-" + std::to_string(++request_counter); }
+
+  asio::io_context& io;
+  const api::Router& router;
+  HttpServerOptions options;
+  RequestObserver observer;
+  std::shared_ptr<spdlog::logger> log;
+  tcp::acceptor acceptor;
+  asio::thread_pool handlers;
+  std::string id_prefix;
+  std::atomic<std::uint64_t> request_counter{0};
+  std::atomic<bool> stopping{false};
+
+  std::mutex sessions_mutex;
+  std::unordered_map<Session*, std::weak_ptr<Session>> sessions;
+};
+
+class Session : public std::enable_shared_from_this<Session> {
+ public:
+  Session(tcp::socket socket, std::shared_ptr<HttpServer::Impl> server)
+      : stream_(std::move(socket)), server_(std::move(server)) {
+    boost::system::error_code ec;
+    const auto ep = stream_.socket().remote_endpoint(ec);
+    if (!ec) remote_ = ep.address().to_string() + ":" + std::to_string(ep.port());
+  }
+
+  asio::any_io_executor executor() { return stream_.get_executor(); }
+
+  asio::awaitable<void> run();
+
+  // On the session's strand: close now if waiting for a request, else after this one.
+  void begin_close() {
+    asio::dispatch(stream_.get_executor(), [self = shared_from_this()] {
+      self->closing_ = true;
+      if (self->idle_) self->stream_.close();
+    });
+  }
+  void force_close() {
+    asio::dispatch(stream_.get_executor(), [self = shared_from_this()] { self->stream_.close(); });
+  }
+
+ private:
+  asio::awaitable<bool> serve_one(bool first);
+  asio::awaitable<void> write(const api::Response& resp, bool keep_alive, const std::string& request_id);
+  asio::awaitable<void> write_streamed(const api::Response& resp, bool keep_alive, const std::string& request_id);
+  void record(const api::Request& req, const api::Response& resp, Clock::time_point t0);
+  api::Response problem(int status, std::string_view slug, std::string_view title, std::string_view detail) {
+    return api::problem_response(status, slug, title, detail);
+  }
+
+  beast::tcp_stream stream_;
+  std::shared_ptr<HttpServer::Impl> server_;
+  beast::flat_buffer buffer_;
+  std::string remote_;
+  bool idle_ = false;
+  bool closing_ = false;
+};
+
+void HttpServer::Impl::add(const std::shared_ptr<Session>& s) {
+  std::lock_guard lock(sessions_mutex);
+  sessions.emplace(s.get(), s);
+}
+
+void HttpServer::Impl::remove(Session* s) {
+  std::lock_guard lock(sessions_mutex);
+  sessions.erase(s);
+}
+
+asio::awaitable<void> Session::run() {
+  auto self = shared_from_this();
+  try {
+    bool first = true;
+    while (co_await serve_one(first)) first = false;
+    boost::system::error_code ec;
+    stream_.socket().shutdown(tcp::socket::shutdown_send, ec);
+  } catch (const std::exception& e) {
+    server_->log->warn("http session {}: {}", remote_, e.what());
+  }
+  stream_.close();
+  server_->remove(this);
+}
+
+// Serves one request; false when the connection should close.
+asio::awaitable<bool> Session::serve_one(bool first) {
+  const auto& opt = server_->options;
+  if (buffer_.size() == 0) {
+    // Waiting for a request: the idle timeout, or the header timeout on a new connection.
+    if (closing_) co_return false;
+    idle_ = true;
+    stream_.expires_after(first ? opt.header_timeout : opt.idle_timeout);
+    auto [ec, n] = co_await stream_.async_read_some(buffer_.prepare(8192), use_tuple);
+    idle_ = false;
+    if (ec) co_return false;
+    buffer_.commit(n);
+  }
+  stream_.expires_after(opt.header_timeout);
+  http::request_parser<http::empty_body> head_parser;
+  head_parser.header_limit(static_cast<std::uint32_t>(opt.header_limit_bytes));
+  auto [hec, hn] = co_await http::async_read_header(stream_, buffer_, head_parser, use_tuple);
+  const auto t0 = Clock::now();
+  api::Request req;
+  req.request_id = server_->next_request_id();
+  if (hec) {
+    if (hec == beast::error::timeout || hec == asio::error::eof || hec == asio::error::connection_reset ||
+        hec == asio::error::operation_aborted) {
+      co_return false;
+    }
+    const bool too_big = hec == http::error::header_limit;
+    const api::Response resp =
+        too_big ? problem(431, "headers-too-large", "Request header fields too large",
+                          "the request header exceeds " + std::to_string(opt.header_limit_bytes) + " bytes")
+                : problem(400, "bad-request", "Bad request", "malformed HTTP request: " + hec.message());
+    co_await write(resp, false, req.request_id);
+    record(req, resp, t0);
+    co_return false;
+  }
+  const auto& head = head_parser.get();
+  req.method = api::method_from_name(head.method_string());
+  req.target = std::string(head.target());
+  for (const auto& f : head) req.headers.push_back({lower(f.name_string()), std::string(f.value())});
+  if (auto id = req.header("x-request-id"); id && acceptable_request_id(*id)) req.request_id = std::string(*id);
+  const bool keep_alive_requested = head.keep_alive();
+  const bool has_body = head_parser.content_length().value_or(0) > 0 || head_parser.chunked();
+
+  api::Preflight pre = server_->router.preflight(req);
+  if (pre.reject) {
+    // The body, if any, is left unread: the connection must close after the answer.
+    const bool keep = keep_alive_requested && !has_body && !closing_;
+    co_await write(*pre.reject, keep, req.request_id);
+    record(req, *pre.reject, t0);
+    co_return keep;
+  }
+  if (has_body) {
+    if (const auto expect = req.header("expect"); expect && lower(*expect) == "100-continue") {
+      http::response<http::empty_body> cont{http::status::continue_, head.version()};
+      stream_.expires_after(opt.write_timeout);
+      auto [cec, cn] = co_await http::async_write(stream_, cont, use_tuple);
+      if (cec) co_return false;
+    }
+    http::request_parser<http::string_body> body_parser{std::move(head_parser)};
+    body_parser.body_limit(pre.body_limit);
+    stream_.expires_after(opt.body_timeout);
+    auto [bec, bn] = co_await http::async_read(stream_, buffer_, body_parser, use_tuple);
+    if (bec) {
+      if (bec != http::error::body_limit) co_return false;
+      const api::Response resp = problem(413, "payload-too-large", "Payload too large",
+                                         "the body exceeds the limit of " + std::to_string(pre.body_limit) +
+                                             " bytes on this route");
+      co_await write(resp, false, req.request_id);
+      record(req, resp, t0);
+      co_return false;
+    }
+    req.body = std::move(body_parser.get().body());
+  }
+  req.body_expected = has_body;
+
+  // Handlers block on SQLite: run them on the handler pool, then resume on our strand.
+  api::Response resp = co_await asio::co_spawn(
+      server_->handlers,
+      [&]() -> asio::awaitable<api::Response> {
+        try {
+          co_return server_->router.handle(req);
+        } catch (const std::exception& e) {
+          server_->log->error("request {}: unhandled: {}", req.request_id, e.what());
+          co_return api::problem_response(500, "internal", "Internal error", "an internal error occurred");
+        }
+      },
+      asio::use_awaitable);
+  const bool keep = keep_alive_requested && !closing_ && !server_->stopping.load();
+  if (resp.stream) {
+    co_await write_streamed(resp, keep, req.request_id);
+  } else {
+    co_await write(resp, keep, req.request_id);
+  }
+  record(req, resp, t0);
+  co_return keep;
+}
+
+asio::awaitable<void> Session::write(const api::Response& resp, bool keep_alive, const std::string& request_id) {
+  http::response<http::string_body> out{static_cast<http::status>(resp.status), 11};
+  out.set(http::field::server, "rotaryd");
+  out.set("x-request-id", request_id);
+  if (!resp.content_type.empty()) out.set(http::field::content_type, resp.content_type);
+  for (const auto& h : resp.headers) out.set(h.name, h.value);
+  out.body() = resp.body;
+  out.keep_alive(keep_alive);
+  out.prepare_payload();
+  stream_.expires_after(server_->options.write_timeout);
+  auto [ec, n] = co_await http::async_write(stream_, out, use_tuple);
+  if (ec) throw boost::system::system_error(ec, "write");
+}
+
+asio::awaitable<void> Session::write_streamed(const api::Response& resp, bool keep_alive,
+                                              const std::string& request_id) {
+  http::response<http::empty_body> out{static_cast<http::status>(resp.status), 11};
+  out.set(http::field::server, "rotaryd");
+  out.set("x-request-id", request_id);
+  if (!resp.content_type.empty()) out.set(http::field::content_type, resp.content_type);
+  for (const auto& h : resp.headers) out.set(h.name, h.value);
+  out.keep_alive(keep_alive);
+  out.chunked(true);
+  http::response_serializer<http::empty_body> sr{out};
+  stream_.expires_after(server_->options.write_timeout);
+  auto [hec, hn] = co_await http::async_write_header(stream_, sr, use_tuple);
+  if (hec) throw boost::system::system_error(hec, "write header");
+  std::string chunk;
+  for (bool more = true; more;) {
+    chunk.clear();
+    // The producer may read the database: it runs on the handler pool as well.
+    more = co_await asio::co_spawn(
+        server_->handlers, [&]() -> asio::awaitable<bool> { co_return resp.stream(chunk); }, asio::use_awaitable);
+    if (chunk.empty()) continue;
+    stream_.expires_after(server_->options.write_timeout);
+    auto [ec, n] = co_await asio::async_write(stream_, http::make_chunk(asio::buffer(chunk)), use_tuple);
+    if (ec) throw boost::system::system_error(ec, "write chunk");
+  }
+  auto [lec, ln] = co_await asio::async_write(stream_, http::make_chunk_last(), use_tuple);
+  if (lec) throw boost::system::system_error(lec, "write last chunk");
+}
+
+void Session::record(const api::Request& req, const api::Response& resp, Clock::time_point t0) {
+  if (!server_->observer) return;
+  RequestRecord r;
+  r.request_id = req.request_id;
+  r.method = std::string(api::method_name(req.method));
+  r.path = req.target.substr(0, req.target.find('?'));
+  r.route = resp.route;
+  r.status = resp.status;
+  r.duration_s = std::chrono::duration<double>(Clock::now() - t0).count();
+  r.remote = remote_;
+  server_->observer(r);
+}
+
+asio::awaitable<void> HttpServer::Impl::accept_loop() {
+  auto self = shared_from_this();
+  for (;;) {
+    auto [ec, socket] = co_await acceptor.async_accept(asio::make_strand(io), use_tuple);
+    if (stopping.load() || !acceptor.is_open()) co_return;
+    if (ec) {
+      log->warn("http accept: {}", ec.message());
+      if (ec == asio::error::no_descriptors) {
+        // Out of file descriptors: back off instead of spinning.
+        asio::steady_timer t(acceptor.get_executor(), std::chrono::milliseconds(100));
+        co_await t.async_wait(use_tuple);
+      }
+      continue;
+    }
+    boost::system::error_code opt_ec;
+    socket.set_option(tcp::no_delay(true), opt_ec);
+    auto session = std::make_shared<Session>(std::move(socket), self);
+    add(session);
+    asio::co_spawn(session->executor(), session->run(), [log = log](const std::exception_ptr& e) {
+      if (!e) return;
+      try {
+        std::rethrow_exception(e);
+      } catch (const std::exception& ex) {
+        log->error("http session ended with: {}", ex.what());
+      }
+    });
+  }
+}
+
+HttpServer::HttpServer(IoRuntime& io, const api::Router& router, HttpServerOptions options, RequestObserver observer,
+                       std::shared_ptr<spdlog::logger> log)
+    : impl_(std::make_shared<Impl>(io, router, std::move(options), std::move(observer), std::move(log))) {}
+
+HttpServer::~HttpServer() {
+  impl_->handlers.stop();
+  impl_->handlers.join();
+}
+
+std::uint16_t HttpServer::start() {
+  auto& a = impl_->acceptor;
+  const tcp::endpoint ep(asio::ip::make_address(impl_->options.address), impl_->options.port);
+  a.open(ep.protocol());
+  a.set_option(asio::socket_base::reuse_address(true));
+  a.bind(ep);
+  a.listen(asio::socket_base::max_listen_connections);
+  const auto port = a.local_endpoint().port();
+  asio::co_spawn(a.get_executor(), impl_->accept_loop(), [log = impl_->log](const std::exception_ptr& e) {
+    if (!e) return;
+    try {
+      std::rethrow_exception(e);
+    } catch (const std::exception& ex) {
+      log->error("http listener stopped: {}", ex.what());
+    }
+  });
+  return port;
+}
+
+void HttpServer::shutdown(std::chrono::milliseconds grace, std::function<void(bool)> done) {
+  auto impl = impl_;
+  impl->stopping = true;
+  asio::dispatch(impl->acceptor.get_executor(), [impl] {
+    boost::system::error_code ec;
+    impl->acceptor.close(ec);
+  });
+  std::vector<std::shared_ptr<Session>> live;
+  {
+    std::lock_guard lock(impl->sessions_mutex);
+    for (auto& [p, w] : impl->sessions) {
+      if (auto s = w.lock()) live.push_back(std::move(s));
+    }
+  }
+  for (auto& s : live) s->begin_close();
+  const auto deadline = Clock::now() + grace;
+  asio::co_spawn(
+      impl->io,
+      [impl, deadline, done = std::move(done)]() -> asio::awaitable<void> {
+        asio::steady_timer timer(co_await asio::this_coro::executor);
+        const auto sessions_left = [&impl] {
+          std::vector<std::shared_ptr<Session>> left;
+          std::lock_guard lock(impl->sessions_mutex);
+          for (auto& [p, w] : impl->sessions) {
+            if (auto s = w.lock()) left.push_back(std::move(s));
+          }
+          return left;
+        };
+        bool clean = true;
+        // After the grace period, cut what is left; closed sessions unwind at once
+        // (a handler already running finishes first), so the second wait is short.
+        const auto hard_deadline = deadline + std::chrono::seconds(5);
+        for (;;) {
+          auto left = sessions_left();
+          if (left.empty()) break;
+          const auto now = Clock::now();
+          if (now >= hard_deadline) break;
+          if (now >= deadline && clean) {
+            clean = false;
+            for (auto& s : left) s->force_close();
+          }
+          timer.expires_after(std::chrono::milliseconds(20));
+          co_await timer.async_wait(use_tuple);
+        }
+        done(clean);
+      },
+      asio::detached);
+}
+
+}  // namespace rotary::net

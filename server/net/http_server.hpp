@@ -1,0 +1,64 @@
+#pragma once
+// The HTTP/1.1 front end: a listener that accepts and a session per connection that
+// owns its stream, reads a request, has the router answer it on the handler pool
+// (never on an io thread) and writes the response. Header, idle, body and write
+// timeouts, body limits per route, keep-alive, TCP_NODELAY, graceful shutdown.
+#include <chrono>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+
+#include "server/api/router.hpp"
+#include "server/net/io_runtime.hpp"
+
+namespace spdlog {
+class logger;
+}
+
+namespace rotary::net {
+
+struct HttpServerOptions {
+  std::string address = "127.0.0.1";
+  std::uint16_t port = 8080;  // 0 picks a free port
+  std::chrono::milliseconds header_timeout{10'000};
+  std::chrono::milliseconds idle_timeout{60'000};
+  std::chrono::milliseconds body_timeout{120'000};
+  std::chrono::milliseconds write_timeout{60'000};
+  int handler_threads = 4;  // blocking handlers (SQLite) run here, not on io threads
+  std::size_t header_limit_bytes = 16 * 1024;
+};
+
+// One answered request, for the access log and the metrics.
+struct RequestRecord {
+  std::string request_id;
+  std::string method;
+  std::string path;   // the target as sent, without the query
+  std::string route;  // the matched pattern, or "" if none
+  int status = 0;
+  double duration_s = 0.0;  // from the complete header to the last byte written
+  std::string remote;
+};
+using RequestObserver = std::function<void(const RequestRecord&)>;
+
+class HttpServer {
+ public:
+  HttpServer(IoRuntime& io, const api::Router& router, HttpServerOptions options, RequestObserver observer,
+             std::shared_ptr<spdlog::logger> log);
+  HttpServer(const HttpServer&) = delete;
+  HttpServer& operator=(const HttpServer&) = delete;
+  ~HttpServer();
+
+  // Binds and starts accepting; returns the port actually bound. Throws on failure.
+  std::uint16_t start();
+  // Stops accepting, closes idle connections, lets requests in flight finish and
+  // then calls done(true); after `grace`, closes what is left and calls done(false).
+  void shutdown(std::chrono::milliseconds grace, std::function<void(bool clean)> done);
+
+  struct Impl;  // public so that the session type in the .cpp can name it
+
+ private:
+  std::shared_ptr<Impl> impl_;
+};
+
+}  // namespace rotary::net

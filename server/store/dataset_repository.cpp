@@ -1,0 +1,146 @@
+#include "server/store/dataset_repository.hpp"
+
+namespace rotary::store {
+namespace {
+
+constexpr const char* dataset_select =
+    "SELECT d.id, d.configuration_id, c.aircraft_id, c.name, d.de_deg, d.da_deg, d.dr_deg, d.source, d.label, "
+    "d.created_at, (SELECT count(*) FROM test_point p WHERE p.dataset_id = d.id) "
+    "FROM dataset d JOIN configuration c ON c.id = d.configuration_id ";
+
+DatasetRecord read_dataset(const Statement& st) {
+  DatasetRecord d;
+  d.id = st.get_int64(0);
+  d.configuration_id = st.get_int64(1);
+  d.aircraft_id = st.get_int64(2);
+  d.configuration_name = st.get_text(3);
+  d.controls = {st.get_double(4), st.get_double(5), st.get_double(6)};
+  d.source = st.get_text(7);
+  d.label = st.get_text(8);
+  d.created_at = st.get_text(9);
+  d.point_count = st.get_int64(10);
+  return d;
+}
+
+}  // namespace
+
+Id insert_dataset(Connection& c, Id configuration_id, const analysis::ControlSetting& controls,
+                  const std::string& source, const std::string& label) {
+  auto& st = c.cached(
+      "INSERT INTO dataset(configuration_id, de_deg, da_deg, dr_deg, source, label) VALUES (?,?,?,?,?,?)");
+  st.bind(1, configuration_id)
+      .bind(2, controls.de_deg)
+      .bind(3, controls.da_deg)
+      .bind(4, controls.dr_deg)
+      .bind(5, source)
+      .bind(6, label)
+      .run();
+  return c.last_insert_rowid();
+}
+
+std::optional<DatasetRecord> find_dataset(Connection& c, Id id) {
+  auto& st = c.cached(std::string(dataset_select) + "WHERE d.id = ?");
+  st.bind(1, id);
+  if (!st.step()) return std::nullopt;
+  return read_dataset(st);
+}
+
+std::vector<DatasetRecord> list_datasets(Connection& c, std::optional<Id> aircraft_id) {
+  auto& st = c.cached(std::string(dataset_select) + "WHERE ?1 IS NULL OR c.aircraft_id = ?1 ORDER BY d.id");
+  st.bind(1, aircraft_id);
+  std::vector<DatasetRecord> out;
+  while (st.step()) out.push_back(read_dataset(st));
+  return out;
+}
+
+std::size_t insert_points(Connection& c, Id dataset_id, std::span<const NewPoint> points) {
+  auto& next = c.cached("SELECT coalesce(max(seq), 0) FROM test_point WHERE dataset_id = ?");
+  next.bind(1, dataset_id);
+  std::int64_t seq = next.step() ? next.get_int64(0) : 0;
+  next.reset();
+  auto& st = c.cached(
+      "INSERT INTO test_point(dataset_id, seq, alpha_deg, beta_deg, omega_b_2v, de_deg, da_deg, dr_deg, "
+      "cx, cy, cz, c_roll, c_pitch, c_yaw, c_lift, c_drag, u_cx, u_cy, u_cz, u_c_roll, u_c_pitch, u_c_yaw, source) "
+      "VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)");
+  for (const NewPoint& np : points) {
+    const analysis::TestPoint& p = *np.point;
+    const auto& k = p.coefficients;
+    st.reset();
+    st.bind(1, dataset_id)
+        .bind(2, ++seq)
+        .bind(3, p.alpha_deg)
+        .bind(4, p.beta_deg)
+        .bind(5, p.omega_b_2v)
+        .bind(6, p.controls.de_deg)
+        .bind(7, p.controls.da_deg)
+        .bind(8, p.controls.dr_deg)
+        .bind(9, k.cx)
+        .bind(10, k.cy)
+        .bind(11, k.cz)
+        .bind(12, k.cl)
+        .bind(13, k.cm)
+        .bind(14, k.cn)
+        .bind(15, p.lift_drag.c_lift)
+        .bind(16, p.lift_drag.c_drag);
+    for (int i = 0; i < 6; ++i) {
+      if (p.uncertainty) {
+        st.bind(17 + i, (*p.uncertainty)[static_cast<std::size_t>(i)]);
+      } else {
+        st.bind_null(17 + i);
+      }
+    }
+    st.bind(23, np.source);
+    st.run();
+  }
+  return points.size();
+}
+
+void for_each_point(Connection& c, Id dataset_id, const std::function<void(const StoredPoint&)>& fn) {
+  auto& st = c.cached(
+      "SELECT id, seq, alpha_deg, beta_deg, omega_b_2v, de_deg, da_deg, dr_deg, cx, cy, cz, c_roll, c_pitch, "
+      "c_yaw, c_lift, c_drag, u_cx, u_cy, u_cz, u_c_roll, u_c_pitch, u_c_yaw, source, measured_at "
+      "FROM test_point WHERE dataset_id = ? ORDER BY seq");
+  st.bind(1, dataset_id);
+  StoredPoint sp;
+  while (st.step()) {
+    sp.id = st.get_int64(0);
+    sp.seq = st.get_int64(1);
+    auto& p = sp.point;
+    p.alpha_deg = st.get_double(2);
+    p.beta_deg = st.get_double(3);
+    p.omega_b_2v = st.get_double(4);
+    p.controls = {st.get_double(5), st.get_double(6), st.get_double(7)};
+    p.coefficients = {st.get_double(8),  st.get_double(9),  st.get_double(10),
+                      st.get_double(11), st.get_double(12), st.get_double(13)};
+    p.lift_drag = {st.get_double(14), st.get_double(15)};
+    if (st.is_null(16)) {
+      p.uncertainty.reset();
+    } else {
+      std::array<double, analysis::coefficient_count> u{};
+      for (int i = 0; i < 6; ++i) u[static_cast<std::size_t>(i)] = st.get_double(16 + i);
+      p.uncertainty = u;
+    }
+    sp.source = st.get_text(22);
+    sp.measured_at = st.get_text(23);
+    fn(sp);
+  }
+}
+
+std::vector<StoredPoint> list_points(Connection& c, Id dataset_id) {
+  std::vector<StoredPoint> out;
+  for_each_point(c, dataset_id, [&](const StoredPoint& p) { out.push_back(p); });
+  return out;
+}
+
+bool dataset_has_uncertainty(Connection& c, Id dataset_id) {
+  auto& st = c.cached("SELECT EXISTS(SELECT 1 FROM test_point WHERE dataset_id = ? AND u_cx IS NOT NULL)");
+  st.bind(1, dataset_id);
+  return st.step() && st.get_int64(0) != 0;
+}
+
+std::int64_t count_points(Connection& c) {
+  auto& st = c.cached("SELECT count(*) FROM test_point");
+  return st.step() ? st.get_int64(0) : 0;
+}
+
+}  // namespace rotary::store

@@ -1,0 +1,133 @@
+#pragma once
+// Thin RAII wrappers over the SQLite C API: a connection, a prepared statement, a
+// transaction that rolls back unless committed. Errors keep SQLite's own codes.
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <unordered_map>
+
+struct sqlite3;
+struct sqlite3_stmt;
+
+namespace rotary::store {
+
+class SqliteError : public std::runtime_error {
+ public:
+  SqliteError(int code, int extended_code, const std::string& message);
+  [[nodiscard]] int code() const { return code_; }                    // primary result code
+  [[nodiscard]] int extended_code() const { return extended_code_; }  // e.g. SQLITE_CONSTRAINT_FOREIGNKEY
+  [[nodiscard]] bool is_busy() const;
+  [[nodiscard]] bool is_constraint() const;
+
+ private:
+  int code_;
+  int extended_code_;
+};
+
+class Connection;
+
+class Statement {
+ public:
+  Statement() = default;
+  Statement(Connection& conn, std::string_view sql);
+  Statement(Statement&& other) noexcept;
+  Statement& operator=(Statement&& other) noexcept;
+  Statement(const Statement&) = delete;
+  Statement& operator=(const Statement&) = delete;
+  ~Statement();
+
+  // Parameters are 1-based, as in SQLite.
+  Statement& bind(int index, double v);
+  Statement& bind(int index, std::int64_t v);
+  Statement& bind(int index, int v) { return bind(index, static_cast<std::int64_t>(v)); }
+  Statement& bind(int index, std::string_view v);
+  Statement& bind(int index, const char* v) { return bind(index, std::string_view(v)); }
+  Statement& bind_blob(int index, const void* data, std::size_t size);
+  Statement& bind_null(int index);
+  template <class T>
+  Statement& bind(int index, const std::optional<T>& v) {
+    return v ? bind(index, *v) : bind_null(index);
+  }
+
+  // True while a row is available; false when done. Throws SqliteError.
+  bool step();
+  // Runs a statement that returns no rows.
+  void run();
+  void reset();
+
+  // Columns are 0-based, as in SQLite.
+  [[nodiscard]] bool is_null(int col) const;
+  [[nodiscard]] double get_double(int col) const;
+  [[nodiscard]] std::int64_t get_int64(int col) const;
+  [[nodiscard]] std::string get_text(int col) const;
+  [[nodiscard]] std::optional<double> get_optional_double(int col) const;
+  [[nodiscard]] std::optional<std::int64_t> get_optional_int64(int col) const;
+  [[nodiscard]] std::optional<std::string> get_optional_text(int col) const;
+
+ private:
+  void check(int rc) const;
+  sqlite3* db_ = nullptr;
+  sqlite3_stmt* stmt_ = nullptr;
+};
+
+class Connection {
+ public:
+  enum class Mode { read_write_create, read_only };
+  // `path` may be a file name or a SQLite URI ("file:...?mode=memory&cache=shared").
+  Connection(const std::string& path, Mode mode);
+  Connection(Connection&& other) noexcept;
+  Connection& operator=(Connection&& other) noexcept;
+  Connection(const Connection&) = delete;
+  Connection& operator=(const Connection&) = delete;
+  ~Connection();
+
+  void exec(std::string_view sql);
+  // A statement kept prepared for the connection's lifetime, reset before it is returned.
+  Statement& cached(const std::string& sql);
+  // Resets every cached statement, ending any read snapshot one still holds.
+  void reset_cached();
+  [[nodiscard]] std::int64_t last_insert_rowid() const;
+  [[nodiscard]] int changes() const;
+  [[nodiscard]] bool in_transaction() const;
+  [[nodiscard]] sqlite3* handle() const { return db_; }
+
+ private:
+  sqlite3* db_ = nullptr;
+  std::unordered_map<std::string, std::unique_ptr<Statement>> cache_;
+};
+
+// BEGIN IMMEDIATE on construction; ROLLBACK in the destructor unless commit() ran.
+class Transaction {
+ public:
+  explicit Transaction(Connection& conn);
+  Transaction(const Transaction&) = delete;
+  Transaction& operator=(const Transaction&) = delete;
+  ~Transaction();
+  void commit();
+
+ private:
+  Connection& conn_;
+  bool done_ = false;
+};
+
+// A nested unit inside a transaction: released on commit(), rolled back otherwise.
+class Savepoint {
+ public:
+  Savepoint(Connection& conn, std::string name);
+  Savepoint(const Savepoint&) = delete;
+  Savepoint& operator=(const Savepoint&) = delete;
+  ~Savepoint();
+  void commit();
+
+ private:
+  Connection& conn_;
+  std::string name_;
+  bool done_ = false;
+};
+
+[[noreturn]] void throw_sqlite_error(sqlite3* db, int rc, std::string_view context);
+
+}  // namespace rotary::store
