@@ -24,7 +24,8 @@ Response list_tokens(Services& s, const RouteContext&) {
 }
 
 Response create_token(Services& s, const RouteContext& ctx) {
-  FieldReader r(parse_json_body(ctx.http), "");
+  const auto body = parse_json_body(ctx.http);
+  FieldReader r(body, "");
   const std::string role_text = r.string("role");
   const auto role = store::role_from_name(role_text);
   if (!role) throw invalid_field("role", "must be admin, operator or engineer");

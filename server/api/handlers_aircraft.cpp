@@ -54,7 +54,8 @@ Response get_aircraft(Services& s, const RouteContext& ctx) {
 
 Response create_mass_case(Services& s, const RouteContext& ctx) {
   const Id aircraft_id = ctx.id("id");
-  const analysis::MassCase mc = read_mass_case(FieldReader(parse_json_body(ctx.http), ""));
+  const auto body = parse_json_body(ctx.http);
+  const analysis::MassCase mc = read_mass_case(FieldReader(body, ""));
   const Id id = s.store.write([&](Connection& c) {
     require_aircraft(c, aircraft_id);
     const Id mc_id = store::insert_mass_case(c, aircraft_id, mc);
@@ -74,7 +75,8 @@ Response get_mass_case(Services& s, const RouteContext& ctx) {
 
 Response put_mass_case(Services& s, const RouteContext& ctx) {
   const Id id = ctx.id("id");
-  const analysis::MassCase mc = read_mass_case(FieldReader(parse_json_body(ctx.http), ""));
+  const auto body = parse_json_body(ctx.http);
+  const analysis::MassCase mc = read_mass_case(FieldReader(body, ""));
   const auto stored = s.store.write([&](Connection& c) {
     if (!store::update_mass_case(c, id, mc)) throw not_found("mass case " + std::to_string(id) + " does not exist");
     store::append_audit(c, audit_entry(ctx, "mass_case.update", "mass-cases/" + std::to_string(id),

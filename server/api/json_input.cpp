@@ -60,17 +60,24 @@ void require_content_type(const Request& req, std::string_view expected) {
 boost::json::value parse_json_text(std::string_view text) {
   boost::json::stream_parser parser;
   boost::system::error_code ec;
-  const std::size_t used = parser.write_some(text.data(), text.size(), ec);
-  if (!ec && used == text.size()) parser.finish(ec);
-  if (!ec && !parser.done()) ec = boost::json::error::incomplete;
-  if (ec) {
+  std::size_t used = parser.write_some(text.data(), text.size(), ec);
+  if (!ec) parser.finish(ec);
+  // write_some stops after one complete value; anything after it but blanks is an error.
+  bool trailing = false;
+  if (!ec) {
+    while (used < text.size() && (text[used] == ' ' || text[used] == '\n' || text[used] == '\r' || text[used] == '\t')) {
+      ++used;
+    }
+    trailing = used < text.size();
+  }
+  if (ec || trailing) {
     const std::size_t offset = used;
     const auto [line, column] = position_of(text, offset);
     boost::json::object extra;
     extra["line"] = line;
     extra["column"] = column;
     throw bad_request("malformed JSON at line " + std::to_string(line) + ", column " + std::to_string(column) +
-                          ": " + ec.message(),
+                          ": " + (trailing ? std::string("unexpected text after the JSON value") : ec.message()),
                       std::move(extra));
   }
   return parser.release();

@@ -23,6 +23,8 @@ class FieldReader {
  public:
   // `path` names this object in error messages ("" at the top level).
   FieldReader(const boost::json::value& v, std::string path);
+  // The reader keeps a pointer into the value: a temporary would dangle.
+  FieldReader(boost::json::value&& v, std::string path) = delete;
 
   [[nodiscard]] bool has(std::string_view key) const;
   double number(std::string_view key);

@@ -63,7 +63,10 @@ void append_json(std::string& out, const boost::json::value& v) {
       const double d = v.get_double();
       // JSON has no NaN or infinity; a non-finite result is reported as null.
       if (std::isfinite(d)) {
+        const std::size_t start = out.size();
         analysis::append_shortest(out, d);
+        // Keep a real a real ("45.0", not "45"), so typed clients read a double.
+        if (out.find_first_of(".e", start) == std::string::npos) out += ".0";
       } else {
         out += "null";
       }

@@ -10,9 +10,12 @@
 namespace rotary::store {
 namespace {
 
+// An in-memory database that several connections of this process share through
+// SQLite's memdb VFS. Unlike shared-cache mode it uses ordinary file locking, so a
+// reader meeting the writer waits (busy timeout) instead of failing with "locked".
 std::string memory_uri() {
   static std::atomic<unsigned> counter{0};
-  return "file:rotary-memory-" + std::to_string(counter.fetch_add(1)) + "?mode=memory&cache=shared";
+  return "file:/rotary-memory-" + std::to_string(counter.fetch_add(1)) + "?vfs=memdb";
 }
 
 }  // namespace

@@ -1,0 +1,62 @@
+// rotaryctl: the command-line client of rotaryd.
+#include <iostream>
+
+#include "tools/rotaryctl/cli.hpp"
+
+namespace {
+
+constexpr const char* usage = R"(Usage: rotaryctl [global options] COMMAND [args]
+
+Global options:
+  --url URL          rotaryd address (default: $ROTARY_URL, else DATA_DIR/rotaryd.port, else http://127.0.0.1:8080)
+  --data-dir DIR     find the port file and tokens.json of a local rotaryd here
+  --token TOKEN      API token (default: $ROTARY_TOKEN, else --token-file)
+  --token-file FILE  a file holding a token, or a tokens.json (then --role picks one)
+  --role ROLE        which token of a tokens.json to use (default: the least the command needs)
+  --json             print the server's JSON instead of tables
+
+Commands:
+  health                                  is rotaryd up; versions
+  aircraft [list] | show ID | create FILE aircraft definitions (DESIGN.md aircraft JSON)
+  load AIRCRAFT.json [TABLE.csv...] [--config NAME]
+                                          create the aircraft (or find it by name) and import the
+                                          tables not imported yet
+  import --aircraft ID [--config NAME] TABLE.csv...
+                                          import coefficient tables (all or nothing per file)
+  datasets [--aircraft ID]                list datasets
+  export --dataset ID [--format csv|json] [-o FILE]
+                                          a dataset's points
+  mass-case add --aircraft ID FILE | show ID | delete ID
+  tokens [list] | create ROLE [--name N] | revoke ID
+
+Exit status: 0 success, 1 the server refused (its problem detail is printed), 2 usage, 3 no connection.
+)";
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace rotary::ctl;
+  std::vector<std::string> args(argv + 1, argv + argc);
+  try {
+    Args all(args);
+    if (all.take_switch("--help") || all.take_switch("-h") || args.empty()) {
+      std::cout << usage;
+      return args.empty() ? exit_usage : 0;
+    }
+    GlobalOptions g;
+    g.url = all.take_flag("--url").value_or("");
+    g.data_dir = all.take_flag("--data-dir").value_or("");
+    g.token = all.take_flag("--token").value_or("");
+    g.token_file = all.take_flag("--token-file").value_or("");
+    g.role = all.take_flag("--role").value_or("");
+    g.json = all.take_switch("--json");
+    const std::string command = all.take_positional("command");
+    return run_command(g, std::move(all), command);
+  } catch (const CliError& e) {
+    std::cerr << "rotaryctl: " << e.what() << "\n";
+    return e.code();
+  } catch (const std::exception& e) {
+    std::cerr << "rotaryctl: " << e.what() << "\n";
+    return exit_api;
+  }
+}
