@@ -25,3 +25,23 @@ target_link_libraries(rotary_server_tests PRIVATE rotary::api rotary::daemon SQL
 target_compile_definitions(rotary_server_tests PRIVATE ROTARY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 rotary_configure_test_target(rotary_server_tests)
 gtest_discover_tests(rotary_server_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+
+# Shared by the integration tests and benchmarks: rotaryd as a child process.
+add_library(rotary_test_support STATIC support/daemon_process.cpp)
+target_include_directories(rotary_test_support PUBLIC "${PROJECT_SOURCE_DIR}")
+target_compile_definitions(rotary_test_support PUBLIC
+  ROTARY_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  ROTARYD_PATH="$<TARGET_FILE:rotaryd>")
+target_link_libraries(rotary_test_support PUBLIC Boost::json)
+rotary_configure_test_target(rotary_test_support)
+add_dependencies(rotary_test_support rotaryd)
+
+# The real daemon over real sockets.
+add_executable(rotary_integration_tests
+  integration/test_bad_inputs.cpp
+  integration/test_crash_safety.cpp
+  integration/test_daemon_api.cpp)
+target_link_libraries(rotary_integration_tests PRIVATE
+  rotary_test_support rotary::client rotary::analysis rotary::store GTest::gtest_main)
+rotary_configure_test_target(rotary_integration_tests)
+gtest_discover_tests(rotary_integration_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS integration TIMEOUT 300)

@@ -175,6 +175,9 @@ asio::awaitable<bool> Session::serve_one(bool first) {
   stream_.expires_after(opt.header_timeout);
   http::request_parser<http::empty_body> head_parser;
   head_parser.header_limit(static_cast<std::uint32_t>(opt.header_limit_bytes));
+  // The route decides the body limit (preflight); Beast's default would refuse a
+  // declared length over 1 MiB while still reading the header, as a parse error.
+  head_parser.body_limit(boost::none);
   auto [hec, hn] = co_await http::async_read_header(stream_, buffer_, head_parser, use_tuple);
   const auto t0 = Clock::now();
   api::Request req;
