@@ -6,8 +6,7 @@ add_library(rotary::asio ALIAS rotary_asio)
 target_compile_definitions(rotary_asio PUBLIC
   BOOST_ASIO_SEPARATE_COMPILATION
   BOOST_BEAST_SEPARATE_COMPILATION
-  BOOST_ASIO_NO_DEPRECATED
-  BOOST_BEAST_USE_STD_STRING_VIEW)
+  BOOST_ASIO_NO_DEPRECATED)
 target_compile_features(rotary_asio PUBLIC cxx_std_20)
 target_link_libraries(rotary_asio PUBLIC Boost::headers Threads::Threads)
 if(ROTARY_SANITIZE)

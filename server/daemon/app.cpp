@@ -69,7 +69,7 @@ int run_daemon(const DaemonOptions& o, const RunHooks& hooks) {
     std::fprintf(stderr, "rotaryd: %s\n", e.what());
     return 1;
   }
-  const Loggers logs = make_loggers(dir->log_dir(), o.log_level);
+  const Loggers logs = make_loggers(dir->log_dir(), o.log_level, o.console_log_level);
   try {
     store::Store store({dir->database().string()});
     logs.main->info("database {} at schema version {}{}", dir->database().string(), store.schema_version(),

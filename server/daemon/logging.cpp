@@ -8,20 +8,25 @@
 
 namespace rotary::daemon {
 
-Loggers make_loggers(const std::filesystem::path& log_dir, const std::string& level) {
+Loggers make_loggers(const std::filesystem::path& log_dir, const std::string& level, const std::string& console_level) {
   Loggers l;
   constexpr std::size_t queue_items = 8192;
   l.pool = std::make_shared<spdlog::details::thread_pool>(queue_items, 1);
   auto console = std::make_shared<spdlog::sinks::stderr_color_sink_mt>();
+  if (!console_level.empty()) console->set_level(spdlog::level::from_str(console_level));
   constexpr std::size_t file_bytes = std::size_t{10} << 20;
   auto file = std::make_shared<spdlog::sinks::rotating_file_sink_mt>((log_dir / "rotaryd.log").string(), file_bytes, 5);
+  file->set_level(spdlog::level::from_str(level));
   const std::vector<spdlog::sink_ptr> sinks{console, file};
   auto make = [&](const char* name) {
     // Block rather than drop when the queue is full: a lost access-log line is worse
     // than a request that waits a moment.
     auto logger = std::make_shared<spdlog::async_logger>(name, sinks.begin(), sinks.end(), l.pool,
                                                          spdlog::async_overflow_policy::block);
-    logger->set_level(spdlog::level::from_str(level));
+    // The logger passes what either sink wants; each sink filters to its own level.
+    const auto file_level = spdlog::level::from_str(level);
+    const auto shown = console_level.empty() ? file_level : std::min(file_level, spdlog::level::from_str(console_level));
+    logger->set_level(shown);
     logger->set_pattern("%Y-%m-%dT%H:%M:%S.%e%z %^%-5l%$ [%n] %v");
     logger->flush_on(spdlog::level::info);
     return logger;

@@ -21,6 +21,7 @@ struct Loggers {
   std::shared_ptr<spdlog::logger> store;               // "store"
 };
 
-Loggers make_loggers(const std::filesystem::path& log_dir, const std::string& level);
+// `console_level` empty: the console shows what the file shows.
+Loggers make_loggers(const std::filesystem::path& log_dir, const std::string& level, const std::string& console_level);
 
 }  // namespace rotary::daemon

@@ -2,6 +2,7 @@
 
 #include <boost/program_options.hpp>
 
+#include <algorithm>
 #include <charconv>
 #include <fstream>
 #include <sstream>
@@ -36,6 +37,7 @@ ParsedCommandLine parse_command_line(int argc, const char* const* argv) {
       ("http", po::value<std::string>(), "HTTP listen address ADDR:PORT (default 127.0.0.1:8080; port 0 picks one)")  //
       ("acquisition", po::value<std::string>(), "acquisition stream listen address ADDR:PORT (default 127.0.0.1:9090)")  //
       ("log-level", po::value<std::string>(), "trace, debug, info, warn, error or off (default info)")  //
+      ("console-log-level", po::value<std::string>(), "level on the console only (default: --log-level)")  //
       ("io-threads", po::value<int>(), "threads running sockets (default 2)")                           //
       ("handler-threads", po::value<int>(), "threads running request handlers (default 4)")            //
       ("shutdown-grace-ms", po::value<int>(), "how long in-flight requests may take at shutdown (default 10000)");
@@ -97,12 +99,22 @@ ParsedCommandLine parse_command_line(int argc, const char* const* argv) {
     if (!ep) return fail("--acquisition: " + error);
     o.acquisition = *ep;
   }
+  static const char* levels[] = {"trace", "debug", "info", "warn", "error", "critical", "off"};
+  const auto known_level = [&](const std::string& l) {
+    return std::any_of(std::begin(levels), std::end(levels), [&](const char* k) { return l == k; });
+  };
   if (vm.count("log-level")) {
     o.log_level = vm["log-level"].as<std::string>();
-    static const char* levels[] = {"trace", "debug", "info", "warn", "error", "critical", "off"};
-    bool known = false;
-    for (const char* l : levels) known = known || o.log_level == l;
-    if (!known) return fail("--log-level: '" + o.log_level + "' is not one of trace, debug, info, warn, error, off");
+    if (!known_level(o.log_level)) {
+      return fail("--log-level: '" + o.log_level + "' is not one of trace, debug, info, warn, error, off");
+    }
+  }
+  if (vm.count("console-log-level")) {
+    o.console_log_level = vm["console-log-level"].as<std::string>();
+    if (!known_level(o.console_log_level)) {
+      return fail("--console-log-level: '" + o.console_log_level +
+                  "' is not one of trace, debug, info, warn, error, off");
+    }
   }
   if (vm.count("io-threads")) o.io_threads = vm["io-threads"].as<int>();
   if (vm.count("handler-threads")) o.handler_threads = vm["handler-threads"].as<int>();

@@ -21,6 +21,7 @@ struct DaemonOptions {
   Endpoint http{"127.0.0.1", 8080};
   Endpoint acquisition{"127.0.0.1", 9090};
   std::string log_level = "info";
+  std::string console_log_level;  // empty: as log_level; the file keeps log_level
   int io_threads = 2;
   int handler_threads = 4;
   int shutdown_grace_ms = 10'000;

@@ -17,6 +17,7 @@
 #include <boost/beast/core/tcp_stream.hpp>
 #include <boost/beast/http.hpp>
 
+#include <array>
 #include <atomic>
 #include <mutex>
 #include <random>
@@ -120,6 +121,7 @@ class Session : public std::enable_shared_from_this<Session> {
 
  private:
   asio::awaitable<bool> serve_one(bool first);
+  asio::awaitable<void> linger();
   asio::awaitable<void> write(const api::Response& resp, bool keep_alive, const std::string& request_id);
   asio::awaitable<void> write_streamed(const api::Response& resp, bool keep_alive, const std::string& request_id);
   void record(const api::Request& req, const api::Response& resp, Clock::time_point t0);
@@ -150,13 +152,30 @@ asio::awaitable<void> Session::run() {
   try {
     bool first = true;
     while (co_await serve_one(first)) first = false;
-    boost::system::error_code ec;
-    stream_.socket().shutdown(tcp::socket::shutdown_send, ec);
+    co_await linger();
   } catch (const std::exception& e) {
     server_->log->warn("http session {}: {}", remote_, e.what());
   }
   stream_.close();
   server_->remove(this);
+}
+
+// Closing with unread input makes the kernel send a reset, which can destroy the
+// answer in flight (a 413 to a client still sending its body). So: stop sending,
+// read and drop what still comes for a moment, then close.
+asio::awaitable<void> Session::linger() {
+  boost::system::error_code ec;
+  stream_.socket().shutdown(tcp::socket::shutdown_send, ec);
+  if (ec) co_return;
+  stream_.expires_after(std::chrono::seconds(2));
+  std::array<char, 16384> scratch{};
+  std::size_t dropped = 0;
+  constexpr std::size_t max_dropped = std::size_t{64} << 20;
+  while (dropped < max_dropped) {
+    auto [rec, n] = co_await stream_.async_read_some(asio::buffer(scratch), use_tuple);
+    if (rec) break;
+    dropped += n;
+  }
 }
 
 // Serves one request; false when the connection should close.

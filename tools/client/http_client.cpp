@@ -77,10 +77,21 @@ struct HttpClient::Impl {
     req.set(http::field::user_agent, "rotary-client");
     if (!token.empty()) req.set(http::field::authorization, "Bearer " + token);
     if (!content_type.empty()) req.set(http::field::content_type, content_type);
-    for (const auto& [k, v] : extra) req.set(k, v);
+    bool chunked = false;
+    for (const auto& [k, v] : extra) {
+      if (k == "transfer-encoding" && v == "chunked") {
+        chunked = true;
+      } else {
+        req.set(k, v);
+      }
+    }
     req.body() = std::string(body);
     req.keep_alive(true);
-    if (!body.empty() || method == "POST" || method == "PUT" || method == "PATCH") req.prepare_payload();
+    if (chunked) {
+      req.chunked(true);
+    } else if (!body.empty() || method == "POST" || method == "PUT" || method == "PATCH") {
+      req.prepare_payload();
+    }
     return req;
   }
 
@@ -90,7 +101,12 @@ struct HttpClient::Impl {
       connected = true;
     }
     stream.expires_after(timeout);
-    http::write(stream, req);
+    boost::system::error_code write_ec;
+    http::write(stream, req, write_ec);
+    // A server may answer before taking the whole body (413, 401) and close: the
+    // write then fails, but its answer is waiting to be read.
+    const bool early_answer = write_ec == asio::error::broken_pipe || write_ec == asio::error::connection_reset;
+    if (write_ec && !early_answer) throw boost::system::system_error(write_ec, "write");
     http::response_parser<http::string_body> parser;
     parser.body_limit(std::uint64_t{1} << 32);
     http::read(stream, buffer, parser);
