@@ -14,6 +14,9 @@ function(rotary_configure_target target)
     target_compile_options(${target} PRIVATE -fsanitize=address,undefined -fno-omit-frame-pointer
       -fno-sanitize-recover=undefined)
     target_link_options(${target} PRIVATE -fsanitize=address,undefined)
+    # GCC 12 reports false "maybe uninitialized" inside libstdc++ (std::regex,
+    # std::function) when the sanitizers change inlining.
+    target_compile_options(${target} PRIVATE -Wno-maybe-uninitialized)
   endif()
 endfunction()
 

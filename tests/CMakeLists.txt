@@ -45,3 +45,7 @@ target_link_libraries(rotary_integration_tests PRIVATE
   rotary_test_support rotary::client rotary::analysis rotary::store GTest::gtest_main)
 rotary_configure_test_target(rotary_integration_tests)
 gtest_discover_tests(rotary_integration_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS integration TIMEOUT 300)
+
+if(ROTARY_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

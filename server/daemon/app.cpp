@@ -87,6 +87,8 @@ int run_daemon(const DaemonOptions& o, const RunHooks& hooks) {
     http_options.address = o.http.address;
     http_options.port = o.http.port;
     http_options.handler_threads = o.handler_threads;
+    http_options.header_timeout = std::chrono::milliseconds(o.header_timeout_ms);
+    http_options.idle_timeout = std::chrono::milliseconds(o.idle_timeout_ms);
     auto http_log = logs.http;
     net::HttpServer http(
         io, router, http_options,

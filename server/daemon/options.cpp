@@ -40,7 +40,9 @@ ParsedCommandLine parse_command_line(int argc, const char* const* argv) {
       ("console-log-level", po::value<std::string>(), "level on the console only (default: --log-level)")  //
       ("io-threads", po::value<int>(), "threads running sockets (default 2)")                           //
       ("handler-threads", po::value<int>(), "threads running request handlers (default 4)")            //
-      ("shutdown-grace-ms", po::value<int>(), "how long in-flight requests may take at shutdown (default 10000)");
+      ("shutdown-grace-ms", po::value<int>(), "how long in-flight requests may take at shutdown (default 10000)")  //
+      ("header-timeout-ms", po::value<int>(), "time allowed for a request header (default 10000)")               //
+      ("idle-timeout-ms", po::value<int>(), "keep-alive connections idle longer are closed (default 60000)");
   po::options_description cli_only("Command line only");
   cli_only.add_options()                                              //
       ("config", po::value<std::string>(), "read options from this file")  //
@@ -119,6 +121,10 @@ ParsedCommandLine parse_command_line(int argc, const char* const* argv) {
   if (vm.count("io-threads")) o.io_threads = vm["io-threads"].as<int>();
   if (vm.count("handler-threads")) o.handler_threads = vm["handler-threads"].as<int>();
   if (vm.count("shutdown-grace-ms")) o.shutdown_grace_ms = vm["shutdown-grace-ms"].as<int>();
+  if (vm.count("header-timeout-ms")) o.header_timeout_ms = vm["header-timeout-ms"].as<int>();
+  if (vm.count("idle-timeout-ms")) o.idle_timeout_ms = vm["idle-timeout-ms"].as<int>();
+  if (o.header_timeout_ms < 1) return fail("--header-timeout-ms must be positive");
+  if (o.idle_timeout_ms < 1) return fail("--idle-timeout-ms must be positive");
   if (o.io_threads < 1 || o.io_threads > 64) return fail("--io-threads must be 1 to 64");
   if (o.handler_threads < 1 || o.handler_threads > 256) return fail("--handler-threads must be 1 to 256");
   if (o.shutdown_grace_ms < 0) return fail("--shutdown-grace-ms must not be negative");

@@ -25,6 +25,8 @@ struct DaemonOptions {
   int io_threads = 2;
   int handler_threads = 4;
   int shutdown_grace_ms = 10'000;
+  int header_timeout_ms = 10'000;  // a request's header must arrive within this
+  int idle_timeout_ms = 60'000;    // a kept-alive connection may wait this long for the next request
 };
 
 struct ParsedCommandLine {

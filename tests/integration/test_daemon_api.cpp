@@ -193,3 +193,28 @@ TEST_F(DaemonTest, ADatabaseNewerThanTheBinaryIsRefusedAtStart) {
   EXPECT_EQ(newer.run_to_exit(), 1);
   EXPECT_NE(newer.output().find("newer than this rotaryd"), std::string::npos) << newer.output();
 }
+
+// A client that opens a connection and dribbles a header (or sends nothing) is cut
+// off after the header timeout; a kept-alive idle one after the idle timeout.
+TEST(DaemonTimeouts, SlowHeadersAndIdleConnectionsAreClosed) {
+  test::TempDir dir("rotaryd-timeouts");
+  test::DaemonProcess daemon(dir.path() / "var", {"--header-timeout-ms", "300", "--idle-timeout-ms", "600"});
+  daemon.start();
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::string partial = test::raw_exchange(daemon.port(), "GET /api/v1/health HTTP/1.1\r\nHost: x\r\n",
+                                                 std::chrono::milliseconds(5000));
+  const auto header_wait = std::chrono::steady_clock::now() - t0;
+  EXPECT_TRUE(partial.empty()) << partial;
+  EXPECT_GE(header_wait, std::chrono::milliseconds(250));
+  EXPECT_LT(header_wait, std::chrono::milliseconds(3000)) << "closed by the header timeout, not the client's";
+
+  const auto t1 = std::chrono::steady_clock::now();
+  const std::string idle = test::raw_exchange(daemon.port(), "GET /api/v1/health HTTP/1.1\r\nHost: x\r\n\r\n",
+                                              std::chrono::milliseconds(5000), false);
+  const auto idle_wait = std::chrono::steady_clock::now() - t1;
+  EXPECT_EQ(test::status_of(idle), 200);
+  EXPECT_GE(idle_wait, std::chrono::milliseconds(500));
+  EXPECT_LT(idle_wait, std::chrono::milliseconds(3000));
+  daemon.signal(SIGTERM);
+  EXPECT_EQ(daemon.wait(), 0);
+}

@@ -152,7 +152,8 @@ void DaemonProcess::kill_hard() {
   pid_ = -1;
 }
 
-std::string raw_exchange(std::uint16_t port, const std::string& bytes, std::chrono::milliseconds timeout) {
+std::string raw_exchange(std::uint16_t port, const std::string& bytes, std::chrono::milliseconds timeout,
+                         bool stop_after_response) {
   const int fd = ::socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0);
   sockaddr_in addr{};
   addr.sin_family = AF_INET;
@@ -180,7 +181,7 @@ std::string raw_exchange(std::uint16_t port, const std::string& bytes, std::chro
     out.append(buf, static_cast<std::size_t>(n));
     // One complete response is enough: the server may keep the connection open.
     const auto end = out.find("\r\n\r\n");
-    if (end == std::string::npos) continue;
+    if (end == std::string::npos || !stop_after_response) continue;
     const auto cl = out.find("Content-Length: ");
     if (cl != std::string::npos && cl < end &&
         out.size() >= end + 4 + std::stoul(out.substr(cl + 16, out.find("\r\n", cl) - cl - 16))) {

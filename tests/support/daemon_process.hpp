@@ -59,8 +59,10 @@ class DaemonProcess {
 
 // Sends raw bytes on a new connection and returns what the server answers until it
 // closes or `timeout` passes (for requests no well-behaved client would send).
+// With stop_after_response false, reads on until the server closes.
 std::string raw_exchange(std::uint16_t port, const std::string& bytes,
-                         std::chrono::milliseconds timeout = std::chrono::milliseconds(5000));
+                         std::chrono::milliseconds timeout = std::chrono::milliseconds(5000),
+                         bool stop_after_response = true);
 // The status code of the first response line of raw bytes ("HTTP/1.1 411 ..."), or 0.
 int status_of(const std::string& raw_response);
 

@@ -274,6 +274,17 @@ int run_command(GlobalOptions options, Args args, const std::string& command) {
     Session s(options, "admin");
     return tokens_cmd(s, args, args.take_optional_positional().value_or("list"));
   }
+  if (command == "get") {
+    // Any GET, body to stdout: for scripts and for looking at what the API says.
+    Session s(options, "engineer");
+    const std::string path = args.take_positional("path (e.g. /api/v1/datasets/1)");
+    args.finish();
+    const auto r = s.raw("GET", path);
+    if (r.status < 200 || r.status >= 300) throw api_error(r);
+    std::cout << r.body;
+    if (!r.body.empty() && r.body.back() != '\n') std::cout << "\n";
+    return 0;
+  }
   throw CliError(exit_usage, "unknown command '" + command + "' (see rotaryctl --help)");
 }
 

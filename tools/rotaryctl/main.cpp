@@ -28,6 +28,7 @@ Commands:
                                           a dataset's points
   mass-case add --aircraft ID FILE | show ID | delete ID
   tokens [list] | create ROLE [--name N] | revoke ID
+  get PATH                                any GET; the body as the server sent it
 
 Exit status: 0 success, 1 the server refused (its problem detail is printed), 2 usage, 3 no connection.
 )";

@@ -1,0 +1,10 @@
+find_package(benchmark REQUIRED)
+
+add_executable(bare_beast_server bare_beast_server.cpp)
+target_link_libraries(bare_beast_server PRIVATE rotary::asio)
+rotary_configure_test_target(bare_beast_server)
+
+add_executable(rotary_bench_import bench_import.cpp)
+target_link_libraries(rotary_bench_import PRIVATE
+  rotary_test_support rotary::client rotary::store rotary::analysis benchmark::benchmark)
+rotary_configure_test_target(rotary_bench_import)
