@@ -4,6 +4,7 @@
 // the same run. Also the CSV parse alone, to show where the time goes.
 #include <benchmark/benchmark.h>
 
+#include <csignal>
 #include <cstdio>
 #include <map>
 
