@@ -48,6 +48,9 @@ CREATE TABLE dataset (
   dr_deg            REAL    NOT NULL DEFAULT 0,
   source            TEXT    NOT NULL,               -- 'import' or 'run'
   label             TEXT    NOT NULL DEFAULT '',
+  -- Kept by the one code path that adds or removes points, so that reading a
+  -- dataset does not count thousands of rows.
+  point_count       INTEGER NOT NULL DEFAULT 0 CHECK (point_count >= 0),
   created_at        TEXT    NOT NULL DEFAULT (strftime('%Y-%m-%dT%H:%M:%fZ', 'now'))
 );
 CREATE INDEX dataset_by_configuration ON dataset(configuration_id);

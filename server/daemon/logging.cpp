@@ -6,7 +6,21 @@
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
+#include <condition_variable>
+#include <mutex>
+
 namespace rotary::daemon {
+
+PeriodicFlusher::PeriodicFlusher(std::vector<std::shared_ptr<spdlog::logger>> loggers, std::chrono::milliseconds every)
+    : thread_([loggers = std::move(loggers), every](const std::stop_token& st) {
+        std::mutex m;
+        std::condition_variable_any cv;
+        std::unique_lock lock(m);
+        while (!st.stop_requested()) {
+          cv.wait_for(lock, st, every, [] { return false; });
+          for (const auto& l : loggers) l->flush();
+        }
+      }) {}
 
 Loggers make_loggers(const std::filesystem::path& log_dir, const std::string& level, const std::string& console_level) {
   Loggers l;
@@ -28,12 +42,14 @@ Loggers make_loggers(const std::filesystem::path& log_dir, const std::string& le
     const auto shown = console_level.empty() ? file_level : std::min(file_level, spdlog::level::from_str(console_level));
     logger->set_level(shown);
     logger->set_pattern("%Y-%m-%dT%H:%M:%S.%e%z %^%-5l%$ [%n] %v");
-    logger->flush_on(spdlog::level::info);
+    // Warnings reach the disk at once; the rest within a second (periodic flush).
+    logger->flush_on(spdlog::level::warn);
     return logger;
   };
   l.main = make("rotaryd");
   l.http = make("http");
   l.store = make("store");
+  l.flusher = std::make_shared<PeriodicFlusher>(std::vector{l.main, l.http, l.store}, std::chrono::seconds(1));
   return l;
 }
 

@@ -5,7 +5,7 @@ namespace {
 
 constexpr const char* dataset_select =
     "SELECT d.id, d.configuration_id, c.aircraft_id, c.name, d.de_deg, d.da_deg, d.dr_deg, d.source, d.label, "
-    "d.created_at, (SELECT count(*) FROM test_point p WHERE p.dataset_id = d.id) "
+    "d.created_at, d.point_count "
     "FROM dataset d JOIN configuration c ON c.id = d.configuration_id ";
 
 DatasetRecord read_dataset(const Statement& st) {
@@ -92,6 +92,8 @@ std::size_t insert_points(Connection& c, Id dataset_id, std::span<const NewPoint
     st.bind(23, np.source);
     st.run();
   }
+  auto& count = c.cached("UPDATE dataset SET point_count = point_count + ? WHERE id = ?");
+  count.bind(1, static_cast<std::int64_t>(points.size())).bind(2, dataset_id).run();
   return points.size();
 }
 
