@@ -14,9 +14,8 @@ namespace {
 
 bool segment_is_param(std::string_view s) { return s.size() > 2 && s.front() == '{' && s.back() == '}'; }
 
-bool match_pattern(std::string_view pattern, const std::vector<std::string_view>& path,
+bool match_pattern(const std::vector<std::string_view>& pat, const std::vector<std::string_view>& path,
                    std::vector<std::pair<std::string_view, std::string>>& params) {
-  const auto pat = path_segments(pattern);
   if (pat.size() != path.size()) return false;
   params.clear();
   for (std::size_t i = 0; i < pat.size(); ++i) {
@@ -68,15 +67,19 @@ store::Id RouteContext::id(std::string_view name) const {
   throw std::logic_error("route has no parameter " + std::string(name));
 }
 
-Router::Router(Services& services, std::vector<Route> routes) : services_(services), routes_(std::move(routes)) {}
+Router::Router(Services& services, std::vector<Route> routes) : services_(services), routes_(std::move(routes)) {
+  // Split once: matching runs on every request. The views point into routes_.
+  for (const auto& r : routes_) pattern_segments_.push_back(path_segments(r.pattern));
+}
 
 Router::Resolved Router::resolve(const Request& req, const Target& target) const {
   Resolved out;
   const auto segments = path_segments(target.path);
   std::vector<std::string_view> allowed;
   std::vector<std::pair<std::string_view, std::string>> params;
-  for (const auto& route : routes_) {
-    if (!match_pattern(route.pattern, segments, params)) continue;
+  for (std::size_t i = 0; i < routes_.size(); ++i) {
+    const Route& route = routes_[i];
+    if (!match_pattern(pattern_segments_[i], segments, params)) continue;
     if (route.method == req.method) {
       out.match = {&route, params};
       break;

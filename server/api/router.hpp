@@ -70,6 +70,8 @@ struct Preflight {
 class Router {
  public:
   Router(Services& services, std::vector<Route> routes);
+  Router(const Router&) = delete;  // pattern_segments_ points into routes_
+  Router& operator=(const Router&) = delete;
 
   // Decides what it can from the request line and headers alone (`req.body` unused).
   [[nodiscard]] Preflight preflight(const Request& req) const;
@@ -92,6 +94,7 @@ class Router {
 
   Services& services_;
   std::vector<Route> routes_;
+  std::vector<std::vector<std::string_view>> pattern_segments_;  // per route, into routes_
 };
 
 // Every route of rotaryd.

@@ -93,7 +93,8 @@ int run_daemon(const DaemonOptions& o, const RunHooks& hooks) {
     net::HttpServer http(
         io, router, http_options,
         [&metrics, http_log](const net::RequestRecord& r) {
-          metrics.observe_request(r.route.empty() ? "unmatched" : r.route, r.method, r.status, r.duration_s);
+          metrics.observe_request(r.route.empty() ? std::string_view("unmatched") : r.route, r.method, r.status,
+                                  r.duration_s);
           http_log->info("{} {} {} {} {:.3f}ms {}", r.request_id, r.method, r.path, r.status, r.duration_s * 1e3,
                          r.remote);
         },

@@ -1,7 +1,5 @@
 #include "server/daemon/logging.hpp"
 
-#include <spdlog/async.h>
-#include <spdlog/async_logger.h>
 #include <spdlog/sinks/rotating_file_sink.h>
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
@@ -24,8 +22,6 @@ PeriodicFlusher::PeriodicFlusher(std::vector<std::shared_ptr<spdlog::logger>> lo
 
 Loggers make_loggers(const std::filesystem::path& log_dir, const std::string& level, const std::string& console_level) {
   Loggers l;
-  constexpr std::size_t queue_items = 8192;
-  l.pool = std::make_shared<spdlog::details::thread_pool>(queue_items, 1);
   auto console = std::make_shared<spdlog::sinks::stderr_color_sink_mt>();
   if (!console_level.empty()) console->set_level(spdlog::level::from_str(console_level));
   constexpr std::size_t file_bytes = std::size_t{10} << 20;
@@ -33,10 +29,10 @@ Loggers make_loggers(const std::filesystem::path& log_dir, const std::string& le
   file->set_level(spdlog::level::from_str(level));
   const std::vector<spdlog::sink_ptr> sinks{console, file};
   auto make = [&](const char* name) {
-    // Block rather than drop when the queue is full: a lost access-log line is worse
-    // than a request that waits a moment.
-    auto logger = std::make_shared<spdlog::async_logger>(name, sinks.begin(), sinks.end(), l.pool,
-                                                         spdlog::async_overflow_policy::block);
+    // Synchronous: a line is formatted on the calling thread and lands in the file's
+    // stdio buffer, with no thread to wake per line (an async logger's queue wakes
+    // its worker for every message, which costs more than the formatting).
+    auto logger = std::make_shared<spdlog::logger>(name, sinks.begin(), sinks.end());
     // The logger passes what either sink wants; each sink filters to its own level.
     const auto file_level = spdlog::level::from_str(level);
     const auto shown = console_level.empty() ? file_level : std::min(file_level, spdlog::level::from_str(console_level));

@@ -1,6 +1,7 @@
 #pragma once
-// The daemon's loggers: console and a rotating file under DATA_DIR/log, written by a
-// background thread so that logging a request never waits for the disk.
+// The daemon's loggers: console and a rotating file under DATA_DIR/log. File lines
+// are buffered and flushed every second (warnings at once), so logging a request
+// costs no system call.
 #include <chrono>
 #include <filesystem>
 #include <thread>
@@ -10,9 +11,6 @@
 
 namespace spdlog {
 class logger;
-namespace details {
-class thread_pool;
-}
 }  // namespace spdlog
 
 namespace rotary::daemon {
@@ -28,7 +26,6 @@ class PeriodicFlusher {
 };
 
 struct Loggers {
-  std::shared_ptr<spdlog::details::thread_pool> pool;  // must outlive the loggers' use
   std::shared_ptr<spdlog::logger> main;                // "rotaryd"
   std::shared_ptr<spdlog::logger> http;                // "http": one line per request
   std::shared_ptr<spdlog::logger> store;               // "store"

@@ -6,6 +6,7 @@
 #include <charconv>
 #include <fstream>
 #include <sstream>
+#include <thread>
 
 namespace rotary::daemon {
 
@@ -39,7 +40,7 @@ ParsedCommandLine parse_command_line(int argc, const char* const* argv) {
       ("log-level", po::value<std::string>(), "trace, debug, info, warn, error or off (default info)")  //
       ("console-log-level", po::value<std::string>(), "level on the console only (default: --log-level)")  //
       ("io-threads", po::value<int>(), "threads running sockets (default 2)")                           //
-      ("handler-threads", po::value<int>(), "threads running request handlers (default 4)")            //
+      ("handler-threads", po::value<int>(), "threads running request handlers (default: one per core, at least 2)")            //
       ("shutdown-grace-ms", po::value<int>(), "how long in-flight requests may take at shutdown (default 10000)")  //
       ("header-timeout-ms", po::value<int>(), "time allowed for a request header (default 10000)")               //
       ("idle-timeout-ms", po::value<int>(), "keep-alive connections idle longer are closed (default 60000)");
@@ -126,6 +127,7 @@ ParsedCommandLine parse_command_line(int argc, const char* const* argv) {
   if (o.header_timeout_ms < 1) return fail("--header-timeout-ms must be positive");
   if (o.idle_timeout_ms < 1) return fail("--idle-timeout-ms must be positive");
   if (o.io_threads < 1 || o.io_threads > 64) return fail("--io-threads must be 1 to 64");
+  if (o.handler_threads == 0) o.handler_threads = std::max(2, static_cast<int>(std::thread::hardware_concurrency()));
   if (o.handler_threads < 1 || o.handler_threads > 256) return fail("--handler-threads must be 1 to 256");
   if (o.shutdown_grace_ms < 0) return fail("--shutdown-grace-ms must not be negative");
   out.options = o;

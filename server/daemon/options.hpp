@@ -23,7 +23,7 @@ struct DaemonOptions {
   std::string log_level = "info";
   std::string console_log_level;  // empty: as log_level; the file keeps log_level
   int io_threads = 2;
-  int handler_threads = 4;
+  int handler_threads = 0;  // 0: as many as the machine has cores, at least 2
   int shutdown_grace_ms = 10'000;
   int header_timeout_ms = 10'000;  // a request's header must arrive within this
   int idle_timeout_ms = 60'000;    // a kept-alive connection may wait this long for the next request

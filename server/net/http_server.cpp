@@ -122,7 +122,8 @@ class Session : public std::enable_shared_from_this<Session> {
  private:
   asio::awaitable<bool> serve_one(bool first);
   asio::awaitable<void> linger();
-  asio::awaitable<void> write(const api::Response& resp, bool keep_alive, const std::string& request_id);
+  // Moves the body out of `resp`.
+  asio::awaitable<void> write(api::Response& resp, bool keep_alive, const std::string& request_id);
   asio::awaitable<void> write_streamed(const api::Response& resp, bool keep_alive, const std::string& request_id);
   void record(const api::Request& req, const api::Response& resp, Clock::time_point t0);
   api::Response problem(int status, std::string_view slug, std::string_view title, std::string_view detail) {
@@ -207,7 +208,7 @@ asio::awaitable<bool> Session::serve_one(bool first) {
       co_return false;
     }
     const bool too_big = hec == http::error::header_limit;
-    const api::Response resp =
+    api::Response resp =
         too_big ? problem(431, "headers-too-large", "Request header fields too large",
                           "the request header exceeds " + std::to_string(opt.header_limit_bytes) + " bytes")
                 : problem(400, "bad-request", "Bad request", "malformed HTTP request: " + hec.message());
@@ -244,7 +245,7 @@ asio::awaitable<bool> Session::serve_one(bool first) {
     auto [bec, bn] = co_await http::async_read(stream_, buffer_, body_parser, use_tuple);
     if (bec) {
       if (bec != http::error::body_limit) co_return false;
-      const api::Response resp = problem(413, "payload-too-large", "Payload too large",
+      api::Response resp = problem(413, "payload-too-large", "Payload too large",
                                          "the body exceeds the limit of " + std::to_string(pre.body_limit) +
                                              " bytes on this route");
       co_await write(resp, false, req.request_id);
@@ -277,13 +278,13 @@ asio::awaitable<bool> Session::serve_one(bool first) {
   co_return keep;
 }
 
-asio::awaitable<void> Session::write(const api::Response& resp, bool keep_alive, const std::string& request_id) {
+asio::awaitable<void> Session::write(api::Response& resp, bool keep_alive, const std::string& request_id) {
   http::response<http::string_body> out{static_cast<http::status>(resp.status), 11};
   out.set(http::field::server, "rotaryd");
   out.set("x-request-id", request_id);
   if (!resp.content_type.empty()) out.set(http::field::content_type, resp.content_type);
   for (const auto& h : resp.headers) out.set(h.name, h.value);
-  out.body() = resp.body;
+  out.body() = std::move(resp.body);
   out.keep_alive(keep_alive);
   out.prepare_payload();
   stream_.expires_after(server_->options.write_timeout);
@@ -323,8 +324,8 @@ void Session::record(const api::Request& req, const api::Response& resp, Clock::
   if (!server_->observer) return;
   RequestRecord r;
   r.request_id = req.request_id;
-  r.method = std::string(api::method_name(req.method));
-  r.path = req.target.substr(0, req.target.find('?'));
+  r.method = api::method_name(req.method);
+  r.path = std::string_view(req.target).substr(0, req.target.find('?'));
   r.route = resp.route;
   r.status = resp.status;
   r.duration_s = std::chrono::duration<double>(Clock::now() - t0).count();

@@ -29,15 +29,16 @@ struct HttpServerOptions {
   std::size_t header_limit_bytes = 16 * 1024;
 };
 
-// One answered request, for the access log and the metrics.
+// One answered request, for the access log and the metrics. Views into the
+// session's own data, valid during the observer call.
 struct RequestRecord {
-  std::string request_id;
-  std::string method;
-  std::string path;   // the target as sent, without the query
-  std::string route;  // the matched pattern, or "" if none
+  std::string_view request_id;
+  std::string_view method;
+  std::string_view path;   // the target as sent, without the query
+  std::string_view route;  // the matched pattern, or "" if none
   int status = 0;
   double duration_s = 0.0;  // from the complete header to the last byte written
-  std::string remote;
+  std::string_view remote;
 };
 using RequestObserver = std::function<void(const RequestRecord&)>;
 

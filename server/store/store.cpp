@@ -13,6 +13,14 @@ namespace {
 // An in-memory database that several connections of this process share through
 // SQLite's memdb VFS. Unlike shared-cache mode it uses ordinary file locking, so a
 // reader meeting the writer waits (busy timeout) instead of failing with "locked".
+// Replaces SQLite's automatic checkpoint, which would run inside COMMIT while
+// readers still hold the snapshots they are about to give up; the writer
+// checkpoints after the commit instead (Store::checkpoint_if_due).
+int note_wal_size(void* pages, sqlite3*, const char*, int wal_pages) {
+  *static_cast<int*>(pages) = wal_pages;
+  return SQLITE_OK;
+}
+
 std::string memory_uri() {
   static std::atomic<unsigned> counter{0};
   return "file:/rotary-memory-" + std::to_string(counter.fetch_add(1)) + "?vfs=memdb";
@@ -23,6 +31,14 @@ std::string memory_uri() {
 Store::Store(StoreOptions options) : options_(std::move(options)) {
   uri_ = options_.path == ":memory:" ? memory_uri() : options_.path;
   writer_ = open_connection(true);
+  {
+    Statement mode(*writer_, "PRAGMA journal_mode");
+    reuse_snapshots_ = mode.step() && mode.get_text(0) == "wal";
+  }
+  if (reuse_snapshots_) {
+    sqlite3_wal_hook(writer_->handle(), note_wal_size, &wal_pages_);
+    sqlite3_busy_handler(writer_->handle(), &Store::writer_busy, this);
+  }
   const MigrationResult m = apply_migrations(*writer_, schema::migration_files());
   schema_version_before_ = m.version_before;
   schema_version_ = m.version_after;
@@ -92,6 +108,8 @@ void Store::run_batch(std::vector<std::unique_ptr<Job>>& batch) {
     }
     writer_->reset_cached();  // no statement may hold the transaction open at COMMIT
     tx.commit();
+    // Readers compare generations: any snapshot from before now is old.
+    generation_.fetch_add(1, std::memory_order_release);
   } catch (...) {
     // BEGIN, a savepoint or COMMIT failed: nothing of the batch is stored.
     for (std::size_t i = 0; i < batch.size(); ++i) {
@@ -99,15 +117,68 @@ void Store::run_batch(std::vector<std::unique_ptr<Job>>& batch) {
     }
     return;
   }
+  if (reuse_snapshots_) release_idle_snapshots();
   for (std::size_t i = 0; i < batch.size(); ++i) {
     if (verdict[i] == Verdict::ran) batch[i]->committed();
+  }
+  if (reuse_snapshots_) checkpoint_if_due();
+}
+
+// SQLite's own threshold (1000 pages) for a passive checkpoint. Under steady reads a
+// passive checkpoint may never find the moment to let the log start over, so past
+// 4000 pages a RESTART checkpoint waits for that moment (briefly: idle readers have
+// let go of their snapshots, busy ones do when their request ends).
+void Store::checkpoint_if_due() {
+  constexpr int passive_pages = 1000;
+  constexpr int restart_pages = 4000;
+  if (wal_pages_ < passive_pages) return;
+  const bool restart = wal_pages_ >= restart_pages;
+  if (restart) {
+    // A restart must wait until no reader uses the log. Nothing is being committed
+    // now, so every snapshot is of the current data: a new generation only makes
+    // readers take their locks again, which they can do without the log.
+    generation_.fetch_add(1, std::memory_order_release);
+    release_idle_snapshots();
+  }
+  const int mode = restart ? SQLITE_CHECKPOINT_RESTART : SQLITE_CHECKPOINT_PASSIVE;
+  int log_frames = 0;
+  int checkpointed = 0;
+  sqlite3_wal_checkpoint_v2(writer_->handle(), nullptr, mode, &log_frames, &checkpointed);
+  wal_pages_ = 0;
+}
+
+void Store::end_snapshot(Reader& r) const {
+  if (r.snapshot_generation && r.conn->in_transaction()) {
+    r.conn->reset_cached();
+    r.conn->cached("COMMIT").run();
+  }
+  r.snapshot_generation.reset();
+}
+
+Store::ReaderLease::ReaderLease(Store& store, Reader reader)
+    : store_(store), reader_(std::move(reader)), exceptions_at_start_(std::uncaught_exceptions()) {
+  const std::uint64_t now = store_.generation_.load(std::memory_order_acquire);
+  if (reader_.snapshot_generation && *reader_.snapshot_generation != now) store_.end_snapshot(reader_);
+  if (store_.reuse_snapshots_ && !reader_.snapshot_generation) {
+    // The generation is read before the snapshot is taken (at the first SELECT), so
+    // a commit in between makes the snapshot newer than recorded, never older.
+    reader_.conn->cached("BEGIN").run();
+    reader_.snapshot_generation = now;
   }
 }
 
 Store::ReaderLease::~ReaderLease() {
-  conn_->reset_cached();
+  try {
+    reader_.conn->reset_cached();
+    const bool failed = std::uncaught_exceptions() > exceptions_at_start_;
+    const bool stale = reader_.snapshot_generation &&
+                       *reader_.snapshot_generation != store_.generation_.load(std::memory_order_acquire);
+    if (failed || stale || !store_.reuse_snapshots_) store_.end_snapshot(reader_);
+  } catch (const std::exception&) {
+    return;  // a reader that cannot even end its transaction is dropped
+  }
   std::lock_guard lock(store_.readers_mutex_);
-  store_.idle_readers_.push_back(std::move(conn_));
+  store_.idle_readers_.push_back(std::move(reader_));
 }
 
 Store::ReaderLease Store::lease_reader() {
@@ -115,12 +186,39 @@ Store::ReaderLease Store::lease_reader() {
     std::lock_guard lock(readers_mutex_);
     if (stopping_.load()) throw StoreStopped();
     if (!idle_readers_.empty()) {
-      auto conn = std::move(idle_readers_.back());
+      Reader r = std::move(idle_readers_.back());
       idle_readers_.pop_back();
-      return ReaderLease(*this, std::move(conn));
+      return ReaderLease(*this, std::move(r));
     }
   }
-  return ReaderLease(*this, open_connection(false));
+  return ReaderLease(*this, Reader{open_connection(false), std::nullopt});
+}
+
+// After a commit, idle readers let go of their old snapshots so that the WAL can be
+// checkpointed and restarted; readers in use do so when they are next leased.
+// The writer waits on readers only in a RESTART checkpoint (readers never block a
+// WAL writer otherwise). Each retry makes readers take their locks again, so that
+// one that started while the log was still being copied lets go of it.
+int Store::writer_busy(void* self, int attempts) {
+  auto* store = static_cast<Store*>(self);
+  constexpr auto pause = std::chrono::milliseconds(1);
+  if (attempts * pause >= store->options_.busy_timeout) return 0;
+  store->generation_.fetch_add(1, std::memory_order_release);
+  store->release_idle_snapshots();
+  std::this_thread::sleep_for(pause);
+  return 1;
+}
+
+void Store::release_idle_snapshots() {
+  std::lock_guard lock(readers_mutex_);
+  for (auto it = idle_readers_.begin(); it != idle_readers_.end();) {
+    try {
+      end_snapshot(*it);
+      ++it;
+    } catch (const std::exception&) {
+      it = idle_readers_.erase(it);
+    }
+  }
 }
 
 void Store::stop() {

@@ -71,21 +71,35 @@ class Store {
   template <class R>
   struct TypedJob;
 
+  // A reader connection and the commit generation its open read transaction (if
+  // any) was started at. In WAL mode a reader keeps its transaction between uses
+  // while nothing has been committed since: starting one costs two fcntl() calls on
+  // the database file, which is most of the time of a small read.
+  struct Reader {
+    std::unique_ptr<Connection> conn;
+    std::optional<std::uint64_t> snapshot_generation;
+  };
+
   class ReaderLease {
    public:
-    ReaderLease(Store& store, std::unique_ptr<Connection> conn) : store_(store), conn_(std::move(conn)) {}
+    ReaderLease(Store& store, Reader reader);
     ReaderLease(const ReaderLease&) = delete;
     ReaderLease& operator=(const ReaderLease&) = delete;
     ~ReaderLease();
-    Connection& operator*() { return *conn_; }
+    Connection& operator*() { return *reader_.conn; }
 
    private:
     Store& store_;
-    std::unique_ptr<Connection> conn_;
+    Reader reader_;
+    int exceptions_at_start_;
   };
 
   void submit(std::unique_ptr<Job> job);
   void writer_loop();
+  void end_snapshot(Reader& r) const;
+  void release_idle_snapshots();
+  void checkpoint_if_due();
+  static int writer_busy(void* self, int attempts);
   void run_batch(std::vector<std::unique_ptr<Job>>& batch);
   ReaderLease lease_reader();
   std::unique_ptr<Connection> open_connection(bool writer) const;
@@ -102,8 +116,11 @@ class Store {
   std::atomic<bool> stopping_{false};
   std::thread writer_thread_;
 
+  std::atomic<std::uint64_t> generation_{0};  // commits so far
+  bool reuse_snapshots_ = false;              // only in WAL mode, where readers never block the writer
+  int wal_pages_ = 0;                         // WAL size after the last commit (writer thread)
   std::mutex readers_mutex_;
-  std::vector<std::unique_ptr<Connection>> idle_readers_;
+  std::vector<Reader> idle_readers_;
 };
 
 template <class R>

@@ -8,3 +8,7 @@ add_executable(rotary_bench_import bench_import.cpp)
 target_link_libraries(rotary_bench_import PRIVATE
   rotary_test_support rotary::client rotary::store rotary::analysis benchmark::benchmark)
 rotary_configure_test_target(rotary_bench_import)
+
+add_executable(rotary_bench_router bench_router.cpp)
+target_link_libraries(rotary_bench_router PRIVATE rotary_test_support rotary::api benchmark::benchmark)
+rotary_configure_test_target(rotary_bench_router)

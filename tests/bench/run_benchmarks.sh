@@ -24,7 +24,7 @@ cleanup() {
 }
 trap cleanup EXIT
 
-"$build/server/daemon/rotaryd" --data-dir "$tmp/var" --http 127.0.0.1:0 --console-log-level off >/dev/null &
+"$build/server/daemon/rotaryd" --data-dir "$tmp/var" --http 127.0.0.1:0 --console-log-level off ${ROTARYD_ARGS:-} >/dev/null &
 pids+=($!)
 for _ in $(seq 1 200); do [ -s "$tmp/var/rotaryd.port" ] && break; sleep 0.05; done
 ctl=("$build/tools/rotaryctl/rotaryctl" --data-dir "$tmp/var")
@@ -37,14 +37,31 @@ token=$(sed -n 's/.*"engineer":"\([^"]*\)".*/\1/p' "$tmp/var/tokens.json")
 pids+=($!)
 for _ in $(seq 1 100); do grep -q "bare server on" "$tmp/bare.out" 2>/dev/null && break; sleep 0.05; done
 bare_port=$(sed -n 's/.*127.0.0.1:\([0-9]*\).*/\1/p' "$tmp/bare.out")
+bare_pid=${pids[1]}
+hz=$(getconf CLK_TCK)
 
 rate() { sed -n 's/^Requests\/sec: *\([0-9.]*\).*/\1/p'; }
+total() { sed -n 's/^ *\([0-9]*\) requests in.*/\1/p'; }
+# CPU time of a process in clock ticks (user + system), from /proc: the cost per
+# request is steadier than requests per second on a machine whose other load varies.
+cpu_ticks() { awk '{ print $14 + $15 }' "/proc/$1/stat"; }
+rotaryd_pid=${pids[0]}
 echo "HTTP: wrk -t2 -c$connections -d$duration, GET /api/v1/datasets/1 ($(wc -c < "$tmp/body.json") bytes)"
 for r in $(seq 1 "$rounds"); do
-  ours=$(wrk -t2 -c"$connections" -d"$duration" -H "Authorization: Bearer $token" "http://127.0.0.1:$port/api/v1/datasets/1" | rate)
-  bare=$(wrk -t2 -c"$connections" -d"$duration" "http://127.0.0.1:$bare_port/api/v1/datasets/1" | rate)
+  c0=$(cpu_ticks "$rotaryd_pid")
+  out=$(wrk -t2 -c"$connections" -d"$duration" -H "Authorization: Bearer $token" "http://127.0.0.1:$port/api/v1/datasets/1")
+  c1=$(cpu_ticks "$rotaryd_pid")
+  ours=$(echo "$out" | rate)
+  ours_us=$(awk -v t=$((c1 - c0)) -v n="$(echo "$out" | total)" -v hz="$hz" 'BEGIN { printf "%.1f", t / hz * 1e6 / n }')
+  c0=$(cpu_ticks "$bare_pid")
+  out=$(wrk -t2 -c"$connections" -d"$duration" "http://127.0.0.1:$bare_port/api/v1/datasets/1")
+  c1=$(cpu_ticks "$bare_pid")
+  bare=$(echo "$out" | rate)
+  bare_us=$(awk -v t=$((c1 - c0)) -v n="$(echo "$out" | total)" -v hz="$hz" 'BEGIN { printf "%.1f", t / hz * 1e6 / n }')
   ratio=$(awk -v a="$ours" -v b="$bare" 'BEGIN { printf "%.2f", a / b }')
-  echo "  round $r: rotaryd $ours req/s, bare Beast $bare req/s, ratio $ratio"
+  cpu_ratio=$(awk -v a="$ours_us" -v b="$bare_us" 'BEGIN { printf "%.2f", b / a }')
+  echo "  round $r: rotaryd $ours req/s ($ours_us us CPU/req), bare Beast $bare req/s ($bare_us us CPU/req);" \
+       "ratio $ratio by rate, $cpu_ratio by CPU per request"
 done
 
 echo

@@ -205,3 +205,45 @@ TEST(Repositories, TokensAreListedRevokedAndAudited) {
   EXPECT_EQ(log[0].entry.action, "aircraft.create");
   EXPECT_EQ(log[0].entry.role, Role::operator_);
 }
+
+// Readers keep their snapshot between uses while nothing is committed; every
+// committed write must still be visible to the next read, from any thread.
+TEST(Store, EveryCommittedWriteIsVisibleToTheNextRead) {
+  TempDir dir;
+  Store store({(dir.path() / "t.db").string()});
+  std::atomic<bool> stop{false};
+  // Background readers keep snapshots alive in the pool while the writes go on.
+  std::vector<std::thread> readers;
+  for (int r = 0; r < 3; ++r) {
+    readers.emplace_back([&] {
+      while (!stop) store.read([](Connection& c) { return list_aircraft(c).size(); });
+    });
+  }
+  for (int i = 0; i < 300; ++i) {
+    store.write([&](Connection& c) { insert_aircraft(c, "a" + std::to_string(i), gtm_ref); });
+    const auto n = store.read([](Connection& c) { return list_aircraft(c).size(); });
+    ASSERT_EQ(n, static_cast<std::size_t>(i + 1)) << "a read after write " << i << " missed it";
+  }
+  stop = true;
+  for (auto& t : readers) t.join();
+}
+
+// Kept snapshots must not stop checkpoints: under steady reads and writes the WAL
+// stays near its auto-checkpoint size (1000 pages of 4 KiB) instead of growing.
+TEST(Store, KeptSnapshotsDoNotStarveCheckpoints) {
+  TempDir dir;
+  const auto db = dir.path() / "t.db";
+  Store store({db.string()});
+  std::atomic<bool> stop{false};
+  std::thread reader([&] {
+    while (!stop) store.read([](Connection& c) { return count_points(c); });
+  });
+  const std::string blob(2000, 'x');
+  for (int i = 0; i < 6000; ++i) {
+    store.write([&](Connection& c) { insert_aircraft(c, blob.substr(0, 150) + std::to_string(i), gtm_ref); });
+  }
+  stop = true;
+  reader.join();
+  const auto wal = std::filesystem::file_size(db.string() + "-wal");
+  EXPECT_LT(wal, std::uintmax_t{16} << 20) << "the WAL grew to " << wal << " bytes";
+}
