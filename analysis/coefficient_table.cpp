@@ -63,6 +63,16 @@ Header read_header(const CsvRecord& rec) {
   }
   h.body_pair = h.index[c_cx] >= 0 && h.index[c_cz] >= 0;
   h.wind_pair = h.index[c_lift] >= 0 && h.index[c_drag] >= 0;
+  // Half a pair would be read by nothing: say so rather than ignore a column.
+  for (auto [a, b] : {std::pair{c_cx, c_cz}, std::pair{c_lift, c_drag}}) {
+    if ((h.index[a] >= 0) != (h.index[b] >= 0)) {
+      const Col present = h.index[a] >= 0 ? a : b;
+      const Col absent = h.index[a] >= 0 ? b : a;
+      throw TableError(TableError::Kind::syntax, rec.line, h.index[present] + 1, std::string(col_names[present]),
+                       "column '" + std::string(col_names[present]) + "' needs its partner '" +
+                           std::string(col_names[absent]) + "'");
+    }
+  }
   if (!h.body_pair && !h.wind_pair) {
     throw TableError(TableError::Kind::syntax, rec.line, 0, "CX",
                      "the table needs either columns CX and CZ or columns CL and CD");
@@ -241,7 +251,9 @@ void append_table_header(std::string& out, bool with_uncertainty) {
 }
 
 void append_table_row(std::string& out, std::string_view config, const TestPoint& p, bool with_uncertainty) {
-  const bool quote = config.find_first_of(",\"\n#") != std::string_view::npos || config.starts_with(' ');
+  // Quote whatever the reader would not give back as it is (it trims unquoted fields).
+  const bool quote = config.find_first_of(",\"\n\r#") != std::string_view::npos || config.empty() ||
+                     config.front() == ' ' || config.front() == '\t' || config.back() == ' ' || config.back() == '\t';
   if (quote) {
     out += '"';
     for (char ch : config) {

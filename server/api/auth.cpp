@@ -73,6 +73,11 @@ void TokenRegistry::replace(const std::vector<store::TokenRecord>& active) {
   entries_ = std::move(next);
 }
 
+void TokenRegistry::reload(const std::function<std::vector<store::TokenRecord>()>& fetch) {
+  std::lock_guard lock(reload_mutex_);
+  replace(fetch());
+}
+
 std::optional<Principal> TokenRegistry::authenticate(std::string_view token) const {
   if (token.empty() || token.size() > 512) return std::nullopt;
   const auto digest = sha256(token);

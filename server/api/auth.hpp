@@ -2,6 +2,8 @@
 // Bearer tokens: generated from the OS's CSPRNG, stored only as SHA-256, checked in
 // constant time against every active token so timing says nothing about any of them.
 #include <array>
+#include <functional>
+#include <mutex>
 #include <optional>
 #include <shared_mutex>
 #include <string>
@@ -24,6 +26,9 @@ struct Principal {
 class TokenRegistry {
  public:
   void replace(const std::vector<store::TokenRecord>& active);
+  // Reads the active tokens with `fetch` and installs them, one reload at a time, so
+  // that an older list can never overwrite a newer one.
+  void reload(const std::function<std::vector<store::TokenRecord>()>& fetch);
   [[nodiscard]] std::optional<Principal> authenticate(std::string_view token) const;
   [[nodiscard]] std::size_t size() const;
 
@@ -32,6 +37,7 @@ class TokenRegistry {
     std::array<unsigned char, 32> digest{};
     Principal principal;
   };
+  std::mutex reload_mutex_;
   mutable std::shared_mutex mutex_;
   std::vector<Entry> entries_;
 };

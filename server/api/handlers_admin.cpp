@@ -12,7 +12,7 @@ using store::Connection;
 using store::Id;
 
 void reload_tokens(Services& s) {
-  s.tokens.replace(s.store.read([](Connection& c) { return store::list_active_tokens(c); }));
+  s.tokens.reload([&] { return s.store.read([](Connection& c) { return store::list_active_tokens(c); }); });
 }
 
 Response list_tokens(Services& s, const RouteContext&) {

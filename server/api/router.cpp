@@ -80,7 +80,9 @@ Router::Resolved Router::resolve(const Request& req, const Target& target) const
   for (std::size_t i = 0; i < routes_.size(); ++i) {
     const Route& route = routes_[i];
     if (!match_pattern(pattern_segments_[i], segments, params)) continue;
-    if (route.method == req.method) {
+    // HEAD is answered as GET; the server sends the headers only.
+    const Method wanted = req.method == Method::head ? Method::get : req.method;
+    if (route.method == wanted) {
       out.match = {&route, params};
       break;
     }

@@ -28,11 +28,19 @@ void write_file_atomically(const std::filesystem::path& file, const std::string&
     }
     off += static_cast<std::size_t>(n);
   }
-  ::fsync(fd);
-  ::close(fd);
+  if (::fsync(fd) != 0 || ::close(fd) != 0) {
+    throw DataDirError("cannot write " + tmp.string() + ": " + std::strerror(errno));
+  }
   std::error_code ec;
   std::filesystem::rename(tmp, file, ec);
   if (ec) throw DataDirError("cannot rename " + tmp.string() + " to " + file.string() + ": " + ec.message());
+  // The rename is durable only once the directory is: the token file must survive
+  // a power cut as surely as the token hashes committed after it.
+  const int dir = ::open(file.parent_path().empty() ? "." : file.parent_path().c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (dir >= 0) {
+    ::fsync(dir);
+    ::close(dir);
+  }
 }
 
 }  // namespace

@@ -106,7 +106,7 @@ class Session : public std::enable_shared_from_this<Session> {
 
   asio::any_io_executor executor() { return stream_.get_executor(); }
 
-  asio::awaitable<void> run();
+  asio::awaitable<void> run(std::shared_ptr<Session> self);
 
   // On the session's strand: close now if waiting for a request, else after this one.
   void begin_close() {
@@ -136,6 +136,8 @@ class Session : public std::enable_shared_from_this<Session> {
   std::string remote_;
   bool idle_ = false;
   bool closing_ = false;
+  unsigned version_ = 11;  // of the request being answered
+  bool head_ = false;      // answering HEAD: headers only
 };
 
 void HttpServer::Impl::add(const std::shared_ptr<Session>& s) {
@@ -148,17 +150,21 @@ void HttpServer::Impl::remove(Session* s) {
   sessions.erase(s);
 }
 
-asio::awaitable<void> Session::run() {
-  auto self = shared_from_this();
+asio::awaitable<void> Session::run(std::shared_ptr<Session> self) {
+  // `self` keeps the session alive for as long as this frame lives.
   try {
-    bool first = true;
-    while (co_await serve_one(first)) first = false;
+    for (bool first = true;; first = false) {
+      const bool more = co_await serve_one(first);
+      if (!more) break;
+    }
     co_await linger();
   } catch (const std::exception& e) {
     server_->log->warn("http session {}: {}", remote_, e.what());
+  } catch (...) {
+    server_->log->warn("http session {}: unknown exception", remote_);
   }
   stream_.close();
-  server_->remove(this);
+  server_->remove(self.get());
 }
 
 // Closing with unread input makes the kernel send a reset, which can destroy the
@@ -218,6 +224,8 @@ asio::awaitable<bool> Session::serve_one(bool first) {
   }
   const auto& head = head_parser.get();
   req.method = api::method_from_name(head.method_string());
+  version_ = head.version() < 11 ? 10 : 11;
+  head_ = req.method == api::Method::head;
   req.target = std::string(head.target());
   for (const auto& f : head) req.headers.push_back({lower(f.name_string()), std::string(f.value())});
   if (auto id = req.header("x-request-id"); id && acceptable_request_id(*id)) req.request_id = std::string(*id);
@@ -257,20 +265,19 @@ asio::awaitable<bool> Session::serve_one(bool first) {
   req.body_expected = has_body;
 
   // Handlers block on SQLite: run them on the handler pool, then resume on our strand.
-  api::Response resp = co_await asio::co_spawn(
-      server_->handlers,
-      [&]() -> asio::awaitable<api::Response> {
-        try {
-          co_return server_->router.handle(req);
-        } catch (const std::exception& e) {
-          server_->log->error("request {}: unhandled: {}", req.request_id, e.what());
-          co_return api::problem_response(500, "internal", "Internal error", "an internal error occurred");
-        }
-      },
-      asio::use_awaitable);
+  auto handle = [&]() -> asio::awaitable<api::Response> {
+    try {
+      co_return server_->router.handle(req);
+    } catch (const std::exception& e) {
+      server_->log->error("request {}: unhandled: {}", req.request_id, e.what());
+      co_return api::problem_response(500, "internal", "Internal error", "an internal error occurred");
+    }
+  };
+  api::Response resp = co_await asio::co_spawn(server_->handlers, std::move(handle), asio::use_awaitable);
   const bool keep = keep_alive_requested && !closing_ && !server_->stopping.load();
   if (resp.stream) {
     co_await write_streamed(resp, keep, req.request_id);
+    if (version_ < 11) co_return false;
   } else {
     co_await write(resp, keep, req.request_id);
   }
@@ -279,45 +286,71 @@ asio::awaitable<bool> Session::serve_one(bool first) {
 }
 
 asio::awaitable<void> Session::write(api::Response& resp, bool keep_alive, const std::string& request_id) {
-  http::response<http::string_body> out{static_cast<http::status>(resp.status), 11};
+  http::response<http::string_body> out{static_cast<http::status>(resp.status), version_};
   out.set(http::field::server, "rotaryd");
   out.set("x-request-id", request_id);
   if (!resp.content_type.empty()) out.set(http::field::content_type, resp.content_type);
   for (const auto& h : resp.headers) out.set(h.name, h.value);
-  out.body() = std::move(resp.body);
   out.keep_alive(keep_alive);
-  out.prepare_payload();
+  if (head_) {
+    // The length the GET would have, and no body: the next response must not be
+    // mistaken for one.
+    out.content_length(resp.body.size());
+  } else {
+    out.body() = std::move(resp.body);
+    out.prepare_payload();
+  }
   stream_.expires_after(server_->options.write_timeout);
-  auto [ec, n] = co_await http::async_write(stream_, out, use_tuple);
+  http::response_serializer<http::string_body> sr{out};
+  // Never co_await inside ?: — GCC 12 miscompiles it (seen here: heap corruption).
+  boost::system::error_code ec;
+  if (head_) {
+    std::tie(ec, std::ignore) = co_await http::async_write_header(stream_, sr, use_tuple);
+  } else {
+    std::tie(ec, std::ignore) = co_await http::async_write(stream_, sr, use_tuple);
+  }
   if (ec) throw boost::system::system_error(ec, "write");
 }
 
 asio::awaitable<void> Session::write_streamed(const api::Response& resp, bool keep_alive,
                                               const std::string& request_id) {
-  http::response<http::empty_body> out{static_cast<http::status>(resp.status), 11};
+  // HTTP/1.0 has no chunked encoding: the body then ends when the connection does.
+  const bool chunked = version_ >= 11;
+  http::response<http::empty_body> out{static_cast<http::status>(resp.status), version_};
   out.set(http::field::server, "rotaryd");
   out.set("x-request-id", request_id);
   if (!resp.content_type.empty()) out.set(http::field::content_type, resp.content_type);
   for (const auto& h : resp.headers) out.set(h.name, h.value);
-  out.keep_alive(keep_alive);
-  out.chunked(true);
+  out.keep_alive(keep_alive && chunked);
+  out.chunked(chunked);
   http::response_serializer<http::empty_body> sr{out};
   stream_.expires_after(server_->options.write_timeout);
   auto [hec, hn] = co_await http::async_write_header(stream_, sr, use_tuple);
   if (hec) throw boost::system::system_error(hec, "write header");
+  if (head_) co_return;
   std::string chunk;
   for (bool more = true; more;) {
     chunk.clear();
     // The producer may read the database: it runs on the handler pool as well.
-    more = co_await asio::co_spawn(
-        server_->handlers, [&]() -> asio::awaitable<bool> { co_return resp.stream(chunk); }, asio::use_awaitable);
+    auto produce = [&]() -> asio::awaitable<bool> { co_return resp.stream(chunk); };
+    more = co_await asio::co_spawn(server_->handlers, std::move(produce), asio::use_awaitable);
     if (chunk.empty()) continue;
     stream_.expires_after(server_->options.write_timeout);
-    auto [ec, n] = co_await asio::async_write(stream_, http::make_chunk(asio::buffer(chunk)), use_tuple);
-    if (ec) throw boost::system::system_error(ec, "write chunk");
+    if (chunked) {
+      const auto piece = http::make_chunk(asio::buffer(chunk));
+      auto [ec, n] = co_await asio::async_write(stream_, piece, use_tuple);
+      if (ec) throw boost::system::system_error(ec, "write chunk");
+    } else {
+      auto [ec, n] = co_await asio::async_write(stream_, asio::buffer(chunk), use_tuple);
+      if (ec) throw boost::system::system_error(ec, "write");
+    }
   }
-  auto [lec, ln] = co_await asio::async_write(stream_, http::make_chunk_last(), use_tuple);
-  if (lec) throw boost::system::system_error(lec, "write last chunk");
+  if (chunked) {
+    stream_.expires_after(server_->options.write_timeout);
+    const auto last = http::make_chunk_last();
+    auto [lec, ln] = co_await asio::async_write(stream_, last, use_tuple);
+    if (lec) throw boost::system::system_error(lec, "write last chunk");
+  }
 }
 
 void Session::record(const api::Request& req, const api::Response& resp, Clock::time_point t0) {
@@ -340,8 +373,9 @@ asio::awaitable<void> HttpServer::Impl::accept_loop() {
     if (stopping.load() || !acceptor.is_open()) co_return;
     if (ec) {
       log->warn("http accept: {}", ec.message());
-      if (ec == asio::error::no_descriptors) {
-        // Out of file descriptors: back off instead of spinning.
+      if (ec == asio::error::no_descriptors || ec == asio::error::no_buffer_space || ec == asio::error::no_memory ||
+          ec.value() == ENFILE) {
+        // Out of descriptors or memory: back off instead of spinning.
         asio::steady_timer t(acceptor.get_executor(), std::chrono::milliseconds(100));
         co_await t.async_wait(use_tuple);
       }
@@ -351,12 +385,15 @@ asio::awaitable<void> HttpServer::Impl::accept_loop() {
     socket.set_option(tcp::no_delay(true), opt_ec);
     auto session = std::make_shared<Session>(std::move(socket), self);
     add(session);
-    asio::co_spawn(session->executor(), session->run(), [log = log](const std::exception_ptr& e) {
+    auto executor = session->executor();
+    asio::co_spawn(executor, session->run(session), [log = log](const std::exception_ptr& e) {
       if (!e) return;
       try {
         std::rethrow_exception(e);
       } catch (const std::exception& ex) {
         log->error("http session ended with: {}", ex.what());
+      } catch (...) {
+        log->error("http session ended with an unknown exception");
       }
     });
   }
@@ -385,6 +422,8 @@ std::uint16_t HttpServer::start() {
       std::rethrow_exception(e);
     } catch (const std::exception& ex) {
       log->error("http listener stopped: {}", ex.what());
+    } catch (...) {
+      log->error("http listener stopped by an unknown exception");
     }
   });
   return port;
@@ -422,17 +461,25 @@ void HttpServer::shutdown(std::chrono::milliseconds grace, std::function<void(bo
         // After the grace period, cut what is left; closed sessions unwind at once
         // (a handler already running finishes first), so the second wait is short.
         const auto hard_deadline = deadline + std::chrono::seconds(5);
-        for (;;) {
-          auto left = sessions_left();
-          if (left.empty()) break;
-          const auto now = Clock::now();
-          if (now >= hard_deadline) break;
-          if (now >= deadline && clean) {
-            clean = false;
-            for (auto& s : left) s->force_close();
+        try {
+          for (;;) {
+            auto left = sessions_left();
+            if (left.empty()) break;
+            const auto now = Clock::now();
+            if (now >= hard_deadline) break;
+            if (now >= deadline) {
+              clean = false;
+              for (auto& s : left) s->force_close();
+            } else {
+              // Again each round: a connection accepted just before the acceptor
+              // closed may have joined since.
+              for (auto& s : left) s->begin_close();
+            }
+            timer.expires_after(std::chrono::milliseconds(20));
+            co_await timer.async_wait(use_tuple);
           }
-          timer.expires_after(std::chrono::milliseconds(20));
-          co_await timer.async_wait(use_tuple);
+        } catch (...) {
+          clean = false;
         }
         done(clean);
       },

@@ -33,11 +33,28 @@ void IoRuntime::on_signals(std::initializer_list<int> signals, std::function<voi
   impl_->wait_signal();
 }
 
+namespace {
+
+// A completion handler that throws unwinds out of run(); the io_context itself is
+// fine, so the thread goes back to running it (the pattern Asio documents).
+void run_until_stopped(boost::asio::io_context& io) {
+  for (;;) {
+    try {
+      io.run();
+      return;
+    } catch (...) {
+      if (io.stopped()) return;
+    }
+  }
+}
+
+}  // namespace
+
 void IoRuntime::run() {
   auto guard = boost::asio::make_work_guard(impl_->io);
   std::vector<std::thread> extra;
-  for (int i = 1; i < impl_->threads; ++i) extra.emplace_back([this] { impl_->io.run(); });
-  impl_->io.run();
+  for (int i = 1; i < impl_->threads; ++i) extra.emplace_back([this] { run_until_stopped(impl_->io); });
+  run_until_stopped(impl_->io);
   for (auto& t : extra) t.join();
 }
 

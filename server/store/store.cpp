@@ -105,15 +105,25 @@ void Store::run_batch(std::vector<std::unique_ptr<Job>>& batch) {
         verdict[i] = Verdict::failed;  // the savepoint rolls back this job alone
         batch[i]->failed(std::current_exception());
       }
+      if (!writer_->in_transaction()) {
+        // Some errors (disk full, I/O) make SQLite roll back the whole transaction:
+        // the jobs before this one are undone too, and the rest must not run
+        // outside a transaction.
+        throw SqliteError(SQLITE_ABORT, SQLITE_ABORT, "the batch transaction was rolled back by SQLite");
+      }
     }
     writer_->reset_cached();  // no statement may hold the transaction open at COMMIT
     tx.commit();
     // Readers compare generations: any snapshot from before now is old.
     generation_.fetch_add(1, std::memory_order_release);
   } catch (...) {
-    // BEGIN, a savepoint or COMMIT failed: nothing of the batch is stored.
+    // BEGIN, a savepoint or COMMIT failed, or SQLite rolled the transaction back:
+    // nothing of the batch is stored.
     for (std::size_t i = 0; i < batch.size(); ++i) {
       if (verdict[i] != Verdict::failed) batch[i]->failed(std::current_exception());
+    }
+    if (writer_->in_transaction()) {
+      sqlite3_exec(writer_->handle(), "ROLLBACK", nullptr, nullptr, nullptr);
     }
     return;
   }
@@ -130,9 +140,8 @@ void Store::run_batch(std::vector<std::unique_ptr<Job>>& batch) {
 // let go of their snapshots, busy ones do when their request ends).
 void Store::checkpoint_if_due() {
   constexpr int passive_pages = 1000;
-  constexpr int restart_pages = 4000;
   if (wal_pages_ < passive_pages) return;
-  const bool restart = wal_pages_ >= restart_pages;
+  const bool restart = wal_pages_ >= restart_pages_;
   if (restart) {
     // A restart must wait until no reader uses the log. Nothing is being committed
     // now, so every snapshot is of the current data: a new generation only makes
@@ -143,7 +152,14 @@ void Store::checkpoint_if_due() {
   const int mode = restart ? SQLITE_CHECKPOINT_RESTART : SQLITE_CHECKPOINT_PASSIVE;
   int log_frames = 0;
   int checkpointed = 0;
-  sqlite3_wal_checkpoint_v2(writer_->handle(), nullptr, mode, &log_frames, &checkpointed);
+  restarting_ = restart;
+  const int rc = sqlite3_wal_checkpoint_v2(writer_->handle(), nullptr, mode, &log_frames, &checkpointed);
+  restarting_ = false;
+  if (restart) {
+    // A reader held on (a long export, say): try again after another stretch of
+    // log rather than stalling every commit on it.
+    restart_pages_ = rc == SQLITE_OK ? default_restart_pages : restart_pages_ + default_restart_pages;
+  }
   wal_pages_ = 0;
 }
 
@@ -174,11 +190,11 @@ Store::ReaderLease::~ReaderLease() {
     const bool stale = reader_.snapshot_generation &&
                        *reader_.snapshot_generation != store_.generation_.load(std::memory_order_acquire);
     if (failed || stale || !store_.reuse_snapshots_) store_.end_snapshot(reader_);
-  } catch (const std::exception&) {
-    return;  // a reader that cannot even end its transaction is dropped
+    std::lock_guard lock(store_.readers_mutex_);
+    store_.idle_readers_.push_back(std::move(reader_));
+  } catch (...) {
+    // A reader that cannot end its transaction (or be put back) is dropped.
   }
-  std::lock_guard lock(store_.readers_mutex_);
-  store_.idle_readers_.push_back(std::move(reader_));
 }
 
 Store::ReaderLease Store::lease_reader() {
@@ -202,7 +218,8 @@ Store::ReaderLease Store::lease_reader() {
 int Store::writer_busy(void* self, int attempts) {
   auto* store = static_cast<Store*>(self);
   constexpr auto pause = std::chrono::milliseconds(1);
-  if (attempts * pause >= store->options_.busy_timeout) return 0;
+  const auto limit = store->restarting_ ? std::chrono::milliseconds(200) : store->options_.busy_timeout;
+  if (attempts * pause >= limit) return 0;
   store->generation_.fetch_add(1, std::memory_order_release);
   store->release_idle_snapshots();
   std::this_thread::sleep_for(pause);

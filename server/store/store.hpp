@@ -119,6 +119,9 @@ class Store {
   std::atomic<std::uint64_t> generation_{0};  // commits so far
   bool reuse_snapshots_ = false;              // only in WAL mode, where readers never block the writer
   int wal_pages_ = 0;                         // WAL size after the last commit (writer thread)
+  static constexpr int default_restart_pages = 4000;
+  int restart_pages_ = default_restart_pages;  // WAL size at which a RESTART checkpoint is tried
+  bool restarting_ = false;                    // a RESTART checkpoint is waiting for readers
   std::mutex readers_mutex_;
   std::vector<Reader> idle_readers_;
 };

@@ -218,3 +218,16 @@ TEST(DaemonTimeouts, SlowHeadersAndIdleConnectionsAreClosed) {
   daemon.signal(SIGTERM);
   EXPECT_EQ(daemon.wait(), 0);
 }
+
+// HEAD is answered like GET without the body, and the connection stays usable.
+TEST_F(DaemonTest, HeadAnswersWithHeadersOnlyAndKeepsTheConnection) {
+  const std::string both =
+      "HEAD /api/v1/health HTTP/1.1\r\nHost: x\r\n\r\nGET /api/v1/health HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n";
+  const std::string answer = test::raw_exchange(daemon_->port(), both, std::chrono::milliseconds(3000), false);
+  const auto second = answer.find("HTTP/1.1 200", 1);
+  ASSERT_NE(second, std::string::npos) << answer;
+  const std::string head_part = answer.substr(0, second);
+  EXPECT_EQ(test::status_of(head_part), 200);
+  EXPECT_EQ(head_part.find("\"status\""), std::string::npos) << "a HEAD answer has no body";
+  EXPECT_NE(answer.find("\"status\":\"ok\"", second), std::string::npos) << "the GET after it is intact";
+}

@@ -152,7 +152,10 @@ HttpResponse HttpClient::request(std::string_view method, std::string_view targe
                                  std::string_view content_type,
                                  const std::vector<std::pair<std::string, std::string>>& extra_headers) {
   const auto req = impl_->make_request(method, target, body, content_type, extra_headers);
-  const bool was_connected = impl_->connected;
+  // Only a request that may be repeated is sent again on a fresh connection: a POST
+  // whose answer was lost may have been carried out.
+  const bool idempotent = method == "GET" || method == "HEAD" || method == "PUT" || method == "DELETE";
+  const bool was_connected = impl_->connected && idempotent;
   try {
     return impl_->once(req);
   } catch (const ConnectionError&) {

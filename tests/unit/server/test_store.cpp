@@ -1,6 +1,9 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <map>
+#include <mutex>
+#include <set>
 #include <thread>
 
 #include "server/store/aircraft_repository.hpp"
@@ -246,4 +249,46 @@ TEST(Store, KeptSnapshotsDoNotStarveCheckpoints) {
   reader.join();
   const auto wal = std::filesystem::file_size(db.string() + "-wal");
   EXPECT_LT(wal, std::uintmax_t{16} << 20) << "the WAL grew to " << wal << " bytes";
+}
+
+// Whatever SQLite does when the disk fills (here: a page limit), what a job was told
+// must be what is stored: success means present, failure means absent.
+TEST(Store, ReportedOutcomeMatchesWhatIsStoredWhenTheDatabaseFills) {
+  TempDir dir;
+  Store store({(dir.path() / "t.db").string()});
+  const auto pages = store.read([](Connection& c) {
+    auto& st = c.cached("PRAGMA page_count");
+    return st.step() ? st.get_int64(0) : 0;
+  });
+  store.write([&](Connection& c) { c.exec("PRAGMA max_page_count = " + std::to_string(pages + 8)); });
+  constexpr int writers = 4;
+  constexpr int jobs = 60;
+  std::mutex m;
+  std::map<std::string, bool> told;  // name → success
+  std::vector<std::thread> threads;
+  for (int w = 0; w < writers; ++w) {
+    threads.emplace_back([&, w] {
+      for (int j = 0; j < jobs; ++j) {
+        const std::string name = "a" + std::to_string(w) + "-" + std::to_string(j) + std::string(900, 'x');
+        bool ok = true;
+        try {
+          store.write([&](Connection& c) { insert_aircraft(c, name.substr(0, 200), gtm_ref); });
+        } catch (const SqliteError&) {
+          ok = false;
+        }
+        std::lock_guard lock(m);
+        told[name.substr(0, 200)] = ok;
+      }
+    });
+  }
+  for (auto& t : threads) t.join();
+  std::set<std::string> stored;
+  for (const auto& a : store.read([](Connection& c) { return list_aircraft(c); })) stored.insert(a.name);
+  int failures = 0;
+  for (const auto& [name, ok] : told) {
+    EXPECT_EQ(stored.contains(name), ok) << name.substr(0, 8) << (ok ? " reported stored" : " reported failed");
+    failures += ok ? 0 : 1;
+  }
+  EXPECT_GT(failures, 0) << "the page limit should have been reached";
+  EXPECT_LT(failures, writers * jobs) << "some jobs fit before the limit";
 }
