@@ -7,7 +7,6 @@
 
 #include <csignal>
 #include <cstdio>
-#include <thread>
 
 #include "server/api/auth.hpp"
 #include "server/api/metrics.hpp"
@@ -61,7 +60,7 @@ void bootstrap_tokens(store::Store& store, api::TokenRegistry& registry, const D
 
 }  // namespace
 
-int run_daemon(const DaemonOptions& o, const RunHooks& hooks) {
+int run_daemon(const DaemonOptions& o) {
   std::unique_ptr<DataDir> dir;
   try {
     dir = std::make_unique<DataDir>(o.data_dir);
@@ -99,6 +98,21 @@ int run_daemon(const DaemonOptions& o, const RunHooks& hooks) {
                          r.remote);
         },
         logs.http);
+    std::atomic<bool> stopping{false};
+    auto stop = [&] {
+      if (stopping.exchange(true)) return;
+      logs.main->info("stopping: no new connections; waiting up to {} ms for requests in flight",
+                      o.shutdown_grace_ms);
+      http.shutdown(std::chrono::milliseconds(o.shutdown_grace_ms), [&](bool clean) {
+        if (!clean) logs.main->warn("requests still running at the end of the grace period were cut off");
+        io.stop();
+      });
+    };
+    // Before the port is announced: whoever reads the port file may signal at once.
+    io.on_signals({SIGINT, SIGTERM}, [&](int sig) {
+      logs.main->info("signal {} received", sig);
+      stop();
+    });
     std::uint16_t port = 0;
     try {
       port = http.start();
@@ -112,35 +126,7 @@ int run_daemon(const DaemonOptions& o, const RunHooks& hooks) {
     std::printf("rotaryd: listening on %s\n", url.c_str());
     std::fflush(stdout);
 
-    std::atomic<bool> stopping{false};
-    auto stop = [&] {
-      if (stopping.exchange(true)) return;
-      logs.main->info("stopping: no new connections; waiting up to {} ms for requests in flight",
-                      o.shutdown_grace_ms);
-      http.shutdown(std::chrono::milliseconds(o.shutdown_grace_ms), [&](bool clean) {
-        if (!clean) logs.main->warn("requests still running at the end of the grace period were cut off");
-        io.stop();
-      });
-    };
-    if (hooks.handle_signals) {
-      io.on_signals({SIGINT, SIGTERM}, [&](int sig) {
-        logs.main->info("signal {} received", sig);
-        stop();
-      });
-    }
-    std::jthread watcher;
-    if (hooks.stop_requested != nullptr) {
-      watcher = std::jthread([&, flag = hooks.stop_requested](const std::stop_token& st) {
-        while (!st.stop_requested() && !flag->load()) std::this_thread::sleep_for(std::chrono::milliseconds(20));
-        if (flag->load()) stop();
-      });
-    }
-    if (hooks.on_ready) hooks.on_ready(port);
     io.run();
-    if (watcher.joinable()) {
-      watcher.request_stop();
-      watcher.join();
-    }
     dir->remove_port();
     store.stop();
     logs.main->info("stopped; database closed");
