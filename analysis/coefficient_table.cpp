@@ -13,15 +13,33 @@ namespace rotary::analysis {
 namespace {
 
 enum Col : std::size_t {
-  c_config, c_alpha, c_beta, c_omega, c_de, c_da, c_dr,
-  c_cx, c_cy, c_cz, c_cl, c_cm, c_cn, c_lift, c_drag,
-  c_ucx, c_ucy, c_ucz, c_ucl, c_ucm, c_ucn, col_count
+  c_config,
+  c_alpha,
+  c_beta,
+  c_omega,
+  c_de,
+  c_da,
+  c_dr,
+  c_cx,
+  c_cy,
+  c_cz,
+  c_cl,
+  c_cm,
+  c_cn,
+  c_lift,
+  c_drag,
+  c_ucx,
+  c_ucy,
+  c_ucz,
+  c_ucl,
+  c_ucm,
+  c_ucn,
+  col_count
 };
 
 constexpr std::array<std::string_view, col_count> col_names = {
-    "config", "alpha_deg", "beta_deg", "omega_b_2v", "de_deg", "da_deg", "dr_deg",
-    "CX", "CY", "CZ", "Cl", "Cm", "Cn", "CL", "CD",
-    "u_CX", "u_CY", "u_CZ", "u_Cl", "u_Cm", "u_Cn"};
+    "config", "alpha_deg", "beta_deg", "omega_b_2v", "de_deg", "da_deg", "dr_deg", "CX",   "CY",   "CZ",  "Cl",
+    "Cm",     "Cn",        "CL",       "CD",         "u_CX",   "u_CY",   "u_CZ",   "u_Cl", "u_Cm", "u_Cn"};
 
 constexpr double deg = std::numbers::pi / 180.0;
 
@@ -105,9 +123,7 @@ class RowReader {
     return *v;
   }
 
-  [[nodiscard]] const std::string& text(Col c) const {
-    return rec_.fields[static_cast<std::size_t>(h_.index[c])];
-  }
+  [[nodiscard]] const std::string& text(Col c) const { return rec_.fields[static_cast<std::size_t>(h_.index[c])]; }
 
   [[nodiscard]] int column(Col c) const { return h_.index[c] + 1; }
 
@@ -149,8 +165,8 @@ void check_pair_agreement(const RowReader& r, const TestPoint& p, double cx, dou
   const double tol_lift =
       2.0 * table_rel_precision * (sa * std::abs(cx) + ca * std::abs(cz) + std::abs(p.lift_drag.c_lift)) + 1e-9;
   const double tol_drag = 2.0 * table_rel_precision *
-                              (ca * cb * std::abs(cx) + sb * std::abs(p.coefficients.cy) +
-                               sa * cb * std::abs(cz) + std::abs(p.lift_drag.c_drag)) +
+                              (ca * cb * std::abs(cx) + sb * std::abs(p.coefficients.cy) + sa * cb * std::abs(cz) +
+                               std::abs(p.lift_drag.c_drag)) +
                           1e-9;
   if (std::abs(from_body.c_lift - p.lift_drag.c_lift) > tol_lift) {
     r.value_error(c_lift, "CL " + format_shortest(p.lift_drag.c_lift) + " disagrees with CX, CZ (which give " +
@@ -164,9 +180,9 @@ void check_pair_agreement(const RowReader& r, const TestPoint& p, double cx, dou
 
 TableRow read_row(const Header& h, const CsvRecord& rec) {
   if (rec.fields.size() != h.field_count) {
-    throw TableError(TableError::Kind::syntax, rec.line, static_cast<int>(rec.fields.size()), "",
-                     "expected " + std::to_string(h.field_count) + " fields, found " +
-                         std::to_string(rec.fields.size()));
+    throw TableError(
+        TableError::Kind::syntax, rec.line, static_cast<int>(rec.fields.size()), "",
+        "expected " + std::to_string(h.field_count) + " fields, found " + std::to_string(rec.fields.size()));
   }
   const RowReader r(h, rec);
   TableRow row;
@@ -265,8 +281,8 @@ void append_table_row(std::string& out, std::string_view config, const TestPoint
     out += config;
   }
   const auto& c = p.coefficients;
-  for (double v : {p.alpha_deg, p.beta_deg, p.omega_b_2v, p.controls.de_deg, p.controls.da_deg, p.controls.dr_deg,
-                   c.cx, c.cy, c.cz, c.cl, c.cm, c.cn, p.lift_drag.c_lift, p.lift_drag.c_drag}) {
+  for (double v : {p.alpha_deg, p.beta_deg, p.omega_b_2v, p.controls.de_deg, p.controls.da_deg, p.controls.dr_deg, c.cx,
+                   c.cy, c.cz, c.cl, c.cm, c.cn, p.lift_drag.c_lift, p.lift_drag.c_drag}) {
     out += ',';
     append_shortest(out, v);
   }

@@ -12,8 +12,8 @@ LiftDrag lift_drag_from_body(double alpha_rad, double beta_rad, double cx, doubl
   return {cx * sa - cz * ca, -cx * ca * cb - cy * sb - cz * sa * cb};
 }
 
-std::optional<AxialNormal> axial_normal_from_lift_drag(double alpha_rad, double beta_rad,
-                                                       double c_lift, double c_drag, double cy) {
+std::optional<AxialNormal> axial_normal_from_lift_drag(double alpha_rad, double beta_rad, double c_lift, double c_drag,
+                                                       double cy) {
   const double cb = std::cos(beta_rad);
   // Below this the division amplifies rounding of CD beyond any table's precision.
   constexpr double min_cos_beta = 1e-6;

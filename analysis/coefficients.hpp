@@ -20,9 +20,7 @@ struct BodyCoefficients {
   double cm = 0.0;  // pitching moment
   double cn = 0.0;  // yawing moment
 
-  [[nodiscard]] std::array<double, coefficient_count> as_array() const {
-    return {cx, cy, cz, cl, cm, cn};
-  }
+  [[nodiscard]] std::array<double, coefficient_count> as_array() const { return {cx, cy, cz, cl, cm, cn}; }
   static BodyCoefficients from_array(const std::array<double, coefficient_count>& v) {
     return {v[0], v[1], v[2], v[3], v[4], v[5]};
   }
@@ -43,7 +41,7 @@ struct AxialNormal {
 
 // The inverse of lift_drag_from_body for CX, CZ given CL, CD and CY. There is no
 // answer at |β| = 90°, where CD no longer depends on CX or CZ.
-std::optional<AxialNormal> axial_normal_from_lift_drag(double alpha_rad, double beta_rad,
-                                                       double c_lift, double c_drag, double cy);
+std::optional<AxialNormal> axial_normal_from_lift_drag(double alpha_rad, double beta_rad, double c_lift, double c_drag,
+                                                       double cy);
 
 }  // namespace rotary::analysis

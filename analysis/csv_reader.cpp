@@ -14,8 +14,7 @@ std::string_view trim(std::string_view s) {
 }  // namespace
 
 CsvSyntaxError::CsvSyntaxError(int line, int column, const std::string& message)
-    : std::runtime_error("line " + std::to_string(line) + ", column " + std::to_string(column) + ": " +
-                         message),
+    : std::runtime_error("line " + std::to_string(line) + ", column " + std::to_string(column) + ": " + message),
       line_(line),
       column_(column) {}
 

@@ -76,9 +76,9 @@ std::optional<FieldProblem> check_test_point(const TestPoint& p) {
   if (auto e = within("omega_b_2v", p.omega_b_2v, -max_abs_omega_b_2v, max_abs_omega_b_2v)) return e;
   if (auto e = check_controls(p.controls)) return e;
   const auto& c = p.coefficients;
-  for (auto [field, v] : {std::pair{"CX", c.cx}, std::pair{"CY", c.cy}, std::pair{"CZ", c.cz},
-                          std::pair{"Cl", c.cl}, std::pair{"Cm", c.cm}, std::pair{"Cn", c.cn},
-                          std::pair{"CL", p.lift_drag.c_lift}, std::pair{"CD", p.lift_drag.c_drag}}) {
+  for (auto [field, v] : {std::pair{"CX", c.cx}, std::pair{"CY", c.cy}, std::pair{"CZ", c.cz}, std::pair{"Cl", c.cl},
+                          std::pair{"Cm", c.cm}, std::pair{"Cn", c.cn}, std::pair{"CL", p.lift_drag.c_lift},
+                          std::pair{"CD", p.lift_drag.c_drag}}) {
     if (auto e = finite(field, v)) return e;
   }
   if (p.uncertainty) {

@@ -79,8 +79,8 @@ Response put_mass_case(Services& s, const RouteContext& ctx) {
   const analysis::MassCase mc = read_mass_case(FieldReader(body, ""));
   const auto stored = s.store.write([&](Connection& c) {
     if (!store::update_mass_case(c, id, mc)) throw not_found("mass case " + std::to_string(id) + " does not exist");
-    store::append_audit(c, audit_entry(ctx, "mass_case.update", "mass-cases/" + std::to_string(id),
-                                       {{"name", mc.name}}));
+    store::append_audit(c,
+                        audit_entry(ctx, "mass_case.update", "mass-cases/" + std::to_string(id), {{"name", mc.name}}));
     return *store::find_mass_case(c, id);
   });
   return json_response(200, to_json(stored));
@@ -101,8 +101,7 @@ Response create_configuration(Services& s, const RouteContext& ctx) {
   const Id id = s.store.write([&](Connection& c) {
     require_aircraft(c, aircraft_id);
     if (const auto existing = store::find_configuration_by_name(c, aircraft_id, in.name)) {
-      throw conflict("aircraft " + std::to_string(aircraft_id) + " already has a configuration named '" + in.name +
-                         "'",
+      throw conflict("aircraft " + std::to_string(aircraft_id) + " already has a configuration named '" + in.name + "'",
                      {{"id", existing->id}});
     }
     const Id cfg_id = store::insert_configuration(c, aircraft_id, in.name, in.components);
@@ -138,16 +137,16 @@ void add_aircraft_routes(std::vector<Route>& routes) {
   routes.push_back({Method::get, "/api/v1/aircraft", any, 0, "List aircraft", list_aircraft});
   routes.push_back({Method::get, "/api/v1/aircraft/{id}", any, 0, "An aircraft with its mass cases and configurations",
                     get_aircraft});
-  routes.push_back({Method::post, "/api/v1/aircraft/{id}/mass-cases", eng, default_body_limit, "Add a mass case",
-                    create_mass_case});
+  routes.push_back(
+      {Method::post, "/api/v1/aircraft/{id}/mass-cases", eng, default_body_limit, "Add a mass case", create_mass_case});
   routes.push_back({Method::get, "/api/v1/mass-cases/{id}", any, 0, "A mass case", get_mass_case});
   routes.push_back(
       {Method::put, "/api/v1/mass-cases/{id}", eng, default_body_limit, "Replace a mass case", put_mass_case});
   routes.push_back({Method::delete_, "/api/v1/mass-cases/{id}", eng, 0, "Delete a mass case", delete_mass_case});
   routes.push_back({Method::post, "/api/v1/aircraft/{id}/configurations", ops, default_body_limit,
                     "Add a configuration (component build-up state)", create_configuration});
-  routes.push_back({Method::get, "/api/v1/configurations/{id}", any, 0, "A configuration with its datasets",
-                    get_configuration});
+  routes.push_back(
+      {Method::get, "/api/v1/configurations/{id}", any, 0, "A configuration with its datasets", get_configuration});
 }
 
 }  // namespace rotary::api

@@ -76,8 +76,8 @@ void add_dataset_routes(std::vector<Route>& routes) {
   const auto any = Permission::any_role();
   routes.push_back({Method::get, "/api/v1/datasets", any, 0, "List datasets (optionally ?aircraft=ID)", list_datasets});
   routes.push_back({Method::get, "/api/v1/datasets/{id}", any, 0, "A dataset", get_dataset});
-  routes.push_back({Method::get, "/api/v1/datasets/{id}/points", any, 0,
-                    "A dataset's points (?format=json|csv)", get_points});
+  routes.push_back(
+      {Method::get, "/api/v1/datasets/{id}/points", any, 0, "A dataset's points (?format=json|csv)", get_points});
 }
 
 }  // namespace rotary::api

@@ -25,7 +25,8 @@ ApiError table_problem(const analysis::TableError& e) {
   boost::json::object extra{{"line", e.line()}};
   if (e.column() > 0) extra["column"] = e.column();
   if (!e.field().empty()) extra["field"] = e.field();
-  if (e.kind() == analysis::TableError::Kind::syntax) return bad_request(std::string("malformed CSV: ") + e.what(), extra);
+  if (e.kind() == analysis::TableError::Kind::syntax)
+    return bad_request(std::string("malformed CSV: ") + e.what(), extra);
   return unprocessable(std::string("bad value in CSV: ") + e.what(), extra);
 }
 
@@ -58,8 +59,8 @@ Response import_table(Services& s, const RouteContext& ctx) {
   if (config_param.empty()) {
     for (const auto& row : table.rows) {
       if (row.config.empty()) {
-        throw invalid_field("config", "give ?config=NAME or a config column (line " + std::to_string(row.line) +
-                                          " has none)");
+        throw invalid_field("config",
+                            "give ?config=NAME or a config column (line " + std::to_string(row.line) + " has none)");
       }
     }
   }

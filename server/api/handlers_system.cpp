@@ -25,9 +25,9 @@ Response metrics(Services& s, const RouteContext&) {
   const auto points = s.store.read([](store::Connection& c) { return store::count_points(c); });
   Response r;
   r.content_type = "text/plain; version=0.0.4; charset=utf-8";
-  r.body = s.metrics.render({{"rotary_points_stored", "Test points in the database.", static_cast<double>(points)},
-                             {"rotary_active_tokens", "API tokens that are not revoked.",
-                              static_cast<double>(s.tokens.size())}});
+  r.body = s.metrics.render(
+      {{"rotary_points_stored", "Test points in the database.", static_cast<double>(points)},
+       {"rotary_active_tokens", "API tokens that are not revoked.", static_cast<double>(s.tokens.size())}});
   return r;
 }
 

@@ -109,7 +109,8 @@ boost::json::object to_json(const store::StoredPoint& sp) {
 }
 
 boost::json::object to_json(const store::TokenRecord& t) {
-  boost::json::object o{{"id", t.id}, {"name", t.name}, {"role", store::role_name(t.role)}, {"created_at", t.created_at}};
+  boost::json::object o{
+      {"id", t.id}, {"name", t.name}, {"role", store::role_name(t.role)}, {"created_at", t.created_at}};
   if (t.revoked_at) {
     o["revoked_at"] = *t.revoked_at;
   } else {

@@ -65,7 +65,8 @@ boost::json::value parse_json_text(std::string_view text) {
   // write_some stops after one complete value; anything after it but blanks is an error.
   bool trailing = false;
   if (!ec) {
-    while (used < text.size() && (text[used] == ' ' || text[used] == '\n' || text[used] == '\r' || text[used] == '\t')) {
+    while (used < text.size() &&
+           (text[used] == ' ' || text[used] == '\n' || text[used] == '\r' || text[used] == '\t')) {
       ++used;
     }
     trailing = used < text.size();
@@ -76,8 +77,8 @@ boost::json::value parse_json_text(std::string_view text) {
     boost::json::object extra;
     extra["line"] = line;
     extra["column"] = column;
-    throw bad_request("malformed JSON at line " + std::to_string(line) + ", column " + std::to_string(column) +
-                          ": " + (trailing ? std::string("unexpected text after the JSON value") : ec.message()),
+    throw bad_request("malformed JSON at line " + std::to_string(line) + ", column " + std::to_string(column) + ": " +
+                          (trailing ? std::string("unexpected text after the JSON value") : ec.message()),
                       std::move(extra));
   }
   return parser.release();

@@ -14,8 +14,7 @@ namespace rotary::api {
 
 class ApiError : public std::runtime_error {
  public:
-  ApiError(int status, std::string slug, std::string title, const std::string& detail,
-           boost::json::object extra = {});
+  ApiError(int status, std::string slug, std::string title, const std::string& detail, boost::json::object extra = {});
   [[nodiscard]] int status() const { return status_; }
   [[nodiscard]] const std::string& slug() const { return slug_; }
   [[nodiscard]] const std::string& title() const { return title_; }
@@ -32,14 +31,14 @@ class ApiError : public std::runtime_error {
 };
 
 // The common cases, by status.
-ApiError bad_request(const std::string& detail, boost::json::object extra = {});             // 400
-ApiError unauthorized(const std::string& detail);                                             // 401
-ApiError forbidden(const std::string& detail);                                                // 403
-ApiError not_found(const std::string& detail);                                                // 404
-ApiError conflict(const std::string& detail, boost::json::object extra = {});                 // 409
-ApiError unsupported_media_type(std::string_view expected, std::string_view got);             // 415
-ApiError invalid_field(const std::string& field, const std::string& message);                 // 422
-ApiError unprocessable(const std::string& detail, boost::json::object extra = {});            // 422
+ApiError bad_request(const std::string& detail, boost::json::object extra = {});    // 400
+ApiError unauthorized(const std::string& detail);                                   // 401
+ApiError forbidden(const std::string& detail);                                      // 403
+ApiError not_found(const std::string& detail);                                      // 404
+ApiError conflict(const std::string& detail, boost::json::object extra = {});       // 409
+ApiError unsupported_media_type(std::string_view expected, std::string_view got);   // 415
+ApiError invalid_field(const std::string& field, const std::string& message);       // 422
+ApiError unprocessable(const std::string& detail, boost::json::object extra = {});  // 422
 
 Response problem_response(const ApiError& e);
 Response problem_response(int status, std::string_view slug, std::string_view title, std::string_view detail);

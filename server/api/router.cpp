@@ -94,9 +94,9 @@ Router::Resolved Router::resolve(const Request& req, const Target& target) const
     } else {
       std::string allow;
       for (auto m : allowed) allow += (allow.empty() ? "" : ", ") + std::string(m);
-      out.reject = problem_response(405, "method-not-allowed", "Method not allowed",
-                                    std::string(method_name(req.method)) + " is not allowed on " + target.path +
-                                        "; allowed: " + allow);
+      out.reject = problem_response(
+          405, "method-not-allowed", "Method not allowed",
+          std::string(method_name(req.method)) + " is not allowed on " + target.path + "; allowed: " + allow);
       out.reject->with_header("allow", allow);
     }
     return out;
@@ -127,9 +127,9 @@ Router::Resolved Router::resolve(const Request& req, const Target& target) const
     out.reject = problem_response(411, "length-required", "Length required",
                                   "this route takes a body: send Content-Length (or chunked transfer encoding)");
   } else if (const auto n = content_length(req); n && route.body_limit > 0 && *n > route.body_limit) {
-    out.reject = problem_response(413, "payload-too-large", "Payload too large",
-                                  "the body is " + std::to_string(*n) + " bytes; the limit on this route is " +
-                                      std::to_string(route.body_limit));
+    out.reject = problem_response(
+        413, "payload-too-large", "Payload too large",
+        "the body is " + std::to_string(*n) + " bytes; the limit on this route is " + std::to_string(route.body_limit));
   } else if (const auto m = content_length(req); m && route.body_limit == 0 && *m > 0) {
     out.reject = problem_response(413, "payload-too-large", "Payload too large", "this route takes no body");
   }

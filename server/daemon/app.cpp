@@ -101,8 +101,7 @@ int run_daemon(const DaemonOptions& o) {
     std::atomic<bool> stopping{false};
     auto stop = [&] {
       if (stopping.exchange(true)) return;
-      logs.main->info("stopping: no new connections; waiting up to {} ms for requests in flight",
-                      o.shutdown_grace_ms);
+      logs.main->info("stopping: no new connections; waiting up to {} ms for requests in flight", o.shutdown_grace_ms);
       http.shutdown(std::chrono::milliseconds(o.shutdown_grace_ms), [&](bool clean) {
         if (!clean) logs.main->warn("requests still running at the end of the grace period were cut off");
         io.stop();

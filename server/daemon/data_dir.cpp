@@ -36,7 +36,8 @@ void write_file_atomically(const std::filesystem::path& file, const std::string&
   if (ec) throw DataDirError("cannot rename " + tmp.string() + " to " + file.string() + ": " + ec.message());
   // The rename is durable only once the directory is: the token file must survive
   // a power cut as surely as the token hashes committed after it.
-  const int dir = ::open(file.parent_path().empty() ? "." : file.parent_path().c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  const int dir =
+      ::open(file.parent_path().empty() ? "." : file.parent_path().c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
   if (dir >= 0) {
     ::fsync(dir);
     ::close(dir);

@@ -35,7 +35,8 @@ Loggers make_loggers(const std::filesystem::path& log_dir, const std::string& le
     auto logger = std::make_shared<spdlog::logger>(name, sinks.begin(), sinks.end());
     // The logger passes what either sink wants; each sink filters to its own level.
     const auto file_level = spdlog::level::from_str(level);
-    const auto shown = console_level.empty() ? file_level : std::min(file_level, spdlog::level::from_str(console_level));
+    const auto shown =
+        console_level.empty() ? file_level : std::min(file_level, spdlog::level::from_str(console_level));
     logger->set_level(shown);
     logger->set_pattern("%Y-%m-%dT%H:%M:%S.%e%z %^%-5l%$ [%n] %v");
     // Warnings reach the disk at once; the rest within a second (periodic flush).

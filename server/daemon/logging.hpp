@@ -4,10 +4,10 @@
 // costs no system call.
 #include <chrono>
 #include <filesystem>
-#include <thread>
-#include <vector>
 #include <memory>
 #include <string>
+#include <thread>
+#include <vector>
 
 namespace spdlog {
 class logger;
@@ -26,10 +26,10 @@ class PeriodicFlusher {
 };
 
 struct Loggers {
-  std::shared_ptr<spdlog::logger> main;                // "rotaryd"
-  std::shared_ptr<spdlog::logger> http;                // "http": one line per request
-  std::shared_ptr<spdlog::logger> store;               // "store"
-  std::shared_ptr<PeriodicFlusher> flusher;            // stops first (declared last)
+  std::shared_ptr<spdlog::logger> main;      // "rotaryd"
+  std::shared_ptr<spdlog::logger> http;      // "http": one line per request
+  std::shared_ptr<spdlog::logger> store;     // "store"
+  std::shared_ptr<PeriodicFlusher> flusher;  // stops first (declared last)
 };
 
 // `console_level` empty: the console shows what the file shows.

@@ -33,21 +33,22 @@ std::optional<Endpoint> parse_endpoint(const std::string& text, std::string& err
 ParsedCommandLine parse_command_line(int argc, const char* const* argv) {
   ParsedCommandLine out;
   po::options_description keys("Options (also valid as 'key = value' in a --config file)");
-  keys.add_options()                                                                              //
-      ("data-dir", po::value<std::string>(), "data directory: database, logs, tokens (default ./var)")  //
+  keys.add_options()                                                                                                  //
+      ("data-dir", po::value<std::string>(), "data directory: database, logs, tokens (default ./var)")                //
       ("http", po::value<std::string>(), "HTTP listen address ADDR:PORT (default 127.0.0.1:8080; port 0 picks one)")  //
-      ("acquisition", po::value<std::string>(), "acquisition stream listen address ADDR:PORT (default 127.0.0.1:9090)")  //
-      ("log-level", po::value<std::string>(), "trace, debug, info, warn, error or off (default info)")  //
-      ("console-log-level", po::value<std::string>(), "level on the console only (default: --log-level)")  //
-      ("io-threads", po::value<int>(), "threads running sockets (default 2)")                           //
-      ("handler-threads", po::value<int>(), "threads running request handlers (default: one per core, at least 2)")            //
-      ("shutdown-grace-ms", po::value<int>(), "how long in-flight requests may take at shutdown (default 10000)")  //
-      ("header-timeout-ms", po::value<int>(), "time allowed for a request header (default 10000)")               //
+      ("acquisition", po::value<std::string>(),
+       "acquisition stream listen address ADDR:PORT (default 127.0.0.1:9090)")                                       //
+      ("log-level", po::value<std::string>(), "trace, debug, info, warn, error or off (default info)")               //
+      ("console-log-level", po::value<std::string>(), "level on the console only (default: --log-level)")            //
+      ("io-threads", po::value<int>(), "threads running sockets (default 2)")                                        //
+      ("handler-threads", po::value<int>(), "threads running request handlers (default: one per core, at least 2)")  //
+      ("shutdown-grace-ms", po::value<int>(), "how long in-flight requests may take at shutdown (default 10000)")    //
+      ("header-timeout-ms", po::value<int>(), "time allowed for a request header (default 10000)")                   //
       ("idle-timeout-ms", po::value<int>(), "keep-alive connections idle longer are closed (default 60000)");
   po::options_description cli_only("Command line only");
-  cli_only.add_options()                                              //
+  cli_only.add_options()                                                   //
       ("config", po::value<std::string>(), "read options from this file")  //
-      ("help,h", "show this help")                                        //
+      ("help,h", "show this help")                                         //
       ("version", "show the version");
   po::options_description all;
   all.add(keys).add(cli_only);

@@ -7,10 +7,10 @@
 #include <boost/asio/as_tuple.hpp>
 #include <boost/asio/co_spawn.hpp>
 #include <boost/asio/detached.hpp>
-#include <boost/asio/this_coro.hpp>
 #include <boost/asio/ip/tcp.hpp>
 #include <boost/asio/steady_timer.hpp>
 #include <boost/asio/strand.hpp>
+#include <boost/asio/this_coro.hpp>
 #include <boost/asio/thread_pool.hpp>
 #include <boost/asio/use_awaitable.hpp>
 #include <boost/beast/core/flat_buffer.hpp>
@@ -46,8 +46,8 @@ std::string make_request_id_prefix() {
 bool acceptable_request_id(std::string_view id) {
   if (id.empty() || id.size() > 64) return false;
   for (char c : id) {
-    const bool ok = (c >= '0' && c <= '9') || (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || c == '-' ||
-                    c == '_' || c == '.';
+    const bool ok =
+        (c >= '0' && c <= '9') || (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || c == '-' || c == '_' || c == '.';
     if (!ok) return false;
   }
   return true;
@@ -253,9 +253,9 @@ asio::awaitable<bool> Session::serve_one(bool first) {
     auto [bec, bn] = co_await http::async_read(stream_, buffer_, body_parser, use_tuple);
     if (bec) {
       if (bec != http::error::body_limit) co_return false;
-      api::Response resp = problem(413, "payload-too-large", "Payload too large",
-                                         "the body exceeds the limit of " + std::to_string(pre.body_limit) +
-                                             " bytes on this route");
+      api::Response resp =
+          problem(413, "payload-too-large", "Payload too large",
+                  "the body exceeds the limit of " + std::to_string(pre.body_limit) + " bytes on this route");
       co_await write(resp, false, req.request_id);
       record(req, resp, t0);
       co_return false;

@@ -114,8 +114,7 @@ std::optional<MassCaseRecord> find_mass_case(Connection& c, Id id) {
 }
 
 std::vector<MassCaseRecord> list_mass_cases(Connection& c, Id aircraft_id) {
-  auto& st =
-      c.cached(std::string("SELECT ") + mass_case_columns + " FROM mass_case WHERE aircraft_id = ? ORDER BY id");
+  auto& st = c.cached(std::string("SELECT ") + mass_case_columns + " FROM mass_case WHERE aircraft_id = ? ORDER BY id");
   st.bind(1, aircraft_id);
   std::vector<MassCaseRecord> out;
   while (st.step()) out.push_back(read_mass_case(st));
@@ -152,8 +151,7 @@ std::optional<ConfigurationRecord> find_configuration(Connection& c, Id id) {
   return read_configuration(st);
 }
 
-std::optional<ConfigurationRecord> find_configuration_by_name(Connection& c, Id aircraft_id,
-                                                              const std::string& name) {
+std::optional<ConfigurationRecord> find_configuration_by_name(Connection& c, Id aircraft_id, const std::string& name) {
   auto& st = c.cached(std::string("SELECT ") + configuration_columns +
                       " FROM configuration WHERE aircraft_id = ? AND name = ?");
   st.bind(1, aircraft_id).bind(2, name);

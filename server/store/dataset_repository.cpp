@@ -26,8 +26,8 @@ DatasetRecord read_dataset(const Statement& st) {
 
 Id insert_dataset(Connection& c, Id configuration_id, const analysis::ControlSetting& controls,
                   const std::string& source, const std::string& label) {
-  auto& st = c.cached(
-      "INSERT INTO dataset(configuration_id, de_deg, da_deg, dr_deg, source, label) VALUES (?,?,?,?,?,?)");
+  auto& st =
+      c.cached("INSERT INTO dataset(configuration_id, de_deg, da_deg, dr_deg, source, label) VALUES (?,?,?,?,?,?)");
   st.bind(1, configuration_id)
       .bind(2, controls.de_deg)
       .bind(3, controls.da_deg)

@@ -67,8 +67,8 @@ struct TokenRecord {
 struct AuditEntry {
   std::optional<Id> token_id;  // empty for the daemon itself
   std::optional<Role> role;
-  std::string action;       // e.g. "aircraft.create"
-  std::string target;       // e.g. "aircraft/3"
+  std::string action;  // e.g. "aircraft.create"
+  std::string target;  // e.g. "aircraft/3"
   std::string detail_json = "{}";
 };
 

@@ -90,8 +90,7 @@ Id append_audit(Connection& c, const AuditEntry& e) {
 }
 
 std::vector<AuditRecord> list_audit(Connection& c, std::size_t limit) {
-  auto& st = c.cached(
-      "SELECT id, at, token_id, role, action, target, detail FROM audit_log ORDER BY id DESC LIMIT ?");
+  auto& st = c.cached("SELECT id, at, token_id, role, action, target, detail FROM audit_log ORDER BY id DESC LIMIT ?");
   st.bind(1, static_cast<std::int64_t>(limit));
   std::vector<AuditRecord> out;
   while (st.step()) {

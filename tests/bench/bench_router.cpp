@@ -30,10 +30,10 @@ struct World {
   World() {
     store.write([&](store::Connection& c) { store::insert_token(c, "b", store::Role::admin, api::sha256_hex(token)); });
     tokens.replace(store.read([](store::Connection& c) { return store::list_active_tokens(c); }));
-    const auto created = router.handle(request(api::Method::post, "/api/v1/aircraft", test::read_text(test::gtm_dir() / "aircraft.json"),
-                          "application/json"));
+    const auto created = router.handle(request(api::Method::post, "/api/v1/aircraft",
+                                               test::read_text(test::gtm_dir() / "aircraft.json"), "application/json"));
     const auto imported = router.handle(request(api::Method::post, "/api/v1/aircraft/1/import",
-                          test::read_text(test::gtm_dir() / "rb_neutral.csv"), "text/csv"));
+                                                test::read_text(test::gtm_dir() / "rb_neutral.csv"), "text/csv"));
     if (created.status != 201 || imported.status != 201) throw std::runtime_error("bench set-up failed");
   }
 

@@ -29,8 +29,8 @@ TEST_F(DaemonTest, KillNineDuringImportsLosesNothingAcknowledged) {
         const std::string label = "w" + std::to_string(w) + "-" + std::to_string(i);
         try {
           ++sent;
-          const auto r = c.request("POST", "/api/v1/aircraft/" + id + "/import?config=complete&label=" + label, table,
-                                   "text/csv");
+          const auto r =
+              c.request("POST", "/api/v1/aircraft/" + id + "/import?config=complete&label=" + label, table, "text/csv");
           if (r.status != 201) return;
           std::lock_guard lock(mutex);
           acknowledged.insert(label);

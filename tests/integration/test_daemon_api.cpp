@@ -26,7 +26,7 @@ TEST_F(DaemonTest, PrintsAndWritesThePortItPicked) {
 }
 
 TEST_F(DaemonTest, FirstStartWritesOneTokenPerRolePrivately) {
-  struct stat st{};
+  struct stat st {};
   ASSERT_EQ(::stat((data_ / "tokens.json").c_str(), &st), 0);
   EXPECT_EQ(st.st_mode & 0777, 0600);
   for (const char* role : {"admin", "operator", "engineer"}) {
@@ -44,8 +44,8 @@ TEST_F(DaemonTest, ImportsTheGtmTableAndExportsItExactly) {
   auto ops = client("operator");
   const auto id = create_gtm(ops);
   const std::string table = test::read_text(test::gtm_dir() / "rb_neutral.csv");
-  const auto r = ops.request("POST", "/api/v1/aircraft/" + std::to_string(id) + "/import?config=complete", table,
-                             "text/csv");
+  const auto r =
+      ops.request("POST", "/api/v1/aircraft/" + std::to_string(id) + "/import?config=complete", table, "text/csv");
   ASSERT_EQ(r.status, 201) << r.body;
   const auto v = json_of(r);
   const auto ds = v.at("datasets").at(0).at("id").as_int64();
@@ -85,27 +85,30 @@ TEST_F(DaemonTest, EveryErrorClassAnswersWithItsStatusAndProblemJson) {
   expect_problem(ops.get("/api/v1/datasets/999999"), 404, "unknown dataset");
   expect_problem(ops.request("PUT", "/api/v1/aircraft", "{}", "application/json"), 405, "wrong method");
   expect_problem(ops.request("POST", "/api/v1/aircraft", "{}", "text/plain"), 415, "wrong content type");
-  expect_problem(ops.post_json("/api/v1/aircraft",
-                               R"({"name": "x", "reference": {"span_m": 0, "area_m2": 1, "chord_m": 1, "mrc_x_frac_chord": 0.25}})"),
-                 422, "bad value");
+  expect_problem(
+      ops.post_json(
+          "/api/v1/aircraft",
+          R"({"name": "x", "reference": {"span_m": 0, "area_m2": 1, "chord_m": 1, "mrc_x_frac_chord": 0.25}})"),
+      422, "bad value");
   auto anonymous = client("");
   expect_problem(anonymous.get("/api/v1/aircraft"), 401, "no token");
   expect_problem(eng.post_json("/api/v1/aircraft", "{}"), 403, "wrong role");
   // A body over the limit, sent in chunks so that no Content-Length warns the server.
   const std::string big(std::size_t{1} << 21, ' ');
-  const auto chunked = ops.request("POST", "/api/v1/aircraft", big, "application/json", {{"transfer-encoding", "chunked"}});
+  const auto chunked =
+      ops.request("POST", "/api/v1/aircraft", big, "application/json", {{"transfer-encoding", "chunked"}});
   EXPECT_EQ(chunked.status, 413) << chunked.body;
   // Length required and declared-too-large, which the client library would not send.
   const std::string t = daemon_->token("operator");
-  EXPECT_EQ(test::status_of(test::raw_exchange(daemon_->port(),
-                                               "POST /api/v1/aircraft HTTP/1.1\r\nHost: x\r\nAuthorization: Bearer " + t +
-                                                   "\r\nContent-Type: application/json\r\n\r\n")),
-            411);
   EXPECT_EQ(test::status_of(test::raw_exchange(
-                daemon_->port(), "POST /api/v1/aircraft/" + id +
-                                     "/import HTTP/1.1\r\nHost: x\r\nAuthorization: Bearer " + t +
-                                     "\r\nContent-Type: text/csv\r\nContent-Length: 33554433\r\n\r\n")),
-            413);
+                daemon_->port(), "POST /api/v1/aircraft HTTP/1.1\r\nHost: x\r\nAuthorization: Bearer " + t +
+                                     "\r\nContent-Type: application/json\r\n\r\n")),
+            411);
+  EXPECT_EQ(
+      test::status_of(test::raw_exchange(
+          daemon_->port(), "POST /api/v1/aircraft/" + id + "/import HTTP/1.1\r\nHost: x\r\nAuthorization: Bearer " + t +
+                               "\r\nContent-Type: text/csv\r\nContent-Length: 33554433\r\n\r\n")),
+      413);
   expect_healthy();
 }
 
@@ -147,9 +150,10 @@ TEST_F(DaemonTest, SigtermFinishesTheRequestInFlightThenExitsZero) {
   auto ops = client("operator");
   const auto id = std::to_string(create_gtm(ops));
   const std::string table = test::read_text(test::gtm_dir() / "rb_neutral.csv");
-  const std::string head = "POST /api/v1/aircraft/" + id + "/import?config=late HTTP/1.1\r\nHost: x\r\nAuthorization: Bearer " +
-                           daemon_->token("operator") + "\r\nContent-Type: text/csv\r\nContent-Length: " +
-                           std::to_string(table.size()) + "\r\n\r\n";
+  const std::string head = "POST /api/v1/aircraft/" + id +
+                           "/import?config=late HTTP/1.1\r\nHost: x\r\nAuthorization: Bearer " +
+                           daemon_->token("operator") +
+                           "\r\nContent-Type: text/csv\r\nContent-Length: " + std::to_string(table.size()) + "\r\n\r\n";
   std::string answer;
   std::thread sender([&] {
     // Half the body, the signal, then the rest: the request is in flight throughout.
@@ -201,8 +205,8 @@ TEST(DaemonTimeouts, SlowHeadersAndIdleConnectionsAreClosed) {
   test::DaemonProcess daemon(dir.path() / "var", {"--header-timeout-ms", "300", "--idle-timeout-ms", "600"});
   daemon.start();
   const auto t0 = std::chrono::steady_clock::now();
-  const std::string partial = test::raw_exchange(daemon.port(), "GET /api/v1/health HTTP/1.1\r\nHost: x\r\n",
-                                                 std::chrono::milliseconds(5000));
+  const std::string partial =
+      test::raw_exchange(daemon.port(), "GET /api/v1/health HTTP/1.1\r\nHost: x\r\n", std::chrono::milliseconds(5000));
   const auto header_wait = std::chrono::steady_clock::now() - t0;
   EXPECT_TRUE(partial.empty()) << partial;
   EXPECT_GE(header_wait, std::chrono::milliseconds(250));
@@ -222,7 +226,8 @@ TEST(DaemonTimeouts, SlowHeadersAndIdleConnectionsAreClosed) {
 // HEAD is answered like GET without the body, and the connection stays usable.
 TEST_F(DaemonTest, HeadAnswersWithHeadersOnlyAndKeepsTheConnection) {
   const std::string both =
-      "HEAD /api/v1/health HTTP/1.1\r\nHost: x\r\n\r\nGET /api/v1/health HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n";
+      "HEAD /api/v1/health HTTP/1.1\r\nHost: x\r\n\r\nGET /api/v1/health HTTP/1.1\r\nHost: x\r\nConnection: "
+      "close\r\n\r\n";
   const std::string answer = test::raw_exchange(daemon_->port(), both, std::chrono::milliseconds(3000), false);
   const auto second = answer.find("HTTP/1.1 200", 1);
   ASSERT_NE(second, std::string::npos) << answer;

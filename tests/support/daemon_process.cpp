@@ -43,9 +43,8 @@ TempDir::~TempDir() {
 DaemonProcess::DaemonProcess(std::filesystem::path data_dir, std::vector<std::string> extra_args)
     : data_dir_(std::move(data_dir)), extra_args_(std::move(extra_args)) {
   static int counter = 0;
-  output_file_ = data_dir_.parent_path() /
-                 (data_dir_.filename().string() + "-rotaryd-" + std::to_string(::getpid()) + "-" +
-                  std::to_string(counter++) + ".out");
+  output_file_ = data_dir_.parent_path() / (data_dir_.filename().string() + "-rotaryd-" + std::to_string(::getpid()) +
+                                            "-" + std::to_string(counter++) + ".out");
 }
 
 DaemonProcess::~DaemonProcess() {
@@ -173,7 +172,8 @@ std::string raw_exchange(std::uint16_t port, const std::string& bytes, std::chro
   char buf[8192];
   while (std::chrono::steady_clock::now() < deadline) {
     pollfd p{fd, POLLIN, 0};
-    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
+    const auto left =
+        std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
     if (::poll(&p, 1, static_cast<int>(std::max<long>(1, left.count()))) <= 0) break;
     const ssize_t n = ::recv(fd, buf, sizeof buf, 0);
     if (n <= 0) break;

@@ -25,7 +25,8 @@ std::optional<std::string> HttpResponse::header(std::string_view lower_name) con
 
 Url parse_url(std::string_view url) {
   constexpr std::string_view scheme = "http://";
-  if (!url.starts_with(scheme)) throw std::invalid_argument("URL must start with http:// (got '" + std::string(url) + "')");
+  if (!url.starts_with(scheme))
+    throw std::invalid_argument("URL must start with http:// (got '" + std::string(url) + "')");
   std::string_view rest = url.substr(scheme.size());
   while (rest.ends_with('/')) rest.remove_suffix(1);
   if (rest.find('/') != std::string_view::npos) {
@@ -66,8 +67,8 @@ struct HttpClient::Impl {
     s.socket().set_option(tcp::no_delay(true));
   }
 
-  http::request<http::string_body> make_request(std::string_view method, std::string_view target,
-                                                std::string_view body, std::string_view content_type,
+  http::request<http::string_body> make_request(std::string_view method, std::string_view target, std::string_view body,
+                                                std::string_view content_type,
                                                 const std::vector<std::pair<std::string, std::string>>& extra) {
     http::request<http::string_body> req;
     req.method_string(method);

@@ -26,12 +26,12 @@ inline constexpr int exit_api = 1;
 inline constexpr int exit_connection = 3;
 
 struct GlobalOptions {
-  std::string url;        // --url, ROTARY_URL, DATA_DIR/rotaryd.port, http://127.0.0.1:8080
-  std::string data_dir;   // --data-dir: where to find rotaryd.port and tokens.json
-  std::string token;      // --token, ROTARY_TOKEN, --token-file
+  std::string url;       // --url, ROTARY_URL, DATA_DIR/rotaryd.port, http://127.0.0.1:8080
+  std::string data_dir;  // --data-dir: where to find rotaryd.port and tokens.json
+  std::string token;     // --token, ROTARY_TOKEN, --token-file
   std::string token_file;
-  std::string role;       // picks a token out of a tokens.json file
-  bool json = false;      // print the server's JSON instead of tables
+  std::string role;   // picks a token out of a tokens.json file
+  bool json = false;  // print the server's JSON instead of tables
 };
 
 // The arguments left after the global options, with helpers to take flags.

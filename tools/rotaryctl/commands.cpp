@@ -29,8 +29,8 @@ int health(Session& s, Args& a) {
   if (s.options().json) {
     print_json(v);
   } else {
-    std::cout << s.options().url << ": " << str(v.at("status")) << ", rotaryd " << str(v.at("version"))
-              << ", schema " << num(v.at("schema_version")) << "\n";
+    std::cout << s.options().url << ": " << str(v.at("status")) << ", rotaryd " << str(v.at("version")) << ", schema "
+              << num(v.at("schema_version")) << "\n";
   }
   return 0;
 }
@@ -42,8 +42,8 @@ int aircraft_list(Session& s, Args& a) {
   std::vector<std::vector<std::string>> rows{{"ID", "NAME", "SPAN_M", "AREA_M2", "CHORD_M"}};
   for (const auto& ac : v.at("aircraft").as_array()) {
     const auto& ref = ac.at("reference");
-    rows.push_back({num(ac.at("id")), str(ac.at("name")), num(ref.at("span_m")), num(ref.at("area_m2")),
-                    num(ref.at("chord_m"))});
+    rows.push_back(
+        {num(ac.at("id")), str(ac.at("name")), num(ref.at("span_m")), num(ref.at("area_m2")), num(ref.at("chord_m"))});
   }
   print_table(rows);
   return 0;
@@ -72,7 +72,8 @@ int aircraft_show(Session& s, Args& a) {
 
 std::string import_table(Session& s, const std::string& aircraft_id, const std::string& file,
                          const std::optional<std::string>& config) {
-  std::string target = "/api/v1/aircraft/" + aircraft_id + "/import?label=" + std::filesystem::path(file).filename().string();
+  std::string target =
+      "/api/v1/aircraft/" + aircraft_id + "/import?label=" + std::filesystem::path(file).filename().string();
   if (config) target += "&config=" + *config;
   const auto v = s.call("POST", target, read_file(file), "text/csv");
   if (s.options().json) {
@@ -141,7 +142,8 @@ int datasets_cmd(Session& s, Args& a) {
   a.finish();
   const auto v = s.call("GET", "/api/v1/datasets" + (aircraft ? "?aircraft=" + *aircraft : std::string()));
   if (s.options().json) return print_json(v), 0;
-  std::vector<std::vector<std::string>> rows{{"ID", "AIRCRAFT", "CONFIG", "DE", "DA", "DR", "POINTS", "SOURCE", "LABEL"}};
+  std::vector<std::vector<std::string>> rows{
+      {"ID", "AIRCRAFT", "CONFIG", "DE", "DA", "DR", "POINTS", "SOURCE", "LABEL"}};
   for (const auto& d : v.at("datasets").as_array()) {
     const auto& c = d.at("controls");
     rows.push_back({num(d.at("id")), num(d.at("aircraft_id")), str(d.at("configuration")), num(c.at("de_deg")),

@@ -68,6 +68,4 @@ TEST(CsvReader, QuoteInsideUnquotedFieldIsAnError) {
   }
 }
 
-TEST(CsvReader, TextAfterClosingQuoteIsAnError) {
-  EXPECT_THROW(read_all("\"a\"b,c\n"), CsvSyntaxError);
-}
+TEST(CsvReader, TextAfterClosingQuoteIsAnError) { EXPECT_THROW(read_all("\"a\"b,c\n"), CsvSyntaxError); }

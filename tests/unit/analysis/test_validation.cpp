@@ -9,8 +9,8 @@ using namespace rotary::analysis;
 namespace {
 
 MassCase gtm() {
-  return {"full fuel", 26.1949593675, 1.65545371695, 6.311332557250001, 7.57495488665, 0.37149411830000006, 0.2199,
-          1219.2};
+  return {"full fuel",   26.1949593675,       1.65545371695, 6.311332557250001,
+          7.57495488665, 0.37149411830000006, 0.2199,        1219.2};
 }
 
 std::string field_of(const std::optional<FieldProblem>& p) { return p ? p->field : "(none)"; }

@@ -45,15 +45,15 @@ TEST_F(Handlers, AircraftRoundTripWithMassCasesAndConfigurations) {
   EXPECT_EQ(v.at("mass_cases").at(0).at("cg_x_frac_chord").as_double(), 0.2199);
   EXPECT_TRUE(v.at("configurations").as_array().empty());
 
-  const auto cfg = post_json("/api/v1/aircraft/" + std::to_string(id) + "/configurations", R"({"name": "BWHV"})",
-                             Role::operator_);
+  const auto cfg =
+      post_json("/api/v1/aircraft/" + std::to_string(id) + "/configurations", R"({"name": "BWHV"})", Role::operator_);
   ASSERT_EQ(cfg.status, 201) << cfg.body;
   const auto cfg_id = json_of(cfg).at("id").as_int64();
   const auto got = json_of(get("/api/v1/configurations/" + std::to_string(cfg_id)));
   EXPECT_EQ(got.at("components"), (boost::json::array{"B", "W", "H", "V"}));
-  expect_problem(post_json("/api/v1/aircraft/" + std::to_string(id) + "/configurations", R"({"name": "BWHV"})",
-                           Role::operator_),
-                 409);
+  expect_problem(
+      post_json("/api/v1/aircraft/" + std::to_string(id) + "/configurations", R"({"name": "BWHV"})", Role::operator_),
+      409);
   const auto list = json_of(get("/api/v1/aircraft"));
   EXPECT_EQ(list.at("aircraft").as_array().size(), 1u);
 }
@@ -89,9 +89,13 @@ TEST_F(Handlers, BadAircraftValuesAre422NamingTheField) {
       {aircraft_with(R"({"span_m": 2.0, "area_m2": 0.5, "mrc_x_frac_chord": 0.25})"), "reference.chord_m"},
       {aircraft_with(R"({"span_m": "2", "area_m2": 0.5, "chord_m": 0.28, "mrc_x_frac_chord": 0.25})"),
        "reference.span_m"},
-      {aircraft_with(good_reference, R"(, "mass_cases": [{"name": "m", "mass_kg": 1, "ixx_kg_m2": -1, "iyy_kg_m2": 1, "izz_kg_m2": 1, "cg_x_frac_chord": 0.2, "altitude_m": 0}])"),
+      {aircraft_with(
+           good_reference,
+           R"(, "mass_cases": [{"name": "m", "mass_kg": 1, "ixx_kg_m2": -1, "iyy_kg_m2": 1, "izz_kg_m2": 1, "cg_x_frac_chord": 0.2, "altitude_m": 0}])"),
        "mass_cases[0].ixx_kg_m2"},
-      {aircraft_with(good_reference, R"(, "mass_cases": [{"name": "m", "mass_kg": -5, "ixx_kg_m2": 1, "iyy_kg_m2": 1, "izz_kg_m2": 1, "cg_x_frac_chord": 0.2, "altitude_m": 0}])"),
+      {aircraft_with(
+           good_reference,
+           R"(, "mass_cases": [{"name": "m", "mass_kg": -5, "ixx_kg_m2": 1, "iyy_kg_m2": 1, "izz_kg_m2": 1, "cg_x_frac_chord": 0.2, "altitude_m": 0}])"),
        "mass_cases[0].mass_kg"},
       {aircraft_with(good_reference, R"(, "colour": "red")"), "colour"},
       {R"({"reference": )" + good_reference + "}", "name"},
@@ -241,9 +245,9 @@ TEST_F(Handlers, TokensAreCreatedOnceShownAndRevocable) {
   const auto tokens = json_of(list).at("tokens").as_array();
   for (const auto& t : tokens) {
     if (t.at("role").as_string() == "admin") {
-      expect_problem(
-          call({Method::delete_, "/api/v1/tokens/" + std::to_string(t.at("id").as_int64()), Role::admin, "", "", false}),
-          409);
+      expect_problem(call({Method::delete_, "/api/v1/tokens/" + std::to_string(t.at("id").as_int64()), Role::admin, "",
+                           "", false}),
+                     409);
     }
   }
   const auto audit = json_of(get("/api/v1/audit?limit=5"));

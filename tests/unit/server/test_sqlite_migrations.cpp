@@ -27,7 +27,8 @@ TEST(Migrations, AFreshDatabaseGetsEveryMigrationInOrder) {
   EXPECT_EQ(r.version_after, static_cast<int>(files.size()));
   EXPECT_EQ(schema_version(c), static_cast<int>(files.size()));
   EXPECT_EQ(scalar(c, "SELECT count(*) FROM schema_migration"), static_cast<std::int64_t>(files.size()));
-  for (const char* table : {"aircraft", "mass_case", "configuration", "dataset", "test_point", "api_token", "audit_log"}) {
+  for (const char* table :
+       {"aircraft", "mass_case", "configuration", "dataset", "test_point", "api_token", "audit_log"}) {
     EXPECT_EQ(scalar(c, std::string("SELECT count(*) FROM sqlite_schema WHERE type='table' AND name='") + table + "'"),
               1)
         << table;
@@ -57,8 +58,9 @@ TEST(Migrations, ADatabaseNewerThanTheBinaryIsRefused) {
 }
 
 TEST(Migrations, AFailingMigrationRollsBackAloneAndKeepsEarlierOnes) {
-  const std::array<EmbeddedFile, 2> files{{{"0001_first.sql", "CREATE TABLE t1(x INTEGER);"},
-                                           {"0002_broken.sql", "CREATE TABLE t2(y INTEGER); INSERT INTO nowhere VALUES(1);"}}};
+  const std::array<EmbeddedFile, 2> files{
+      {{"0001_first.sql", "CREATE TABLE t1(x INTEGER);"},
+       {"0002_broken.sql", "CREATE TABLE t2(y INTEGER); INSERT INTO nowhere VALUES(1);"}}};
   auto c = memory();
   try {
     apply_migrations(c, files);

@@ -39,7 +39,7 @@ TEST(JsonInput, MalformedJsonGives400WithLineAndColumn) {
     EXPECT_EQ(e.extra().at("line").as_int64(), 3);
     EXPECT_EQ(e.extra().at("column").as_int64(), 11);
   }
-  EXPECT_THROW(parse_json_text("{\"a\": 1"), ApiError);   // truncated
+  EXPECT_THROW(parse_json_text("{\"a\": 1"), ApiError);     // truncated
   EXPECT_THROW(parse_json_text("{\"a\": 1} x"), ApiError);  // trailing garbage
   EXPECT_THROW(parse_json_text(""), ApiError);
 }
@@ -84,8 +84,9 @@ TEST(JsonInput, HugeNumbersAreNotFinite) {
 }
 
 TEST(JsonText, WritesShortestNumbersAndEscapes) {
-  const boost::json::object o{{"a", 0.0}, {"b", 2.08751424}, {"c", -1e-7}, {"s", "q\"\n\x01"}, {"n", nullptr},
-                              {"i", std::int64_t{-3}}, {"t", true}, {"arr", boost::json::array{1.5, "x"}}};
+  const boost::json::object o{
+      {"a", 0.0},     {"b", 2.08751424},       {"c", -1e-7}, {"s", "q\"\n\x01"},
+      {"n", nullptr}, {"i", std::int64_t{-3}}, {"t", true},  {"arr", boost::json::array{1.5, "x"}}};
   EXPECT_EQ(to_json_text(o),
             R"({"a":0.0,"b":2.08751424,"c":-1e-07,"s":"q\"\n\u0001","n":null,"i":-3,"t":true,"arr":[1.5,"x"]})");
   // What we write parses back to the same doubles.
