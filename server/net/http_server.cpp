@@ -53,6 +53,21 @@ bool acceptable_request_id(std::string_view id) {
   return true;
 }
 
+// The completion of a coroutine that nobody awaits: what it threw is logged, never
+// rethrown into the io_context (which would end the thread running it).
+auto log_failure(std::shared_ptr<spdlog::logger> log, const char* what) {
+  return [log = std::move(log), what](const std::exception_ptr& e) {
+    if (!e) return;
+    try {
+      std::rethrow_exception(e);
+    } catch (const std::exception& ex) {
+      log->error("{} ended with: {}", what, ex.what());
+    } catch (...) {
+      log->error("{} ended with an unknown exception", what);
+    }
+  };
+}
+
 std::string lower(std::string_view s) {
   std::string out(s);
   for (auto& c : out) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
@@ -386,16 +401,7 @@ asio::awaitable<void> HttpServer::Impl::accept_loop() {
     auto session = std::make_shared<Session>(std::move(socket), self);
     add(session);
     auto executor = session->executor();
-    asio::co_spawn(executor, session->run(session), [log = log](const std::exception_ptr& e) {
-      if (!e) return;
-      try {
-        std::rethrow_exception(e);
-      } catch (const std::exception& ex) {
-        log->error("http session ended with: {}", ex.what());
-      } catch (...) {
-        log->error("http session ended with an unknown exception");
-      }
-    });
+    asio::co_spawn(executor, session->run(session), log_failure(log, "http session"));
   }
 }
 
@@ -416,16 +422,7 @@ std::uint16_t HttpServer::start() {
   a.bind(ep);
   a.listen(asio::socket_base::max_listen_connections);
   const auto port = a.local_endpoint().port();
-  asio::co_spawn(a.get_executor(), impl_->accept_loop(), [log = impl_->log](const std::exception_ptr& e) {
-    if (!e) return;
-    try {
-      std::rethrow_exception(e);
-    } catch (const std::exception& ex) {
-      log->error("http listener stopped: {}", ex.what());
-    } catch (...) {
-      log->error("http listener stopped by an unknown exception");
-    }
-  });
+  asio::co_spawn(a.get_executor(), impl_->accept_loop(), log_failure(impl_->log, "http listener"));
   return port;
 }
 
