@@ -1,8 +1,12 @@
 # Pure numerics and the interchange formats' text: no files, no logging, no SQLite.
 add_library(rotary_analysis
+  analytic_aircraft.cpp
+  buildup_model.cpp
   coefficients.cpp
   coefficient_table.cpp
   csv_reader.cpp
+  grid_table.cpp
+  gtm_t2_model.cpp
   number_text.cpp
   validation.cpp)
 add_library(rotary::analysis ALIAS rotary_analysis)
