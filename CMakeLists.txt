@@ -21,6 +21,7 @@ find_package(Threads REQUIRED)
 add_subdirectory(schema)
 add_subdirectory(data)
 add_subdirectory(analysis)
+add_subdirectory(acquisition)
 add_subdirectory(server)
 add_subdirectory(tools)
 

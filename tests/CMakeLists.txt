@@ -50,3 +50,12 @@ gtest_discover_tests(rotary_integration_tests DISCOVERY_TIMEOUT 60 PROPERTIES LA
 if(ROTARY_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()
+
+# The rig, the wire protocol and the reduction.
+add_executable(rotary_acquisition_tests
+  unit/acquisition/test_protocol.cpp
+  unit/acquisition/test_rig_reduction.cpp)
+target_link_libraries(rotary_acquisition_tests PRIVATE rotary::acquisition GTest::gtest_main)
+target_compile_definitions(rotary_acquisition_tests PRIVATE ROTARY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+rotary_configure_test_target(rotary_acquisition_tests)
+gtest_discover_tests(rotary_acquisition_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
