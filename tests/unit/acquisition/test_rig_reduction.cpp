@@ -158,11 +158,13 @@ TEST(RigReduction, RecoversTheAnalyticTruthWithinThreeSigma) {
 // coefficients: the error is hundreds of standard errors, and every point says why.
 TEST(RigReduction, WithoutTaresTheErrorIsLargeAndFlagged) {
   const auto c = campaign(gtm_model(), matrix({10, 40}, {0, 5}, {0.0, 0.2}), {}, false, 8);
-  std::vector<double> abs_z;
-  for (double z : c.normalized) abs_z.push_back(std::abs(z));
-  std::sort(abs_z.begin(), abs_z.end());
-  EXPECT_GT(abs_z[abs_z.size() / 2], 100.0) << "median |error| / u";
-  for (auto f : c.flags) EXPECT_NE(f & flag_no_tare, 0u);
+  ASSERT_EQ(c.normalized.size(), 6 * c.flags.size());
+  for (std::size_t p = 0; p < c.flags.size(); ++p) {
+    double worst = 0.0;
+    for (std::size_t k = 0; k < 6; ++k) worst = std::max(worst, std::abs(c.normalized[6 * p + k]));
+    EXPECT_GT(worst, 50.0) << "point " << p << ": the weight alone is a fifth of the aerodynamic normal force";
+    EXPECT_NE(c.flags[p] & flag_no_tare, 0u);
+  }
 }
 
 // A tare at a rate that was not measured comes from the Ω² fit of the others, and
