@@ -38,22 +38,33 @@ CREATE TABLE configuration (
   UNIQUE (aircraft_id, name)
 );
 
--- A dataset is the points of one configuration at one control setting, from one
--- import or from the wind-on runs at that setting.
+-- A dataset is the points of one configuration at one control setting, however they
+-- came: imports and wind-on runs at that setting add to the same dataset.
 CREATE TABLE dataset (
   id                INTEGER PRIMARY KEY,
   configuration_id  INTEGER NOT NULL REFERENCES configuration(id) ON DELETE CASCADE,
   de_deg            REAL    NOT NULL DEFAULT 0,
   da_deg            REAL    NOT NULL DEFAULT 0,
   dr_deg            REAL    NOT NULL DEFAULT 0,
-  source            TEXT    NOT NULL,               -- 'import' or 'run'
+  source            TEXT    NOT NULL,               -- what created it: 'import' or 'run'
   label             TEXT    NOT NULL DEFAULT '',
   -- Kept by the one code path that adds or removes points, so that reading a
   -- dataset does not count thousands of rows.
   point_count       INTEGER NOT NULL DEFAULT 0 CHECK (point_count >= 0),
+  created_at        TEXT    NOT NULL DEFAULT (strftime('%Y-%m-%dT%H:%M:%fZ', 'now')),
+  UNIQUE (configuration_id, de_deg, da_deg, dr_deg)
+);
+
+-- One coefficient-table import: its points may go to several datasets.
+CREATE TABLE import_batch (
+  id                INTEGER PRIMARY KEY,
+  aircraft_id       INTEGER NOT NULL REFERENCES aircraft(id) ON DELETE CASCADE,
+  label             TEXT    NOT NULL DEFAULT '',
+  rows              INTEGER NOT NULL,
+  token_id          INTEGER,
   created_at        TEXT    NOT NULL DEFAULT (strftime('%Y-%m-%dT%H:%M:%fZ', 'now'))
 );
-CREATE INDEX dataset_by_configuration ON dataset(configuration_id);
+CREATE INDEX import_batch_by_aircraft ON import_batch(aircraft_id);
 
 CREATE TABLE test_point (
   id                INTEGER PRIMARY KEY,
@@ -79,7 +90,9 @@ CREATE TABLE test_point (
   u_c_roll          REAL,
   u_c_pitch         REAL,
   u_c_yaw           REAL,
-  source            TEXT    NOT NULL,               -- 'import:<line>' or 'run:<run>/<point>'
+  flags             INTEGER NOT NULL DEFAULT 0,     -- reduction flags (acquisition/reduction.hpp)
+  import_id         INTEGER REFERENCES import_batch(id) ON DELETE SET NULL,
+  source            TEXT    NOT NULL,               -- 'import <id>, line <n>' or 'run <id>, point <n>'
   measured_at       TEXT    NOT NULL DEFAULT (strftime('%Y-%m-%dT%H:%M:%fZ', 'now')),
   UNIQUE (dataset_id, seq)
 );

@@ -3,5 +3,6 @@ rotary_embed_files(rotary_schema
   NAMESPACE rotary::schema
   FUNCTION migration_files
   FILES
-    0001_init.sql)
+    0001_init.sql
+    0002_acquisition.sql)
 add_library(rotary::schema ALIAS rotary_schema)

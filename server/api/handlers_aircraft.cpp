@@ -46,8 +46,13 @@ Response get_aircraft(Services& s, const RouteContext& ctx) {
     for (const auto& m : store::list_mass_cases(c, id)) mcs.push_back(to_json(m));
     boost::json::array cfgs;
     for (const auto& cfg : store::list_configurations(c, id)) cfgs.push_back(to_json(cfg));
+    boost::json::array imports;
+    for (const auto& i : store::list_imports(c, id)) {
+      imports.push_back({{"id", i.id}, {"label", i.label}, {"rows", i.rows}, {"created_at", i.created_at}});
+    }
     o["mass_cases"] = std::move(mcs);
     o["configurations"] = std::move(cfgs);
+    o["imports"] = std::move(imports);
     return json_response(200, o);
   });
 }

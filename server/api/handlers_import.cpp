@@ -38,7 +38,7 @@ std::vector<Group> group_rows(const analysis::CoefficientTable& table, const std
     const auto key = std::pair{config, row.point.controls};
     auto [it, inserted] = index.emplace(key, groups.size());
     if (inserted) groups.push_back({config, row.point.controls, {}});
-    groups[it->second].points.push_back({&row.point, "import:line " + std::to_string(row.line)});
+    groups[it->second].points.push_back({&row.point, "line " + std::to_string(row.line), std::nullopt, std::nullopt, 0});
   }
   return groups;
 }
@@ -67,6 +67,7 @@ Response import_table(Services& s, const RouteContext& ctx) {
   const std::vector<Group> groups = group_rows(table, config_param);
 
   struct Outcome {
+    Id import_id = 0;
     Id first_configuration = 0;
     boost::json::array configurations;
     boost::json::array datasets;
@@ -76,6 +77,9 @@ Response import_table(Services& s, const RouteContext& ctx) {
       throw not_found("aircraft " + std::to_string(aircraft_id) + " does not exist");
     }
     Outcome o;
+    const Id import_id = store::insert_import(c, aircraft_id, label, static_cast<std::int64_t>(table.rows.size()),
+                                              ctx.principal ? std::optional<Id>(ctx.principal->token_id) : std::nullopt);
+    o.import_id = import_id;
     std::map<std::string, Id> config_ids;
     for (const auto& g : groups) {
       auto it = config_ids.find(g.config);
@@ -86,8 +90,13 @@ Response import_table(Services& s, const RouteContext& ctx) {
         it = config_ids.emplace(g.config, id).first;
         o.configurations.push_back({{"id", id}, {"name", g.config}, {"created", !existing}});
       }
-      const Id dataset_id = store::insert_dataset(c, it->second, g.controls, "import", label);
-      store::insert_points(c, dataset_id, g.points);
+      const Id dataset_id = store::find_or_create_dataset(c, it->second, g.controls, "import");
+      std::vector<store::NewPoint> points = g.points;
+      for (auto& p : points) {
+        p.source = "import " + std::to_string(import_id) + ", " + p.source;
+        p.import_id = import_id;
+      }
+      store::insert_points(c, dataset_id, points);
       o.datasets.push_back({{"id", dataset_id},
                             {"configuration_id", it->second},
                             {"controls", to_json(g.controls)},
@@ -98,7 +107,8 @@ Response import_table(Services& s, const RouteContext& ctx) {
                                        {{"rows", table.rows.size()}, {"datasets", o.datasets}}));
     return o;
   });
-  return created({{"configuration_id", out.first_configuration},
+  return created({{"import_id", out.import_id},
+                  {"configuration_id", out.first_configuration},
                   {"configurations", out.configurations},
                   {"datasets", out.datasets},
                   {"rows", table.rows.size()}},

@@ -74,7 +74,6 @@ boost::json::object to_json(const store::DatasetRecord& d) {
           {"aircraft_id", d.aircraft_id},
           {"controls", to_json(d.controls)},
           {"source", d.source},
-          {"label", d.label},
           {"created_at", d.created_at},
           {"points", d.point_count}};
 }
@@ -96,7 +95,8 @@ boost::json::object to_json(const store::StoredPoint& sp) {
                         {"Cm", c.cm},
                         {"Cn", c.cn},
                         {"CL", p.lift_drag.c_lift},
-                        {"CD", p.lift_drag.c_drag}};
+                        {"CD", p.lift_drag.c_drag},
+                        {"flags", sp.flags}};
   if (p.uncertainty) {
     const auto& u = *p.uncertainty;
     o["uncertainty"] = {{"CX", u[0]}, {"CY", u[1]}, {"CZ", u[2]}, {"Cl", u[3]}, {"Cm", u[4]}, {"Cn", u[5]}};

@@ -24,18 +24,36 @@ DatasetRecord read_dataset(const Statement& st) {
 
 }  // namespace
 
-Id insert_dataset(Connection& c, Id configuration_id, const analysis::ControlSetting& controls,
-                  const std::string& source, const std::string& label) {
-  auto& st =
-      c.cached("INSERT INTO dataset(configuration_id, de_deg, da_deg, dr_deg, source, label) VALUES (?,?,?,?,?,?)");
+Id find_or_create_dataset(Connection& c, Id configuration_id, const analysis::ControlSetting& controls,
+                          const std::string& source) {
+  auto& find =
+      c.cached("SELECT id FROM dataset WHERE configuration_id = ? AND de_deg = ? AND da_deg = ? AND dr_deg = ?");
+  find.bind(1, configuration_id).bind(2, controls.de_deg).bind(3, controls.da_deg).bind(4, controls.dr_deg);
+  if (find.step()) return find.get_int64(0);
+  auto& st = c.cached("INSERT INTO dataset(configuration_id, de_deg, da_deg, dr_deg, source) VALUES (?,?,?,?,?)");
   st.bind(1, configuration_id)
       .bind(2, controls.de_deg)
       .bind(3, controls.da_deg)
       .bind(4, controls.dr_deg)
       .bind(5, source)
-      .bind(6, label)
       .run();
   return c.last_insert_rowid();
+}
+
+Id insert_import(Connection& c, Id aircraft_id, const std::string& label, std::int64_t rows,
+                 std::optional<Id> token_id) {
+  auto& st = c.cached("INSERT INTO import_batch(aircraft_id, label, rows, token_id) VALUES (?,?,?,?)");
+  st.bind(1, aircraft_id).bind(2, label).bind(3, rows).bind(4, token_id).run();
+  return c.last_insert_rowid();
+}
+
+std::vector<ImportRecord> list_imports(Connection& c, Id aircraft_id) {
+  auto& st = c.cached(
+      "SELECT id, aircraft_id, label, rows, created_at FROM import_batch WHERE aircraft_id = ? ORDER BY id");
+  st.bind(1, aircraft_id);
+  std::vector<ImportRecord> out;
+  while (st.step()) out.push_back({st.get_int64(0), st.get_int64(1), st.get_text(2), st.get_int64(3), st.get_text(4)});
+  return out;
 }
 
 std::optional<DatasetRecord> find_dataset(Connection& c, Id id) {
@@ -53,15 +71,17 @@ std::vector<DatasetRecord> list_datasets(Connection& c, std::optional<Id> aircra
   return out;
 }
 
-std::size_t insert_points(Connection& c, Id dataset_id, std::span<const NewPoint> points) {
+std::vector<Id> insert_points(Connection& c, Id dataset_id, std::span<const NewPoint> points) {
   auto& next = c.cached("SELECT coalesce(max(seq), 0) FROM test_point WHERE dataset_id = ?");
   next.bind(1, dataset_id);
   std::int64_t seq = next.step() ? next.get_int64(0) : 0;
   next.reset();
   auto& st = c.cached(
       "INSERT INTO test_point(dataset_id, seq, alpha_deg, beta_deg, omega_b_2v, de_deg, da_deg, dr_deg, "
-      "cx, cy, cz, c_roll, c_pitch, c_yaw, c_lift, c_drag, u_cx, u_cy, u_cz, u_c_roll, u_c_pitch, u_c_yaw, source) "
-      "VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)");
+      "cx, cy, cz, c_roll, c_pitch, c_yaw, c_lift, c_drag, u_cx, u_cy, u_cz, u_c_roll, u_c_pitch, u_c_yaw, source, "
+      "flags, import_id, run_point_id) VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)");
+  std::vector<Id> ids;
+  ids.reserve(points.size());
   for (const NewPoint& np : points) {
     const analysis::TestPoint& p = *np.point;
     const auto& k = p.coefficients;
@@ -89,18 +109,37 @@ std::size_t insert_points(Connection& c, Id dataset_id, std::span<const NewPoint
         st.bind_null(17 + i);
       }
     }
-    st.bind(23, np.source);
+    st.bind(23, np.source).bind(24, static_cast<std::int64_t>(np.flags)).bind(25, np.import_id).bind(26, np.run_point_id);
     st.run();
+    ids.push_back(c.last_insert_rowid());
   }
   auto& count = c.cached("UPDATE dataset SET point_count = point_count + ? WHERE id = ?");
   count.bind(1, static_cast<std::int64_t>(points.size())).bind(2, dataset_id).run();
-  return points.size();
+  return ids;
+}
+
+void update_point(Connection& c, Id test_point_id, const analysis::TestPoint& p, std::uint32_t flags) {
+  auto& st = c.cached(
+      "UPDATE test_point SET cx = ?, cy = ?, cz = ?, c_roll = ?, c_pitch = ?, c_yaw = ?, c_lift = ?, c_drag = ?, "
+      "u_cx = ?, u_cy = ?, u_cz = ?, u_c_roll = ?, u_c_pitch = ?, u_c_yaw = ?, flags = ?, "
+      "measured_at = strftime('%Y-%m-%dT%H:%M:%fZ', 'now') WHERE id = ?");
+  const auto& k = p.coefficients;
+  st.bind(1, k.cx).bind(2, k.cy).bind(3, k.cz).bind(4, k.cl).bind(5, k.cm).bind(6, k.cn);
+  st.bind(7, p.lift_drag.c_lift).bind(8, p.lift_drag.c_drag);
+  for (int i = 0; i < 6; ++i) {
+    if (p.uncertainty) {
+      st.bind(9 + i, (*p.uncertainty)[static_cast<std::size_t>(i)]);
+    } else {
+      st.bind_null(9 + i);
+    }
+  }
+  st.bind(15, static_cast<std::int64_t>(flags)).bind(16, test_point_id).run();
 }
 
 void for_each_point(Connection& c, Id dataset_id, const std::function<void(const StoredPoint&)>& fn) {
   auto& st = c.cached(
       "SELECT id, seq, alpha_deg, beta_deg, omega_b_2v, de_deg, da_deg, dr_deg, cx, cy, cz, c_roll, c_pitch, "
-      "c_yaw, c_lift, c_drag, u_cx, u_cy, u_cz, u_c_roll, u_c_pitch, u_c_yaw, source, measured_at "
+      "c_yaw, c_lift, c_drag, u_cx, u_cy, u_cz, u_c_roll, u_c_pitch, u_c_yaw, source, measured_at, flags "
       "FROM test_point WHERE dataset_id = ? ORDER BY seq");
   st.bind(1, dataset_id);
   StoredPoint sp;
@@ -124,6 +163,7 @@ void for_each_point(Connection& c, Id dataset_id, const std::function<void(const
     }
     sp.source = st.get_text(22);
     sp.measured_at = st.get_text(23);
+    sp.flags = static_cast<std::uint32_t>(st.get_int64(24));
     fn(sp);
   }
 }

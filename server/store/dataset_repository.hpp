@@ -11,19 +11,35 @@
 
 namespace rotary::store {
 
-Id insert_dataset(Connection& c, Id configuration_id, const analysis::ControlSetting& controls,
-                  const std::string& source, const std::string& label);
+// The dataset of a configuration at a control setting, created on first use.
+Id find_or_create_dataset(Connection& c, Id configuration_id, const analysis::ControlSetting& controls,
+                          const std::string& source);
 std::optional<DatasetRecord> find_dataset(Connection& c, Id id);
 // All datasets, or those of one aircraft.
 std::vector<DatasetRecord> list_datasets(Connection& c, std::optional<Id> aircraft_id);
 
 struct NewPoint {
   const analysis::TestPoint* point = nullptr;
-  std::string source;  // e.g. "import:12" (line 12 of the imported table)
+  std::string source;  // e.g. "import 3, line 12" or "run 5, point 7"
+  std::optional<Id> import_id;
+  std::optional<Id> run_point_id;
+  std::uint32_t flags = 0;
 };
 
-// Appends points after the dataset's last sequence number; returns how many.
-std::size_t insert_points(Connection& c, Id dataset_id, std::span<const NewPoint> points);
+// Appends points after the dataset's last sequence number; returns their ids.
+std::vector<Id> insert_points(Connection& c, Id dataset_id, std::span<const NewPoint> points);
+// Replaces the coefficients of a stored point (a run point reduced again).
+void update_point(Connection& c, Id test_point_id, const analysis::TestPoint& p, std::uint32_t flags);
+
+struct ImportRecord {
+  Id id = 0;
+  Id aircraft_id = 0;
+  std::string label;
+  std::int64_t rows = 0;
+  std::string created_at;
+};
+Id insert_import(Connection& c, Id aircraft_id, const std::string& label, std::int64_t rows, std::optional<Id> token_id);
+std::vector<ImportRecord> list_imports(Connection& c, Id aircraft_id);
 
 // Visits the points of a dataset in sequence order without holding them all.
 void for_each_point(Connection& c, Id dataset_id, const std::function<void(const StoredPoint&)>& fn);

@@ -51,6 +51,7 @@ struct StoredPoint {
   analysis::TestPoint point;
   std::string source;
   std::string measured_at;
+  std::uint32_t flags = 0;  // reduction flags; 0 for imported points
 };
 
 enum class Role { admin, operator_, engineer };

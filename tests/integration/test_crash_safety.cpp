@@ -1,6 +1,7 @@
 // kill -9 while imports stream in: after a restart every import that was answered
 // 201 is present and intact, and no import is there in part.
 #include <atomic>
+#include <map>
 #include <csignal>
 #include <set>
 #include <thread>
@@ -55,25 +56,33 @@ TEST_F(DaemonTest, KillNineDuringImportsLosesNothingAcknowledged) {
 
   daemon_->start();
   auto eng = client("engineer");
-  const auto datasets = json_of(eng.get("/api/v1/datasets?aircraft=" + id)).at("datasets").as_array();
-  std::set<std::string> present;
-  for (const auto& d : datasets) {
-    const std::string label(d.at("label").as_string());
-    present.insert(label);
-    // All or nothing: any dataset that is there is whole, acknowledged or not.
-    ASSERT_EQ(d.at("points").as_int64(), 4347) << label;
+  // Every import that got its 201 is there …
+  std::map<std::string, std::int64_t> import_of_label;
+  for (const auto& i : json_of(eng.get("/api/v1/aircraft/" + id)).at("imports").as_array()) {
+    import_of_label[std::string(i.at("label").as_string())] = i.at("id").as_int64();
   }
-  for (const auto& label : acknowledged) EXPECT_TRUE(present.contains(label)) << "lost acknowledged import " << label;
-  // And intact, value for value: check the first and last acknowledged ones.
-  for (const auto& d : datasets) {
-    const std::string label(d.at("label").as_string());
-    if (label != *acknowledged.begin() && label != *acknowledged.rbegin()) continue;
-    const auto csv = eng.get("/api/v1/datasets/" + std::to_string(d.at("id").as_int64()) + "/points?format=csv");
-    const auto got = analysis::parse_coefficient_table(csv.body);
-    ASSERT_EQ(got.rows.size(), expected.rows.size());
-    for (std::size_t i = 0; i < got.rows.size(); ++i) {
-      ASSERT_EQ(got.rows[i].point.coefficients.as_array(), expected.rows[i].point.coefficients.as_array());
+  for (const auto& label : acknowledged) EXPECT_TRUE(import_of_label.contains(label)) << "lost acknowledged import " << label;
+  // … whole (all or nothing: no import is there in part, acknowledged or not) …
+  const auto datasets = json_of(eng.get("/api/v1/datasets?aircraft=" + id)).at("datasets").as_array();
+  ASSERT_EQ(datasets.size(), 1u) << "every import joins the one dataset of (complete, its controls)";
+  const auto points =
+      json_of(eng.get("/api/v1/datasets/" + std::to_string(datasets[0].at("id").as_int64()) + "/points"));
+  std::map<std::string, std::vector<const boost::json::object*>> by_import;
+  for (const auto& p : points.at("points").as_array()) {
+    const std::string source(p.at("source").as_string());
+    by_import[source.substr(0, source.find(','))].push_back(&p.as_object());
+  }
+  EXPECT_EQ(by_import.size(), import_of_label.size());
+  for (const auto& [import, rows] : by_import) EXPECT_EQ(rows.size(), 4347u) << import;
+  // … and intact, value for value: the first and the last acknowledged ones.
+  for (const auto& label : {*acknowledged.begin(), *acknowledged.rbegin()}) {
+    const auto& rows = by_import["import " + std::to_string(import_of_label[label])];
+    ASSERT_EQ(rows.size(), expected.rows.size());
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+      const auto& want = expected.rows[i].point.coefficients;
+      ASSERT_EQ(rows[i]->at("CX").to_number<double>(), want.cx) << label << " row " << i;
+      ASSERT_EQ(rows[i]->at("Cn").to_number<double>(), want.cn) << label << " row " << i;
     }
   }
-  EXPECT_EQ(test::points_stored(eng), static_cast<std::int64_t>(datasets.size()) * 4347);
+  EXPECT_EQ(test::points_stored(eng), static_cast<std::int64_t>(import_of_label.size()) * 4347);
 }

@@ -180,6 +180,22 @@ void print_table(const std::vector<std::vector<std::string>>& rows) {
   }
 }
 
+std::string url_encode(std::string_view s) {
+  static constexpr char hex[] = "0123456789ABCDEF";
+  std::string out;
+  for (const char ch : s) {
+    const auto c = static_cast<unsigned char>(ch);
+    if (std::isalnum(c) || c == '-' || c == '_' || c == '.' || c == '~') {
+      out += ch;
+    } else {
+      out += '%';
+      out += hex[c >> 4];
+      out += hex[c & 0xF];
+    }
+  }
+  return out;
+}
+
 std::string num(const boost::json::value& v, int precision) {
   if (v.is_null()) return "-";
   if (v.is_int64()) return std::to_string(v.get_int64());

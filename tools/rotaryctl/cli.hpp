@@ -72,6 +72,7 @@ void print_json(const boost::json::value& v);
 // Left-aligned columns; the first row is the header.
 void print_table(const std::vector<std::vector<std::string>>& rows);
 std::string num(const boost::json::value& v, int precision = 4);
+std::string url_encode(std::string_view s);  // for a query parameter value
 CliError api_error(const client::HttpResponse& r);
 
 int run_command(GlobalOptions options, Args args, const std::string& command);

@@ -73,8 +73,8 @@ int aircraft_show(Session& s, Args& a) {
 std::string import_table(Session& s, const std::string& aircraft_id, const std::string& file,
                          const std::optional<std::string>& config) {
   std::string target =
-      "/api/v1/aircraft/" + aircraft_id + "/import?label=" + std::filesystem::path(file).filename().string();
-  if (config) target += "&config=" + *config;
+      "/api/v1/aircraft/" + aircraft_id + "/import?label=" + url_encode(std::filesystem::path(file).filename().string());
+  if (config) target += "&config=" + url_encode(*config);
   const auto v = s.call("POST", target, read_file(file), "text/csv");
   if (s.options().json) {
     print_json(v);
@@ -122,11 +122,12 @@ int load_cmd(Session& s, Args& a) {
   } else {
     std::cout << "aircraft " << id << " exists: " << str(spec.at("name")) << "\n";
   }
-  const auto datasets = s.call("GET", "/api/v1/datasets?aircraft=" + id).at("datasets").as_array();
+  const auto aircraft = s.call("GET", "/api/v1/aircraft/" + id);
+  const auto& imports = aircraft.at("imports").as_array();
   for (const auto& t : tables) {
     const std::string label = std::filesystem::path(t).filename().string();
-    const bool done = std::any_of(datasets.begin(), datasets.end(), [&](const json::value& d) {
-      return d.at("label").is_string() && d.at("label").get_string() == label;
+    const bool done = std::any_of(imports.begin(), imports.end(), [&](const json::value& i) {
+      return i.at("label").is_string() && i.at("label").get_string() == label;
     });
     if (done) {
       std::cout << t << ": already imported\n";
@@ -142,13 +143,11 @@ int datasets_cmd(Session& s, Args& a) {
   a.finish();
   const auto v = s.call("GET", "/api/v1/datasets" + (aircraft ? "?aircraft=" + *aircraft : std::string()));
   if (s.options().json) return print_json(v), 0;
-  std::vector<std::vector<std::string>> rows{
-      {"ID", "AIRCRAFT", "CONFIG", "DE", "DA", "DR", "POINTS", "SOURCE", "LABEL"}};
+  std::vector<std::vector<std::string>> rows{{"ID", "AIRCRAFT", "CONFIG", "DE", "DA", "DR", "POINTS", "CREATED BY"}};
   for (const auto& d : v.at("datasets").as_array()) {
     const auto& c = d.at("controls");
     rows.push_back({num(d.at("id")), num(d.at("aircraft_id")), str(d.at("configuration")), num(c.at("de_deg")),
-                    num(c.at("da_deg")), num(c.at("dr_deg")), num(d.at("points")), str(d.at("source")),
-                    str(d.at("label"))});
+                    num(c.at("da_deg")), num(c.at("dr_deg")), num(d.at("points")), str(d.at("source"))});
   }
   print_table(rows);
   return 0;

@@ -163,9 +163,10 @@ TEST(Repositories, PointsKeepOrderUncertaintyAndCounts) {
   const Id ds = store.write([&](Connection& c) {
     const Id a = insert_aircraft(c, "GTM", gtm_ref);
     const Id cfg = insert_configuration(c, a, "complete", {});
-    const Id d = insert_dataset(c, cfg, ControlSetting{-20, 0, -30}, "import", "t.csv");
+    const Id d = find_or_create_dataset(c, cfg, ControlSetting{-20, 0, -30}, "import");
+    EXPECT_EQ(find_or_create_dataset(c, cfg, ControlSetting{-20, 0, -30}, "run"), d);
     std::vector<NewPoint> np;
-    for (const auto& p : pts) np.push_back({&p, "test"});
+    for (const auto& p : pts) np.push_back({&p, "test", std::nullopt, std::nullopt, 0});
     insert_points(c, d, np);
     insert_points(c, d, std::span<const NewPoint>(np).first(1));  // appended after the others
     return d;
