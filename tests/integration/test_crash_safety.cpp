@@ -58,7 +58,8 @@ TEST_F(DaemonTest, KillNineDuringImportsLosesNothingAcknowledged) {
   auto eng = client("engineer");
   // Every import that got its 201 is there …
   std::map<std::string, std::int64_t> import_of_label;
-  for (const auto& i : json_of(eng.get("/api/v1/aircraft/" + id)).at("imports").as_array()) {
+  const auto aircraft = json_of(eng.get("/api/v1/aircraft/" + id));
+  for (const auto& i : aircraft.at("imports").as_array()) {
     import_of_label[std::string(i.at("label").as_string())] = i.at("id").as_int64();
   }
   for (const auto& label : acknowledged) EXPECT_TRUE(import_of_label.contains(label)) << "lost acknowledged import " << label;

@@ -5,6 +5,7 @@
 #include <netinet/in.h>
 #include <poll.h>
 #include <signal.h>
+#include <sys/prctl.h>
 #include <sys/socket.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -64,6 +65,8 @@ void DaemonProcess::spawn() {
   pid_ = ::fork();
   if (pid_ < 0) throw std::runtime_error("fork failed");
   if (pid_ == 0) {
+    // A test that dies (a timeout, a crash) must not leave its daemon behind.
+    ::prctl(PR_SET_PDEATHSIG, SIGKILL);
     ::dup2(out, 1);
     ::dup2(out, 2);
     ::execv(argv[0], argv.data());
