@@ -37,7 +37,6 @@ Store::Store(StoreOptions options) : options_(std::move(options)) {
   }
   if (reuse_snapshots_) {
     sqlite3_wal_hook(writer_->handle(), note_wal_size, &wal_pages_);
-    sqlite3_busy_handler(writer_->handle(), &Store::writer_busy, this);
   }
   const MigrationResult m = apply_migrations(*writer_, schema::migration_files());
   schema_version_before_ = m.version_before;
@@ -134,33 +133,24 @@ void Store::run_batch(std::vector<std::unique_ptr<Job>>& batch) {
   if (reuse_snapshots_) checkpoint_if_due();
 }
 
-// SQLite's own threshold (1000 pages) for a passive checkpoint. Under steady reads a
-// passive checkpoint may never find the moment to let the log start over, so past
-// 4000 pages a RESTART checkpoint waits for that moment (briefly: idle readers have
-// let go of their snapshots, busy ones do when their request ends).
+// SQLite's own threshold (1000 pages) for a passive checkpoint. Under steady reads,
+// kept snapshots could leave the log no moment to start over from its beginning, so
+// past 4000 pages readers stop keeping them (they read as SQLite's readers usually
+// do, a transaction per read) until the log has started over.
 void Store::checkpoint_if_due() {
   constexpr int passive_pages = 1000;
-  if (wal_pages_ < passive_pages) return;
-  const bool restart = wal_pages_ >= restart_pages_;
-  if (restart) {
-    // A restart must wait until no reader uses the log. Nothing is being committed
-    // now, so every snapshot is of the current data: a new generation only makes
-    // readers take their locks again, which they can do without the log.
+  constexpr int pause_reuse_pages = 4000;
+  if (wal_pages_ < passive_pages) {
+    reuse_paused_.store(false, std::memory_order_relaxed);
+    return;
+  }
+  if (wal_pages_ >= pause_reuse_pages && !reuse_paused_.exchange(true)) {
     generation_.fetch_add(1, std::memory_order_release);
     release_idle_snapshots();
   }
-  const int mode = restart ? SQLITE_CHECKPOINT_RESTART : SQLITE_CHECKPOINT_PASSIVE;
   int log_frames = 0;
   int checkpointed = 0;
-  restarting_ = restart;
-  const int rc = sqlite3_wal_checkpoint_v2(writer_->handle(), nullptr, mode, &log_frames, &checkpointed);
-  restarting_ = false;
-  if (restart) {
-    // A reader held on (a long export, say): try again after another stretch of
-    // log rather than stalling every commit on it.
-    restart_pages_ = rc == SQLITE_OK ? default_restart_pages : restart_pages_ + default_restart_pages;
-  }
-  wal_pages_ = 0;
+  sqlite3_wal_checkpoint_v2(writer_->handle(), nullptr, SQLITE_CHECKPOINT_PASSIVE, &log_frames, &checkpointed);
 }
 
 void Store::end_snapshot(Reader& r) const {
@@ -175,7 +165,8 @@ Store::ReaderLease::ReaderLease(Store& store, Reader reader)
     : store_(store), reader_(std::move(reader)), exceptions_at_start_(std::uncaught_exceptions()) {
   const std::uint64_t now = store_.generation_.load(std::memory_order_acquire);
   if (reader_.snapshot_generation && *reader_.snapshot_generation != now) store_.end_snapshot(reader_);
-  if (store_.reuse_snapshots_ && !reader_.snapshot_generation) {
+  if (store_.reuse_snapshots_ && !store_.reuse_paused_.load(std::memory_order_relaxed) &&
+      !reader_.snapshot_generation) {
     // The generation is read before the snapshot is taken (at the first SELECT), so
     // a commit in between makes the snapshot newer than recorded, never older.
     reader_.conn->cached("BEGIN").run();
@@ -189,7 +180,9 @@ Store::ReaderLease::~ReaderLease() {
     const bool failed = std::uncaught_exceptions() > exceptions_at_start_;
     const bool stale = reader_.snapshot_generation &&
                        *reader_.snapshot_generation != store_.generation_.load(std::memory_order_acquire);
-    if (failed || stale || !store_.reuse_snapshots_) store_.end_snapshot(reader_);
+    if (failed || stale || !store_.reuse_snapshots_ || store_.reuse_paused_.load(std::memory_order_relaxed)) {
+      store_.end_snapshot(reader_);
+    }
     std::lock_guard lock(store_.readers_mutex_);
     store_.idle_readers_.push_back(std::move(reader_));
   } catch (...) {
@@ -212,20 +205,6 @@ Store::ReaderLease Store::lease_reader() {
 
 // After a commit, idle readers let go of their old snapshots so that the WAL can be
 // checkpointed and restarted; readers in use do so when they are next leased.
-// The writer waits on readers only in a RESTART checkpoint (readers never block a
-// WAL writer otherwise). Each retry makes readers take their locks again, so that
-// one that started while the log was still being copied lets go of it.
-int Store::writer_busy(void* self, int attempts) {
-  auto* store = static_cast<Store*>(self);
-  constexpr auto pause = std::chrono::milliseconds(1);
-  const auto limit = store->restarting_ ? std::chrono::milliseconds(200) : store->options_.busy_timeout;
-  if (attempts * pause >= limit) return 0;
-  store->generation_.fetch_add(1, std::memory_order_release);
-  store->release_idle_snapshots();
-  std::this_thread::sleep_for(pause);
-  return 1;
-}
-
 void Store::release_idle_snapshots() {
   std::lock_guard lock(readers_mutex_);
   for (auto it = idle_readers_.begin(); it != idle_readers_.end();) {

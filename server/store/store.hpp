@@ -99,7 +99,6 @@ class Store {
   void end_snapshot(Reader& r) const;
   void release_idle_snapshots();
   void checkpoint_if_due();
-  static int writer_busy(void* self, int attempts);
   void run_batch(std::vector<std::unique_ptr<Job>>& batch);
   ReaderLease lease_reader();
   std::unique_ptr<Connection> open_connection(bool writer) const;
@@ -119,9 +118,7 @@ class Store {
   std::atomic<std::uint64_t> generation_{0};  // commits so far
   bool reuse_snapshots_ = false;              // only in WAL mode, where readers never block the writer
   int wal_pages_ = 0;                         // WAL size after the last commit (writer thread)
-  static constexpr int default_restart_pages = 4000;
-  int restart_pages_ = default_restart_pages;  // WAL size at which a RESTART checkpoint is tried
-  bool restarting_ = false;                    // a RESTART checkpoint is waiting for readers
+  std::atomic<bool> reuse_paused_{false};     // the log is long: readers keep no snapshot
   std::mutex readers_mutex_;
   std::vector<Reader> idle_readers_;
 };
