@@ -244,6 +244,20 @@ analysis::AeroModelPtr grid_truth(const std::vector<analysis::TestPoint>& points
   return std::make_shared<analysis::BuildupModel>(std::vector<analysis::BuildupTerm>{std::move(term)});
 }
 
+analysis::AeroModelPtr truth_for(const RunSpec& spec, const std::vector<std::string>& components,
+                                 const std::function<std::vector<analysis::TestPoint>()>& dataset_points) {
+  if (spec.kind != PointKind::wind_on) return nullptr;
+  switch (spec.truth.kind) {
+    case TruthSpec::Kind::gtm_t2:
+      return gtm_t2_truth();
+    case TruthSpec::Kind::analytic:
+      return analytic_truth(components.empty() ? std::vector<std::string>{"B", "W", "H", "V"} : components);
+    case TruthSpec::Kind::dataset:
+      return grid_truth(dataset_points());
+  }
+  return nullptr;
+}
+
 json::object to_json(const BalanceCalibration& c) {
   return {{"interactions", matrix(c.interactions)}, {"second_order", matrix(c.second_order)}};
 }

@@ -6,6 +6,7 @@
 #include <boost/json/value.hpp>
 
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -66,6 +67,12 @@ analysis::AeroModelPtr analytic_truth(const std::vector<std::string>& components
 // A stored dataset as truth: its points must fill an α × β × Ω̄ grid (it is then
 // interpolated like any table); controls are those the dataset was measured at.
 analysis::AeroModelPtr grid_truth(const std::vector<analysis::TestPoint>& points);
+
+// The truth a wind-on run measures (none for a tare run): the GTM T2, the analytic
+// aircraft with the configuration's components, or a stored dataset's points
+// (fetched only when needed).
+analysis::AeroModelPtr truth_for(const RunSpec& spec, const std::vector<std::string>& components,
+                                 const std::function<std::vector<analysis::TestPoint>()>& dataset_points);
 
 // Balance calibration as JSON ({"interactions": 6×6, "second_order": 6×6}).
 boost::json::object to_json(const BalanceCalibration& c);

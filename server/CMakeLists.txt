@@ -1,4 +1,7 @@
+add_subdirectory(json)
 add_subdirectory(store)
+add_subdirectory(events)
+add_subdirectory(runs)
 add_subdirectory(asio)
 add_subdirectory(api)
 add_subdirectory(net)

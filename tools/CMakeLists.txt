@@ -1,2 +1,3 @@
 add_subdirectory(client)
 add_subdirectory(rotaryctl)
+add_subdirectory(rig-sim)

@@ -12,12 +12,13 @@ add_library(rotary_api
   handlers_admin.cpp
   handlers_aircraft.cpp
   handlers_datasets.cpp
+  handlers_events.cpp
   handlers_import.cpp
+  handlers_runs.cpp
   handlers_system.cpp
   http_types.cpp
   json_codec.cpp
   json_input.cpp
-  json_text.cpp
   metrics.cpp
   problem.cpp
   router.cpp
@@ -26,6 +27,6 @@ add_library(rotary_api
 add_library(rotary::api ALIAS rotary_api)
 target_include_directories(rotary_api PUBLIC "${PROJECT_SOURCE_DIR}")
 target_link_libraries(rotary_api
-  PUBLIC rotary::store rotary::analysis Boost::json spdlog::spdlog
+  PUBLIC rotary::json_text rotary::store rotary::runs rotary::events rotary::analysis Boost::json spdlog::spdlog
   PRIVATE rotary_api_assets OpenSSL::Crypto)
 rotary_configure_target(rotary_api)

@@ -1,7 +1,7 @@
 #pragma once
 // Small helpers shared by the handler files.
 #include <boost/json/object.hpp>
-#include "server/api/json_text.hpp"
+#include "server/json/json_text.hpp"
 
 #include <string>
 #include <vector>
@@ -49,5 +49,7 @@ void add_aircraft_routes(std::vector<Route>& routes);
 void add_import_routes(std::vector<Route>& routes);
 void add_dataset_routes(std::vector<Route>& routes);
 void add_admin_routes(std::vector<Route>& routes);
+void add_run_routes(std::vector<Route>& routes);
+void add_event_routes(std::vector<Route>& routes);
 
 }  // namespace rotary::api

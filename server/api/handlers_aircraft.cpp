@@ -1,5 +1,10 @@
 // Aircraft, mass cases and configurations.
+#include <boost/json/parse.hpp>
+#include <boost/json/serialize.hpp>
+
+#include "acquisition/run_spec.hpp"
 #include "server/api/handler_support.hpp"
+#include "server/runs/run_json.hpp"
 #include "server/store/aircraft_repository.hpp"
 #include "server/store/dataset_repository.hpp"
 #include "server/store/store.hpp"
@@ -100,16 +105,70 @@ Response delete_mass_case(Services& s, const RouteContext& ctx) {
   return no_content();
 }
 
+double positive(FieldReader& r, std::string_view key, double fallback) {
+  if (!r.has(key)) return fallback;
+  const double v = r.number(key);
+  if (v <= 0.0) throw invalid_field(r.path_of(key), "must be positive");
+  return v;
+}
+
+acquisition::Vector3 position(FieldReader& r, std::string_view key, const acquisition::Vector3& fallback) {
+  const auto* v = r.optional_value(key);
+  if (v == nullptr) return fallback;
+  const auto p = r.number_array(key, 3);
+  if (p.size() != 3) throw invalid_field(r.path_of(key), "must be [x, y, z] in metres");
+  const acquisition::Vector3 out(p[0], p[1], p[2]);
+  if (out.norm() > 10.0) throw invalid_field(r.path_of(key), "is more than 10 m from the MRC");
+  return out;
+}
+
+// Model-scale geometry: each member given replaces the default for the aircraft.
+acquisition::ModelGeometry read_model(FieldReader r, const analysis::ReferenceGeometry& aircraft) {
+  acquisition::ModelGeometry g = acquisition::default_model_geometry(aircraft);
+  g.span_m = positive(r, "span_m", g.span_m);
+  g.area_m2 = positive(r, "area_m2", g.area_m2);
+  g.chord_m = positive(r, "chord_m", g.chord_m);
+  if (r.has("mrc_x_frac_chord")) g.mrc_x_frac_chord = r.number("mrc_x_frac_chord");
+  g.balance_centre_m = position(r, "balance_centre_m", g.balance_centre_m);
+  g.mass_kg = positive(r, "mass_kg", g.mass_kg);
+  g.cg_m = position(r, "cg_m", g.cg_m);
+  if (r.has("inertia_kg_m2")) {
+    FieldReader i = r.object("inertia_kg_m2");
+    g.inertia_kg_m2(0, 0) = positive(i, "ixx", g.inertia_kg_m2(0, 0));
+    g.inertia_kg_m2(1, 1) = positive(i, "iyy", g.inertia_kg_m2(1, 1));
+    g.inertia_kg_m2(2, 2) = positive(i, "izz", g.inertia_kg_m2(2, 2));
+    if (i.has("ixz")) g.inertia_kg_m2(0, 2) = g.inertia_kg_m2(2, 0) = -i.number("ixz");
+    i.finish();
+    const double ixx = g.inertia_kg_m2(0, 0), iyy = g.inertia_kg_m2(1, 1), izz = g.inertia_kg_m2(2, 2);
+    if (ixx + iyy < izz || iyy + izz < ixx || ixx + izz < iyy) {
+      throw invalid_field("model.inertia_kg_m2", "violates the triangle inequality of a rigid body");
+    }
+  }
+  r.finish();
+  return g;
+}
+
 Response create_configuration(Services& s, const RouteContext& ctx) {
   const Id aircraft_id = ctx.id("id");
-  const ConfigurationInput in = read_configuration(parse_json_body(ctx.http));
+  const auto body = parse_json_body(ctx.http);
+  const boost::json::value* model = body.is_object() ? body.as_object().if_contains("model") : nullptr;
+  boost::json::value rest = body;
+  if (model) rest.as_object().erase("model");
+  const ConfigurationInput in = read_configuration(rest);
   const Id id = s.store.write([&](Connection& c) {
-    require_aircraft(c, aircraft_id);
+    const auto aircraft = store::find_aircraft(c, aircraft_id);
+    if (!aircraft) throw not_found("aircraft " + std::to_string(aircraft_id) + " does not exist");
+    std::optional<std::string> model_json;
+    if (model) {
+      const boost::json::value wrapped{{"model", *model}};
+      FieldReader top(wrapped, "");
+      model_json = boost::json::serialize(acquisition::to_json(read_model(top.object("model"), aircraft->reference)));
+    }
     if (const auto existing = store::find_configuration_by_name(c, aircraft_id, in.name)) {
       throw conflict("aircraft " + std::to_string(aircraft_id) + " already has a configuration named '" + in.name + "'",
                      {{"id", existing->id}});
     }
-    const Id cfg_id = store::insert_configuration(c, aircraft_id, in.name, in.components);
+    const Id cfg_id = store::insert_configuration(c, aircraft_id, in.name, in.components, model_json);
     store::append_audit(c, audit_entry(ctx, "configuration.create", "configurations/" + std::to_string(cfg_id),
                                        {{"aircraft_id", aircraft_id}, {"name", in.name}}));
     return cfg_id;
@@ -123,6 +182,9 @@ Response get_configuration(Services& s, const RouteContext& ctx) {
     const auto cfg = store::find_configuration(c, id);
     if (!cfg) throw not_found("configuration " + std::to_string(id) + " does not exist");
     boost::json::object o = to_json(*cfg);
+    const auto aircraft = store::find_aircraft(c, cfg->aircraft_id);
+    o["model"] = acquisition::to_json(runs::model_geometry_of(cfg->model_json, aircraft->reference));
+    o["model_is_default"] = !cfg->model_json.has_value();
     boost::json::array datasets;
     for (const auto& d : store::list_datasets(c, cfg->aircraft_id)) {
       if (d.configuration_id == id) datasets.push_back(to_json(d));

@@ -35,12 +35,25 @@ struct Request {
 // piece to `out` and returns false after the last one.
 using BodyWriter = std::function<bool(std::string& out)>;
 
+// A body that goes on as long as the client listens (server-sent events): the
+// session takes what is ready, writes it, and waits for the waker.
+class EventFeed {
+ public:
+  virtual ~EventFeed() = default;
+  // Appends what is ready to `out`; false once the feed has ended.
+  virtual bool next(std::string& out) = 0;
+  // Called from any thread when next() has something, or the end, to give. Must not block.
+  virtual void on_ready(std::function<void()> waker) = 0;
+  virtual void close() = 0;
+};
+
 struct Response {
   int status = 200;
   std::string content_type = "application/json";
   std::vector<Header> headers;
   std::string body;
   BodyWriter stream;  // when set, the body is streamed (chunked) and `body` is unused
+  std::shared_ptr<EventFeed> events;  // when set, an endless stream of events
   std::string route;  // the route pattern that answered, for metrics ("" if none)
 
   Response& with_header(std::string name, std::string value) {

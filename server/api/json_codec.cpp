@@ -1,6 +1,8 @@
 #include "server/api/json_codec.hpp"
 
-#include "server/api/json_text.hpp"
+#include "server/runs/run_json.hpp"
+
+#include "server/json/json_text.hpp"
 
 #include <algorithm>
 
@@ -80,29 +82,16 @@ boost::json::object to_json(const store::DatasetRecord& d) {
 
 boost::json::object to_json(const store::StoredPoint& sp) {
   const auto& p = sp.point;
-  const auto& c = p.coefficients;
   boost::json::object o{{"seq", sp.seq},
                         {"alpha_deg", p.alpha_deg},
                         {"beta_deg", p.beta_deg},
                         {"omega_b_2v", p.omega_b_2v},
                         {"de_deg", p.controls.de_deg},
                         {"da_deg", p.controls.da_deg},
-                        {"dr_deg", p.controls.dr_deg},
-                        {"CX", c.cx},
-                        {"CY", c.cy},
-                        {"CZ", c.cz},
-                        {"Cl", c.cl},
-                        {"Cm", c.cm},
-                        {"Cn", c.cn},
-                        {"CL", p.lift_drag.c_lift},
-                        {"CD", p.lift_drag.c_drag},
-                        {"flags", sp.flags}};
-  if (p.uncertainty) {
-    const auto& u = *p.uncertainty;
-    o["uncertainty"] = {{"CX", u[0]}, {"CY", u[1]}, {"CZ", u[2]}, {"Cl", u[3]}, {"Cm", u[4]}, {"Cn", u[5]}};
-  } else {
-    o["uncertainty"] = nullptr;
-  }
+                        {"dr_deg", p.controls.dr_deg}};
+  runs::add_coefficients(o, p);
+  o["flags"] = sp.flags;
+  o["flag_names"] = runs::flag_list(sp.flags);
   o["source"] = sp.source;
   o["measured_at"] = sp.measured_at;
   return o;

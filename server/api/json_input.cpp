@@ -108,6 +108,25 @@ const boost::json::value& FieldReader::required(std::string_view key) {
   return *v;
 }
 
+std::vector<double> FieldReader::number_array(std::string_view key, std::size_t max_size) {
+  const auto& v = required(key);
+  if (!v.is_array()) throw invalid_field(path_of(key), "must be an array of numbers, not " + std::string(kind_name(v)));
+  const auto& a = v.get_array();
+  if (a.empty()) throw invalid_field(path_of(key), "must not be empty");
+  if (a.size() > max_size) throw invalid_field(path_of(key), "has more than " + std::to_string(max_size) + " values");
+  std::vector<double> out;
+  out.reserve(a.size());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    const auto& e = a[i];
+    const std::string where = path_of(key) + "[" + std::to_string(i) + "]";
+    if (!e.is_number()) throw invalid_field(where, "must be a number, not " + std::string(kind_name(e)));
+    const double d = e.to_number<double>();
+    if (!std::isfinite(d)) throw invalid_field(where, "must be a finite number");
+    out.push_back(d);
+  }
+  return out;
+}
+
 const boost::json::value* FieldReader::optional_value(std::string_view key) {
   if (std::find(seen_.begin(), seen_.end(), key) == seen_.end()) seen_.emplace_back(key);
   return object_->if_contains(key);

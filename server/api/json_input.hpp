@@ -34,6 +34,8 @@ class FieldReader {
   std::string string(std::string_view key);  // non-empty
   std::optional<std::string> optional_string(std::string_view key);
   std::vector<std::string> string_array(std::string_view key);
+  // A non-empty array of finite numbers; errors name the element ("matrix.alpha_deg[2]").
+  std::vector<double> number_array(std::string_view key, std::size_t max_size);
   FieldReader object(std::string_view key);
   const boost::json::value* optional_value(std::string_view key);
   // Rejects any member not read so far: a typo must not pass for a default.

@@ -1,6 +1,6 @@
 #include "server/api/problem.hpp"
 
-#include "server/api/json_text.hpp"
+#include "server/json/json_text.hpp"
 
 namespace rotary::api {
 

@@ -54,6 +54,13 @@ bool Permission::allows(store::Role r) const {
   return false;
 }
 
+const std::string& RouteContext::param(std::string_view name) const {
+  for (const auto& [k, v] : params_) {
+    if (k == name) return v;
+  }
+  throw std::logic_error("route has no parameter " + std::string(name));
+}
+
 store::Id RouteContext::id(std::string_view name) const {
   for (const auto& [k, v] : params_) {
     if (k != name) continue;

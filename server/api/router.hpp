@@ -40,6 +40,8 @@ class RouteContext {
 
   // A path parameter that must be a positive integer id (404 otherwise: no such thing).
   [[nodiscard]] store::Id id(std::string_view name) const;
+  // A path parameter as it was given (decoded).
+  [[nodiscard]] const std::string& param(std::string_view name) const;
   [[nodiscard]] std::optional<std::string_view> query(std::string_view name) const { return target.param(name); }
 
   const Request& http;

@@ -9,6 +9,8 @@ std::vector<Route> api_routes() {
   add_import_routes(routes);
   add_dataset_routes(routes);
   add_admin_routes(routes);
+  add_run_routes(routes);
+  add_event_routes(routes);
   return routes;
 }
 

@@ -10,6 +10,12 @@ class logger;
 namespace rotary::store {
 class Store;
 }
+namespace rotary::runs {
+class RunManager;
+}
+namespace rotary::events {
+class EventHub;
+}
 
 namespace rotary::api {
 
@@ -22,6 +28,9 @@ struct Services {
   Metrics& metrics;
   std::shared_ptr<spdlog::logger> log;
   std::string version;
+  // Runs and live events; absent in tests of the other routes (the routes then answer 503).
+  runs::RunManager* runs = nullptr;
+  events::EventHub* events = nullptr;
 };
 
 }  // namespace rotary::api

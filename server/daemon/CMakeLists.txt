@@ -8,7 +8,7 @@ add_library(rotary::daemon ALIAS rotary_daemon)
 target_include_directories(rotary_daemon PUBLIC "${PROJECT_SOURCE_DIR}")
 target_compile_definitions(rotary_daemon PRIVATE ROTARY_VERSION="${PROJECT_VERSION}")
 target_link_libraries(rotary_daemon
-  PUBLIC rotary::net rotary::api rotary::store spdlog::spdlog
+  PUBLIC rotary::net rotary::api rotary::runs rotary::store spdlog::spdlog
   PRIVATE Boost::program_options Boost::json)
 rotary_configure_target(rotary_daemon)
 

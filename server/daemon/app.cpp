@@ -3,7 +3,7 @@
 #include <spdlog/spdlog.h>
 
 #include <boost/json/object.hpp>
-#include "server/api/json_text.hpp"
+#include "server/json/json_text.hpp"
 
 #include <csignal>
 #include <cstdio>
@@ -13,7 +13,10 @@
 #include "server/api/router.hpp"
 #include "server/daemon/data_dir.hpp"
 #include "server/daemon/logging.hpp"
+#include "server/events/event_hub.hpp"
+#include "server/net/acquisition_server.hpp"
 #include "server/net/http_server.hpp"
+#include "server/runs/run_manager.hpp"
 #include "server/net/io_runtime.hpp"
 #include "server/store/migrations.hpp"
 #include "server/store/store.hpp"
@@ -78,7 +81,11 @@ int run_daemon(const DaemonOptions& o) {
     api::TokenRegistry tokens;
     bootstrap_tokens(store, tokens, *dir, *logs.main);
     api::Metrics metrics;
-    api::Services services{store, tokens, metrics, logs.main, ROTARY_VERSION};
+    events::EventHub hub;
+    runs::RunManagerOptions run_options;
+    run_options.raw_retention_days = o.raw_retention_days;
+    runs::RunManager run_manager(store, hub, logs.acquisition, run_options);
+    api::Services services{store, tokens, metrics, logs.main, ROTARY_VERSION, &run_manager, &hub};
     const api::Router router(services, api::api_routes());
 
     net::IoRuntime io(o.io_threads);
@@ -98,10 +105,18 @@ int run_daemon(const DaemonOptions& o) {
                          r.remote);
         },
         logs.http);
+    net::AcquisitionServerOptions acq_options;
+    acq_options.address = o.acquisition.address;
+    acq_options.port = o.acquisition.port;
+    acq_options.ingest_threads = o.ingest_threads;
+    acq_options.server_name = std::string("rotaryd ") + ROTARY_VERSION;
+    net::AcquisitionServer acquisition(io, run_manager, acq_options, logs.acquisition);
     std::atomic<bool> stopping{false};
     auto stop = [&] {
       if (stopping.exchange(true)) return;
       logs.main->info("stopping: no new connections; waiting up to {} ms for requests in flight", o.shutdown_grace_ms);
+      acquisition.shutdown();
+      hub.close_all();
       http.shutdown(std::chrono::milliseconds(o.shutdown_grace_ms), [&](bool clean) {
         if (!clean) logs.main->warn("requests still running at the end of the grace period were cut off");
         io.stop();
@@ -112,6 +127,15 @@ int run_daemon(const DaemonOptions& o) {
       logs.main->info("signal {} received", sig);
       stop();
     });
+    std::uint16_t acquisition_port = 0;
+    try {
+      acquisition_port = acquisition.start();
+    } catch (const std::exception& e) {
+      logs.main->critical("cannot listen for rigs on {}:{}: {}", o.acquisition.address, o.acquisition.port, e.what());
+      return 1;
+    }
+    dir->write_acquisition_port(acquisition_port);
+    run_manager.start();
     std::uint16_t port = 0;
     try {
       port = http.start();
@@ -122,10 +146,13 @@ int run_daemon(const DaemonOptions& o) {
     dir->write_port(port);
     const std::string url = "http://" + o.http.address + ":" + std::to_string(port);
     logs.main->info("rotaryd {} serving {} (data {})", ROTARY_VERSION, url, dir->root().string());
-    std::printf("rotaryd: listening on %s\n", url.c_str());
+    logs.main->info("rigs connect to {}:{}", o.acquisition.address, acquisition_port);
+    std::printf("rotaryd: listening on %s (rigs on %s:%u)\n", url.c_str(), o.acquisition.address.c_str(),
+                static_cast<unsigned>(acquisition_port));
     std::fflush(stdout);
 
     io.run();
+    run_manager.stop();
     dir->remove_port();
     store.stop();
     logs.main->info("stopped; database closed");

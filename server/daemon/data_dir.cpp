@@ -76,9 +76,14 @@ void DataDir::write_port(std::uint16_t port) const {
   write_file_atomically(port_file(), std::to_string(port) + "\n", 0644);
 }
 
+void DataDir::write_acquisition_port(std::uint16_t port) const {
+  write_file_atomically(acquisition_port_file(), std::to_string(port) + "\n", 0644);
+}
+
 void DataDir::remove_port() const {
   std::error_code ec;
   std::filesystem::remove(port_file(), ec);
+  std::filesystem::remove(acquisition_port_file(), ec);
 }
 
 void DataDir::write_private(const std::filesystem::path& file, const std::string& content) const {

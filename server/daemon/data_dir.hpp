@@ -26,9 +26,12 @@ class DataDir {
   [[nodiscard]] std::filesystem::path database() const { return root_ / "rotary.db"; }
   [[nodiscard]] std::filesystem::path log_dir() const { return root_ / "log"; }
   [[nodiscard]] std::filesystem::path port_file() const { return root_ / "rotaryd.port"; }
+  // Written before the HTTP port file: whoever sees that one finds this one too.
+  [[nodiscard]] std::filesystem::path acquisition_port_file() const { return root_ / "rotaryd.acquisition-port"; }
   [[nodiscard]] std::filesystem::path tokens_file() const { return root_ / "tokens.json"; }
 
   void write_port(std::uint16_t port) const;
+  void write_acquisition_port(std::uint16_t port) const;
   void remove_port() const;
   // Writes the file with mode 0600 (atomically: a reader never sees half of it).
   void write_private(const std::filesystem::path& file, const std::string& content) const;

@@ -46,7 +46,8 @@ Loggers make_loggers(const std::filesystem::path& log_dir, const std::string& le
   l.main = make("rotaryd");
   l.http = make("http");
   l.store = make("store");
-  l.flusher = std::make_shared<PeriodicFlusher>(std::vector{l.main, l.http, l.store}, std::chrono::seconds(1));
+  l.acquisition = make("acquisition");
+  l.flusher = std::make_shared<PeriodicFlusher>(std::vector{l.main, l.http, l.store, l.acquisition}, std::chrono::seconds(1));
   return l;
 }
 

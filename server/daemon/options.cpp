@@ -44,7 +44,10 @@ ParsedCommandLine parse_command_line(int argc, const char* const* argv) {
       ("handler-threads", po::value<int>(), "threads running request handlers (default: one per core, at least 2)")  //
       ("shutdown-grace-ms", po::value<int>(), "how long in-flight requests may take at shutdown (default 10000)")    //
       ("header-timeout-ms", po::value<int>(), "time allowed for a request header (default 10000)")                   //
-      ("idle-timeout-ms", po::value<int>(), "keep-alive connections idle longer are closed (default 60000)");
+      ("idle-timeout-ms", po::value<int>(), "keep-alive connections idle longer are closed (default 60000)")         //
+      ("ingest-threads", po::value<int>(), "threads decoding, reducing and storing rig streams (default 2)")         //
+      ("raw-retention-days", po::value<int>(),
+       "drop the raw sample blocks of runs finished this many days ago (default 0: keep them)");
   po::options_description cli_only("Command line only");
   cli_only.add_options()                                                   //
       ("config", po::value<std::string>(), "read options from this file")  //
@@ -125,6 +128,10 @@ ParsedCommandLine parse_command_line(int argc, const char* const* argv) {
   if (vm.count("shutdown-grace-ms")) o.shutdown_grace_ms = vm["shutdown-grace-ms"].as<int>();
   if (vm.count("header-timeout-ms")) o.header_timeout_ms = vm["header-timeout-ms"].as<int>();
   if (vm.count("idle-timeout-ms")) o.idle_timeout_ms = vm["idle-timeout-ms"].as<int>();
+  if (vm.count("ingest-threads")) o.ingest_threads = vm["ingest-threads"].as<int>();
+  if (vm.count("raw-retention-days")) o.raw_retention_days = vm["raw-retention-days"].as<int>();
+  if (o.ingest_threads < 1 || o.ingest_threads > 64) return fail("--ingest-threads must be 1 to 64");
+  if (o.raw_retention_days < 0) return fail("--raw-retention-days must be 0 (keep) or a number of days");
   if (o.header_timeout_ms < 1) return fail("--header-timeout-ms must be positive");
   if (o.idle_timeout_ms < 1) return fail("--idle-timeout-ms must be positive");
   if (o.io_threads < 1 || o.io_threads > 64) return fail("--io-threads must be 1 to 64");

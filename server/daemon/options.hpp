@@ -27,6 +27,8 @@ struct DaemonOptions {
   int shutdown_grace_ms = 10'000;
   int header_timeout_ms = 10'000;  // a request's header must arrive within this
   int idle_timeout_ms = 60'000;    // a kept-alive connection may wait this long for the next request
+  int ingest_threads = 2;          // decode, reduce and store rig streams
+  int raw_retention_days = 0;      // raw sample blocks of finished runs are dropped after this; 0 keeps them
 };
 
 struct ParsedCommandLine {

@@ -128,6 +128,7 @@ class Session : public std::enable_shared_from_this<Session> {
     asio::dispatch(stream_.get_executor(), [self = shared_from_this()] {
       self->closing_ = true;
       if (self->idle_) self->stream_.close();
+      if (self->event_timer_) self->event_timer_->cancel();  // an event stream ends
     });
   }
   void force_close() {
@@ -140,6 +141,8 @@ class Session : public std::enable_shared_from_this<Session> {
   // Moves the body out of `resp`.
   asio::awaitable<void> write(api::Response& resp, bool keep_alive, const std::string& request_id);
   asio::awaitable<void> write_streamed(const api::Response& resp, bool keep_alive, const std::string& request_id);
+  asio::awaitable<void> write_events(const api::Response& resp, const std::string& request_id);
+  asio::awaitable<void> write_piece(std::string_view piece, bool chunked);
   void record(const api::Request& req, const api::Response& resp, Clock::time_point t0);
   api::Response problem(int status, std::string_view slug, std::string_view title, std::string_view detail) {
     return api::problem_response(status, slug, title, detail);
@@ -153,6 +156,7 @@ class Session : public std::enable_shared_from_this<Session> {
   bool closing_ = false;
   unsigned version_ = 11;  // of the request being answered
   bool head_ = false;      // answering HEAD: headers only
+  std::shared_ptr<asio::steady_timer> event_timer_;  // while serving an event stream
 };
 
 void HttpServer::Impl::add(const std::shared_ptr<Session>& s) {
@@ -290,6 +294,11 @@ asio::awaitable<bool> Session::serve_one(bool first) {
   };
   api::Response resp = co_await asio::co_spawn(server_->handlers, std::move(handle), asio::use_awaitable);
   const bool keep = keep_alive_requested && !closing_ && !server_->stopping.load();
+  if (resp.events) {
+    co_await write_events(resp, req.request_id);
+    record(req, resp, t0);
+    co_return false;
+  }
   if (resp.stream) {
     co_await write_streamed(resp, keep, req.request_id);
     if (version_ < 11) co_return false;
@@ -364,6 +373,66 @@ asio::awaitable<void> Session::write_streamed(const api::Response& resp, bool ke
     stream_.expires_after(server_->options.write_timeout);
     const auto last = http::make_chunk_last();
     auto [lec, ln] = co_await asio::async_write(stream_, last, use_tuple);
+    if (lec) throw boost::system::system_error(lec, "write last chunk");
+  }
+}
+
+asio::awaitable<void> Session::write_piece(std::string_view piece, bool chunked) {
+  stream_.expires_after(server_->options.write_timeout);
+  boost::system::error_code ec;
+  if (chunked) {
+    std::tie(ec, std::ignore) = co_await asio::async_write(stream_, http::make_chunk(asio::buffer(piece)), use_tuple);
+  } else {
+    std::tie(ec, std::ignore) = co_await asio::async_write(stream_, asio::buffer(piece), use_tuple);
+  }
+  if (ec) throw boost::system::system_error(ec, "write event");
+}
+
+// Server-sent events: what the feed has ready is written as it comes; a comment
+// line every 15 s keeps proxies from closing the connection and finds a client that
+// has gone. The stream ends when the feed does (a client too slow for its queue),
+// when the client goes, or at shutdown.
+asio::awaitable<void> Session::write_events(const api::Response& resp, const std::string& request_id) {
+  struct CloseFeed {
+    const std::shared_ptr<api::EventFeed>& feed;
+    ~CloseFeed() { feed->close(); }
+  } close_feed{resp.events};
+  const bool chunked = version_ >= 11;
+  http::response<http::empty_body> out{static_cast<http::status>(resp.status), version_};
+  out.set(http::field::server, "rotaryd");
+  out.set("x-request-id", request_id);
+  out.set(http::field::content_type, resp.content_type);
+  for (const auto& h : resp.headers) out.set(h.name, h.value);
+  out.keep_alive(false);
+  out.chunked(chunked);
+  http::response_serializer<http::empty_body> sr{out};
+  stream_.expires_after(server_->options.write_timeout);
+  auto [hec, hn] = co_await http::async_write_header(stream_, sr, use_tuple);
+  if (hec) throw boost::system::system_error(hec, "write header");
+  if (head_) co_return;
+  auto timer = std::make_shared<asio::steady_timer>(stream_.get_executor());
+  event_timer_ = timer;
+  // The waker runs on the publisher's thread: it only posts a cancel to our strand.
+  // Between next() and the wait nothing yields, so a wake is never lost.
+  resp.events->on_ready([weak = std::weak_ptr(timer), exec = stream_.get_executor()] {
+    asio::post(exec, [weak] {
+      if (auto t = weak.lock()) t->cancel();
+    });
+  });
+  std::string chunk;
+  for (;;) {
+    chunk.clear();
+    const bool live = resp.events->next(chunk);
+    if (!chunk.empty()) co_await write_piece(chunk, chunked);
+    if (!live || closing_ || server_->stopping.load()) break;
+    timer->expires_after(std::chrono::seconds(15));
+    auto [ec] = co_await timer->async_wait(use_tuple);
+    if (!ec) co_await write_piece(": keep-alive\n\n", chunked);
+  }
+  event_timer_.reset();
+  if (chunked) {
+    stream_.expires_after(server_->options.write_timeout);
+    auto [lec, ln] = co_await asio::async_write(stream_, http::make_chunk_last(), use_tuple);
     if (lec) throw boost::system::system_error(lec, "write last chunk");
   }
 }

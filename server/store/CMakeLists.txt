@@ -4,10 +4,12 @@ add_library(rotary_store
   aircraft_repository.cpp
   dataset_repository.cpp
   migrations.cpp
+  run_repository.cpp
   sqlite.cpp
   store.cpp
   token_repository.cpp)
 add_library(rotary::store ALIAS rotary_store)
 target_include_directories(rotary_store PUBLIC "${PROJECT_SOURCE_DIR}")
-target_link_libraries(rotary_store PUBLIC rotary::analysis rotary::schema SQLite::SQLite3 Threads::Threads)
+target_link_libraries(rotary_store PUBLIC rotary::analysis rotary::schema SQLite::SQLite3 Threads::Threads
+  PRIVATE Boost::json)
 rotary_configure_target(rotary_store)

@@ -67,10 +67,11 @@ std::vector<std::string> split_components(const std::string& text) {
   return out;
 }
 
-constexpr const char* configuration_columns = "id, aircraft_id, name, components, created_at";
+constexpr const char* configuration_columns = "id, aircraft_id, name, components, created_at, model_json";
 
 ConfigurationRecord read_configuration(const Statement& st) {
-  return {st.get_int64(0), st.get_int64(1), st.get_text(2), split_components(st.get_text(3)), st.get_text(4)};
+  return {st.get_int64(0), st.get_int64(1), st.get_text(2), split_components(st.get_text(3)), st.get_text(4),
+          st.get_optional_text(5)};
 }
 
 }  // namespace
@@ -138,9 +139,9 @@ bool delete_mass_case(Connection& c, Id id) {
 }
 
 Id insert_configuration(Connection& c, Id aircraft_id, const std::string& name,
-                        const std::vector<std::string>& components) {
-  auto& st = c.cached("INSERT INTO configuration(aircraft_id, name, components) VALUES (?,?,?)");
-  st.bind(1, aircraft_id).bind(2, name).bind(3, join_components(components)).run();
+                        const std::vector<std::string>& components, const std::optional<std::string>& model_json) {
+  auto& st = c.cached("INSERT INTO configuration(aircraft_id, name, components, model_json) VALUES (?,?,?,?)");
+  st.bind(1, aircraft_id).bind(2, name).bind(3, join_components(components)).bind(4, model_json).run();
   return c.last_insert_rowid();
 }
 

@@ -21,7 +21,8 @@ bool update_mass_case(Connection& c, Id id, const analysis::MassCase& mc);  // f
 bool delete_mass_case(Connection& c, Id id);                                // false if absent
 
 Id insert_configuration(Connection& c, Id aircraft_id, const std::string& name,
-                        const std::vector<std::string>& components);
+                        const std::vector<std::string>& components,
+                        const std::optional<std::string>& model_json = std::nullopt);
 std::optional<ConfigurationRecord> find_configuration(Connection& c, Id id);
 std::optional<ConfigurationRecord> find_configuration_by_name(Connection& c, Id aircraft_id, const std::string& name);
 std::vector<ConfigurationRecord> list_configurations(Connection& c, Id aircraft_id);

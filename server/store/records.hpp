@@ -31,6 +31,7 @@ struct ConfigurationRecord {
   std::string name;
   std::vector<std::string> components;  // e.g. B, W, H, V
   std::string created_at;
+  std::optional<std::string> model_json;  // model-scale geometry; none: defaults from the aircraft
 };
 
 struct DatasetRecord {

@@ -101,6 +101,12 @@ std::string Statement::get_text(int col) const {
   return p == nullptr ? std::string() : std::string(reinterpret_cast<const char*>(p), static_cast<std::size_t>(n));
 }
 
+std::span<const unsigned char> Statement::get_blob(int col) const {
+  const auto* data = static_cast<const unsigned char*>(sqlite3_column_blob(stmt_, col));
+  const auto size = static_cast<std::size_t>(sqlite3_column_bytes(stmt_, col));
+  return {data, data ? size : 0};
+}
+
 std::optional<double> Statement::get_optional_double(int col) const {
   return is_null(col) ? std::nullopt : std::optional<double>(get_double(col));
 }

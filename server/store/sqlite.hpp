@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <memory>
 #include <optional>
+#include <span>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -63,6 +64,8 @@ class Statement {
   [[nodiscard]] double get_double(int col) const;
   [[nodiscard]] std::int64_t get_int64(int col) const;
   [[nodiscard]] std::string get_text(int col) const;
+  // Valid until the next step or reset.
+  [[nodiscard]] std::span<const unsigned char> get_blob(int col) const;
   [[nodiscard]] std::optional<double> get_optional_double(int col) const;
   [[nodiscard]] std::optional<std::int64_t> get_optional_int64(int col) const;
   [[nodiscard]] std::optional<std::string> get_optional_text(int col) const;

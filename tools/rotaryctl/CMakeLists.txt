@@ -1,3 +1,10 @@
-add_executable(rotaryctl cli.cpp commands.cpp main.cpp)
-target_link_libraries(rotaryctl PRIVATE rotary::client Boost::json)
+# What rotaryctl and rotary-rig-sim share: options, token discovery, the session.
+add_library(rotary_cli cli.cpp)
+add_library(rotary::cli ALIAS rotary_cli)
+target_include_directories(rotary_cli PUBLIC "${PROJECT_SOURCE_DIR}")
+target_link_libraries(rotary_cli PUBLIC rotary::client Boost::json)
+rotary_configure_target(rotary_cli)
+
+add_executable(rotaryctl commands.cpp main.cpp)
+target_link_libraries(rotaryctl PRIVATE rotary::cli Boost::json)
 rotary_configure_target(rotaryctl)

@@ -1,7 +1,7 @@
 #include <gtest/gtest.h>
 
 #include "server/api/json_input.hpp"
-#include "server/api/json_text.hpp"
+#include "server/json/json_text.hpp"
 #include "server/api/problem.hpp"
 #include "server/api/url.hpp"
 

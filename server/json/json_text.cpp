@@ -1,4 +1,4 @@
-#include "server/api/json_text.hpp"
+#include "server/json/json_text.hpp"
 
 #include <boost/json/serialize.hpp>
 
@@ -6,7 +6,7 @@
 
 #include "analysis/number_text.hpp"
 
-namespace rotary::api {
+namespace rotary::json {
 namespace {
 
 void append_string(std::string& out, boost::json::string_view s) {
@@ -108,4 +108,4 @@ std::string to_json_text(const boost::json::value& v) {
   return out;
 }
 
-}  // namespace rotary::api
+}  // namespace rotary::json

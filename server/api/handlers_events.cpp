@@ -1,0 +1,62 @@
+// GET /api/v1/events: server-sent events (run state changes, reduced points, ...).
+#include "server/api/handler_support.hpp"
+#include "server/events/event_hub.hpp"
+
+#include <charconv>
+
+namespace rotary::api {
+namespace {
+
+// A bounded queue per client: this many events behind and it is dropped (it can
+// reconnect with Last-Event-ID and get what the hub still keeps).
+constexpr std::size_t client_queue_events = 1024;
+
+class SseFeed final : public EventFeed {
+ public:
+  explicit SseFeed(std::shared_ptr<events::Subscription> sub) : sub_(std::move(sub)) {}
+  bool next(std::string& out) override {
+    batch_.clear();
+    const bool live = sub_->take(batch_);
+    for (const auto& e : batch_) {
+      out += "id: " + std::to_string(e.id) + "\nevent: " + e.type + "\ndata: " + e.data + "\n\n";
+    }
+    if (!live && sub_->dropped()) out += "event: dropped\ndata: {\"reason\":\"the client fell behind\"}\n\n";
+    return live;
+  }
+  void on_ready(std::function<void()> waker) override { sub_->on_ready(std::move(waker)); }
+  void close() override { sub_->close(); }
+
+ private:
+  std::shared_ptr<events::Subscription> sub_;
+  std::vector<events::Event> batch_;
+};
+
+Response events_stream(Services& s, const RouteContext& ctx) {
+  if (s.events == nullptr) throw ApiError(503, "unavailable", "Service unavailable", "events are not available here");
+  std::optional<std::uint64_t> last_seen;
+  auto from = ctx.http.header("last-event-id");
+  if (!from) from = ctx.query("since");
+  if (from) {
+    std::uint64_t v = 0;
+    const auto res = std::from_chars(from->data(), from->data() + from->size(), v);
+    if (res.ec != std::errc{} || res.ptr != from->data() + from->size()) {
+      throw bad_request("Last-Event-ID (or since) must be an event id, not '" + std::string(*from) + "'");
+    }
+    last_seen = v;
+  }
+  Response r;
+  r.content_type = "text/event-stream";
+  r.with_header("cache-control", "no-store");
+  r.with_header("x-accel-buffering", "no");
+  r.events = std::make_shared<SseFeed>(s.events->subscribe(client_queue_events, last_seen));
+  return r;
+}
+
+}  // namespace
+
+void add_event_routes(std::vector<Route>& routes) {
+  routes.push_back({Method::get, "/api/v1/events", Permission::any_role(), 0,
+                    "Server-sent events: run state changes and reduced points", events_stream});
+}
+
+}  // namespace rotary::api

@@ -1,0 +1,339 @@
+// Runs (start, follow, abort, resume, reduce again) and rigs (balance calibration).
+#include <boost/json/parse.hpp>
+#include <boost/json/serialize.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+
+#include "acquisition/run_spec.hpp"
+#include "server/api/handler_support.hpp"
+#include "server/runs/run_json.hpp"
+#include "server/runs/run_manager.hpp"
+#include "server/store/aircraft_repository.hpp"
+#include "server/store/dataset_repository.hpp"
+#include "server/store/run_repository.hpp"
+#include "server/store/store.hpp"
+#include "server/store/token_repository.hpp"
+
+namespace rotary::api {
+namespace {
+
+using store::Connection;
+using store::Id;
+namespace acq = acquisition;
+
+constexpr std::size_t max_matrix_points = 20'000;
+
+runs::RunManager& run_manager(Services& s) {
+  if (s.runs == nullptr) throw ApiError(503, "unavailable", "Service unavailable", "runs are not available here");
+  return *s.runs;
+}
+
+std::vector<double> read_axis(FieldReader& m, std::string_view key, double lo, double hi) {
+  auto v = m.number_array(key, 1000);
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    if (v[i] < lo || v[i] > hi) {
+      throw invalid_field(m.path_of(key) + "[" + std::to_string(i) + "]",
+                          "must be within [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+    }
+  }
+  std::set<double> distinct(v.begin(), v.end());
+  if (distinct.size() != v.size()) throw invalid_field(m.path_of(key), "repeats a value");
+  return v;
+}
+
+bool valid_rig_id(const std::string& id) {
+  return !id.empty() && id.size() <= 64 && std::all_of(id.begin(), id.end(), [](unsigned char c) {
+    return std::isalnum(c) || c == '-' || c == '_' || c == '.';
+  });
+}
+
+template <class T>
+T ranged(FieldReader& r, std::string_view key, T fallback, double lo, double hi) {
+  if (!r.has(key)) return fallback;
+  const double v = std::is_integral_v<T> ? static_cast<double>(r.integer(key)) : r.number(key);
+  if (v < lo || v > hi) {
+    throw invalid_field(r.path_of(key), "must be within [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+  }
+  return static_cast<T>(v);
+}
+
+acq::RunSpec read_run_spec(const boost::json::value& body) {
+  FieldReader r(body, "");
+  acq::RunSpec s;
+  s.configuration_id = r.integer("configuration_id");
+  const auto kind = r.optional_string("kind").value_or("wind_on");
+  if (kind != "wind_on" && kind != "tare") throw invalid_field("kind", "must be \"wind_on\" or \"tare\"");
+  s.kind = kind == "tare" ? acq::PointKind::tare : acq::PointKind::wind_on;
+  if (r.has("controls")) s.controls = read_controls(r.object("controls"));
+  FieldReader m = r.object("matrix");
+  s.alpha_deg = read_axis(m, "alpha_deg", -90.0, 90.0);
+  s.beta_deg = read_axis(m, "beta_deg", -45.0, 45.0);
+  s.omega_b_2v = read_axis(m, "omega_b_2v", -1.0, 1.0);
+  m.finish();
+  if (s.alpha_deg.size() * s.beta_deg.size() * s.omega_b_2v.size() > max_matrix_points) {
+    throw invalid_field("matrix", "has more than " + std::to_string(max_matrix_points) + " points");
+  }
+  s.revolutions = ranged<std::uint32_t>(r, "revolutions", 10, 1, 1000);
+  s.sample_rate_hz = ranged<double>(r, "sample_rate_hz", 1000.0, 10.0, 50'000.0);
+  if (r.has("tunnel")) {
+    FieldReader t = r.object("tunnel");
+    s.velocity_m_s = ranged<double>(t, "velocity_m_s", 25.0, 1.0, 100.0);
+    t.finish();
+  }
+  const auto source = r.optional_string("source").value_or("simulated");
+  if (source != "simulated" && source != "external") throw invalid_field("source", "must be \"simulated\" or \"external\"");
+  s.external = source == "external";
+  s.rig = r.optional_string("rig").value_or("sim-1");
+  if (!valid_rig_id(s.rig)) throw invalid_field("rig", "must be 1 to 64 letters, digits, '-', '_' or '.'");
+  s.seed = static_cast<std::uint64_t>(ranged<std::int64_t>(r, "seed", 1, 0, 9.0e15));
+  if (r.has("truth")) {
+    FieldReader t = r.object("truth");
+    if (t.has("dataset_id")) {
+      s.truth.kind = acq::TruthSpec::Kind::dataset;
+      s.truth.dataset_id = t.integer("dataset_id");
+    } else {
+      s.truth.model = t.string("model");
+      if (s.truth.model == "gtm-t2") {
+        s.truth.kind = acq::TruthSpec::Kind::gtm_t2;
+      } else if (s.truth.model == "trainer") {
+        s.truth.kind = acq::TruthSpec::Kind::analytic;
+      } else {
+        throw invalid_field("truth.model", "must be \"gtm-t2\" or \"trainer\"");
+      }
+    }
+    t.finish();
+  }
+  const auto pace = r.optional_string("pace").value_or("realtime");
+  if (pace != "realtime" && pace != "fast") throw invalid_field("pace", "must be \"realtime\" or \"fast\"");
+  s.fast = pace == "fast";
+  r.finish();
+  return s;
+}
+
+Response start_run(Services& s, const RouteContext& ctx) {
+  auto& manager = run_manager(s);
+  const acq::RunSpec spec = read_run_spec(parse_json_body(ctx.http));
+  if (spec.truth.kind == acq::TruthSpec::Kind::dataset && spec.kind == acq::PointKind::wind_on) {
+    const auto points = s.store.read([&](Connection& c) {
+      if (!store::find_dataset(c, spec.truth.dataset_id)) {
+        throw invalid_field("truth.dataset_id", "dataset " + std::to_string(spec.truth.dataset_id) + " does not exist");
+      }
+      return store::list_points(c, spec.truth.dataset_id);
+    });
+    std::vector<analysis::TestPoint> tp;
+    for (const auto& p : points) tp.push_back(p.point);
+    try {
+      (void)acq::grid_truth(tp);
+    } catch (const std::invalid_argument& e) {
+      throw invalid_field("truth.dataset_id", e.what());
+    }
+  }
+  const auto record = s.store.write([&](Connection& c) {
+    if (!store::find_configuration(c, spec.configuration_id)) {
+      throw invalid_field("configuration_id", "configuration " + std::to_string(spec.configuration_id) + " does not exist");
+    }
+    store::NewRun nr;
+    nr.configuration_id = spec.configuration_id;
+    nr.kind = spec.kind == acq::PointKind::tare ? "tare" : "wind_on";
+    nr.source = spec.external ? "external" : "simulated";
+    nr.rig = spec.rig;
+    nr.controls = spec.controls;
+    nr.spec_json = boost::json::serialize(acq::to_json(spec));
+    nr.points_total = static_cast<std::int64_t>(acq::run_point_count(spec));
+    if (spec.kind == acq::PointKind::wind_on) {
+      nr.dataset_id = store::find_or_create_dataset(c, spec.configuration_id, spec.controls, "run");
+    }
+    if (ctx.principal) nr.token_id = ctx.principal->token_id;
+    const Id id = store::insert_run(c, nr);
+    store::append_audit(c, audit_entry(ctx, "run.start", "runs/" + std::to_string(id),
+                                       {{"configuration_id", spec.configuration_id}, {"kind", nr.kind}, {"rig", spec.rig}}));
+    return *store::find_run(c, id);
+  });
+  manager.publish_run(record);
+  manager.queued(record.rig);
+  Response r = json_response(202, boost::json::object{{"id", record.id}, {"state", record.state}});
+  r.with_header("location", "/api/v1/runs/" + std::to_string(record.id));
+  return r;
+}
+
+Response list_runs(Services& s, const RouteContext& ctx) {
+  std::optional<std::string> state;
+  if (auto q = ctx.query("state")) state = std::string(*q);
+  std::int64_t limit = 200;
+  if (auto q = ctx.query("limit")) {
+    try {
+      limit = std::stoll(std::string(*q));
+    } catch (const std::exception&) {
+      limit = -1;
+    }
+    if (limit < 1 || limit > 10'000) throw bad_request("limit must be an integer from 1 to 10000");
+  }
+  return s.store.read([&](Connection& c) {
+    boost::json::array items;
+    for (const auto& r : store::list_runs(c, state, limit)) items.push_back(runs::to_json(r));
+    return json_response(200, boost::json::object{{"runs", std::move(items)}});
+  });
+}
+
+store::RunRecord require_run(Connection& c, Id id) {
+  auto r = store::find_run(c, id);
+  if (!r) throw not_found("run " + std::to_string(id) + " does not exist");
+  return *r;
+}
+
+Response get_run(Services& s, const RouteContext& ctx) {
+  const Id id = ctx.id("id");
+  boost::json::object o = s.store.read([&](Connection& c) {
+    const auto r = require_run(c, id);
+    boost::json::object out = runs::to_json(r);
+    out["spec"] = boost::json::parse(r.spec_json);
+    if (r.token_id) {
+      if (const auto t = store::find_token(c, *r.token_id)) out["started_by"] = t->name;
+    }
+    return out;
+  });
+  o["current_point"] = nullptr;
+  if (s.runs != nullptr) {
+    if (const auto p = s.runs->current_point(id)) {
+      o["current_point"] = {{"seq", p->point},
+                            {"alpha_deg", p->alpha_deg},
+                            {"beta_deg", p->beta_deg},
+                            {"omega_b_2v", p->omega_b_2v},
+                            {"omega_rad_s", p->omega_rad_s}};
+    }
+  }
+  return json_response(200, o);
+}
+
+Response list_run_points(Services& s, const RouteContext& ctx) {
+  const Id id = ctx.id("id");
+  return s.store.read([&](Connection& c) {
+    (void)require_run(c, id);
+    boost::json::array items;
+    for (const auto& p : store::list_run_points(c, id)) items.push_back(runs::to_json(p));
+    return json_response(200, boost::json::object{{"run_id", id}, {"points", std::move(items)}});
+  });
+}
+
+template <class F>
+Response run_action(Services& s, const RouteContext& ctx, F&& action) {
+  const Id id = ctx.id("id");
+  auto& manager = run_manager(s);
+  try {
+    return action(manager, id);
+  } catch (const runs::RunStateError& e) {
+    throw conflict(e.what());
+  } catch (const std::out_of_range& e) {
+    throw not_found(e.what());
+  }
+}
+
+Response abort_run(Services& s, const RouteContext& ctx) {
+  return run_action(s, ctx, [&](runs::RunManager& m, Id id) {
+    return json_response(200, runs::to_json(m.abort(id, audit_entry(ctx, "run.abort", "runs/" + std::to_string(id)))));
+  });
+}
+
+Response resume_run(Services& s, const RouteContext& ctx) {
+  return run_action(s, ctx, [&](runs::RunManager& m, Id id) {
+    return json_response(202, runs::to_json(m.resume(id, audit_entry(ctx, "run.resume", "runs/" + std::to_string(id)))));
+  });
+}
+
+Response reduce_run(Services& s, const RouteContext& ctx) {
+  return run_action(s, ctx, [&](runs::RunManager& m, Id id) {
+    const auto summary = m.reduce_again(id, audit_entry(ctx, "run.reduce", "runs/" + std::to_string(id)));
+    return json_response(200, boost::json::object{{"run_id", id},
+                                                  {"points_reduced", summary.reduced},
+                                                  {"points_without_raw", summary.without_raw},
+                                                  {"points_flagged", summary.flagged}});
+  });
+}
+
+boost::json::object rig_json(const store::RigRecord& r) {
+  return {{"id", r.id},
+          {"calibration", boost::json::parse(r.calibration_json)},
+          {"saturation_mv_v", r.saturation_mv_v},
+          {"updated_at", r.updated_at}};
+}
+
+Response list_rigs(Services& s, const RouteContext&) {
+  return s.store.read([](Connection& c) {
+    boost::json::array items;
+    for (const auto& r : store::list_rigs(c)) items.push_back(rig_json(r));
+    return json_response(200, boost::json::object{{"rigs", std::move(items)}});
+  });
+}
+
+acq::Matrix6 read_matrix6(FieldReader& r, std::string_view key) {
+  const auto* v = r.optional_value(key);
+  if (v == nullptr || !v->is_array() || v->get_array().size() != 6) {
+    throw invalid_field(r.path_of(key), "must be six rows of six numbers");
+  }
+  acq::Matrix6 m;
+  for (std::size_t i = 0; i < 6; ++i) {
+    const auto& row = v->get_array()[i];
+    if (!row.is_array() || row.get_array().size() != 6) {
+      throw invalid_field(r.path_of(key) + "[" + std::to_string(i) + "]", "must be a row of six numbers");
+    }
+    for (std::size_t j = 0; j < 6; ++j) {
+      const auto& e = row.get_array()[j];
+      if (!e.is_number() || !std::isfinite(e.to_number<double>())) {
+        throw invalid_field(r.path_of(key) + "[" + std::to_string(i) + "][" + std::to_string(j) + "]",
+                            "must be a finite number");
+      }
+      m(static_cast<int>(i), static_cast<int>(j)) = e.to_number<double>();
+    }
+  }
+  return m;
+}
+
+Response put_rig_calibration(Services& s, const RouteContext& ctx) {
+  const std::string& rig = ctx.param("id");
+  if (!valid_rig_id(rig)) throw not_found("no rig '" + rig + "'");
+  const auto body = parse_json_body(ctx.http);
+  FieldReader r(body, "");
+  acq::BalanceCalibration cal;
+  cal.interactions = read_matrix6(r, "interactions");
+  cal.second_order = r.has("second_order") ? read_matrix6(r, "second_order") : acq::Matrix6::Zero();
+  const acq::RigCharacteristics simulated;
+  const double saturation = ranged<double>(r, "saturation_mv_v", simulated.saturation_mv_v, 0.01, 100.0);
+  r.finish();
+  // An interaction matrix that cannot be inverted is no calibration.
+  const Eigen::JacobiSVD<acq::Matrix6> svd(cal.interactions);
+  const double cond = svd.singularValues()(0) / svd.singularValues()(5);
+  if (!std::isfinite(cond) || cond > 1e8) {
+    throw invalid_field("interactions", "is singular or nearly so (condition number " + std::to_string(cond) + ")");
+  }
+  const std::string json = boost::json::serialize(acq::to_json(cal));
+  const auto rec = s.store.write([&](Connection& c) {
+    store::get_or_create_rig(c, rig, json, saturation);
+    store::update_rig(c, rig, json, saturation);
+    store::append_audit(c, audit_entry(ctx, "rig.calibrate", "rigs/" + rig, {{"saturation_mv_v", saturation}}));
+    return *store::find_rig(c, rig);
+  });
+  return json_response(200, rig_json(rec));
+}
+
+}  // namespace
+
+void add_run_routes(std::vector<Route>& routes) {
+  const auto ops = Permission::only({role_operator});
+  const auto any = Permission::any_role();
+  routes.push_back({Method::post, "/api/v1/runs", ops, default_body_limit, "Start (queue) a run", start_run});
+  routes.push_back({Method::get, "/api/v1/runs", any, 0, "List runs, newest first", list_runs});
+  routes.push_back({Method::get, "/api/v1/runs/{id}", any, 0, "A run: state, progress, current set-point", get_run});
+  routes.push_back({Method::get, "/api/v1/runs/{id}/points", any, 0, "The reduced points of a run", list_run_points});
+  routes.push_back({Method::post, "/api/v1/runs/{id}/abort", ops, 0, "Abort a queued or running run", abort_run});
+  routes.push_back({Method::post, "/api/v1/runs/{id}/resume", ops, 0, "Resume a run from its first unfinished point",
+                    resume_run});
+  routes.push_back({Method::post, "/api/v1/runs/{id}/reduce", ops, 0,
+                    "Reduce a run again from its raw blocks with the current calibration and tares", reduce_run});
+  routes.push_back({Method::get, "/api/v1/rigs", any, 0, "Rigs and their balance calibrations", list_rigs});
+  routes.push_back({Method::put, "/api/v1/rigs/{id}/calibration", ops, default_body_limit,
+                    "Replace a rig's balance calibration", put_rig_calibration});
+}
+
+}  // namespace rotary::api

@@ -1,0 +1,13 @@
+# Runs: the ingest of rig streams, the reduction stage that stores points, and the
+# run manager (queues per rig, the in-process simulated rig, abort, resume, crash
+# recovery). No sockets here: the TCP front end is in server/net.
+add_library(rotary_runs
+  ingest_session.cpp
+  reduction_stage.cpp
+  run_json.cpp
+  run_manager.cpp)
+add_library(rotary::runs ALIAS rotary_runs)
+target_include_directories(rotary_runs PUBLIC "${PROJECT_SOURCE_DIR}")
+target_link_libraries(rotary_runs
+  PUBLIC rotary::acquisition rotary::store rotary::events rotary::json_text Boost::json spdlog::spdlog)
+rotary_configure_target(rotary_runs)

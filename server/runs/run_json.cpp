@@ -1,0 +1,92 @@
+#include "server/runs/run_json.hpp"
+
+#include <boost/json/parse.hpp>
+
+#include "acquisition/reduction.hpp"
+#include "acquisition/run_spec.hpp"
+
+namespace rotary::runs {
+
+void add_coefficients(boost::json::object& o, const analysis::TestPoint& p) {
+  const auto& c = p.coefficients;
+  o["CX"] = c.cx;
+  o["CY"] = c.cy;
+  o["CZ"] = c.cz;
+  o["Cl"] = c.cl;
+  o["Cm"] = c.cm;
+  o["Cn"] = c.cn;
+  o["CL"] = p.lift_drag.c_lift;
+  o["CD"] = p.lift_drag.c_drag;
+  if (p.uncertainty) {
+    const auto& u = *p.uncertainty;
+    o["uncertainty"] = {{"CX", u[0]}, {"CY", u[1]}, {"CZ", u[2]}, {"Cl", u[3]}, {"Cm", u[4]}, {"Cn", u[5]}};
+  } else {
+    o["uncertainty"] = nullptr;
+  }
+}
+
+boost::json::array flag_list(std::uint32_t flags) {
+  boost::json::array a;
+  const std::string names = acquisition::flag_names(flags);
+  std::size_t start = 0;
+  while (start < names.size()) {
+    auto comma = names.find(',', start);
+    if (comma == std::string::npos) comma = names.size();
+    a.emplace_back(names.substr(start, comma - start));
+    start = comma + 1;
+  }
+  return a;
+}
+
+boost::json::array six(const store::Six& v) { return {v[0], v[1], v[2], v[3], v[4], v[5]}; }
+
+boost::json::object to_json(const store::RunRecord& r) {
+  boost::json::object o{{"id", r.id},
+                        {"configuration_id", r.configuration_id},
+                        {"aircraft_id", r.aircraft_id},
+                        {"kind", r.kind},
+                        {"state", r.state},
+                        {"source", r.source},
+                        {"rig", r.rig},
+                        {"controls",
+                         {{"de_deg", r.controls.de_deg}, {"da_deg", r.controls.da_deg}, {"dr_deg", r.controls.dr_deg}}},
+                        {"points_total", r.points_total},
+                        {"points_done", r.points_done},
+                        {"next_point", r.points_done < r.points_total ? boost::json::value(r.points_done) : nullptr},
+                        {"message", r.message},
+                        {"created_at", r.created_at}};
+  o["dataset_id"] = r.dataset_id ? boost::json::value(*r.dataset_id) : nullptr;
+  o["started_by_token_id"] = r.token_id ? boost::json::value(*r.token_id) : nullptr;
+  o["started_at"] = r.started_at ? boost::json::value(*r.started_at) : nullptr;
+  o["finished_at"] = r.finished_at ? boost::json::value(*r.finished_at) : nullptr;
+  return o;
+}
+
+boost::json::object to_json(const store::RunPointRecord& p) {
+  boost::json::object o{{"run_id", p.run_id},
+                        {"seq", p.seq},
+                        {"kind", p.kind},
+                        {"alpha_deg", p.alpha_deg},
+                        {"beta_deg", p.beta_deg},
+                        {"omega_b_2v", p.omega_b_2v},
+                        {"omega_rad_s", p.omega_rad_s},
+                        {"flags", flag_list(p.flags)},
+                        {"slices", p.slices},
+                        {"samples", p.samples},
+                        {"q_pa", p.q_pa},
+                        {"velocity_m_s", p.velocity_m_s},
+                        {"bridges_mv_v", six(p.bridges)},
+                        {"loads", six(p.loads)},
+                        {"load_uncertainty", six(p.load_uncertainty)},
+                        {"stored_at", p.stored_at}};
+  o["test_point_id"] = p.test_point_id ? boost::json::value(*p.test_point_id) : nullptr;
+  return o;
+}
+
+acquisition::ModelGeometry model_geometry_of(const std::optional<std::string>& model_json,
+                                             const analysis::ReferenceGeometry& aircraft) {
+  if (!model_json) return acquisition::default_model_geometry(aircraft);
+  return acquisition::model_geometry_from_json(boost::json::parse(*model_json));
+}
+
+}  // namespace rotary::runs

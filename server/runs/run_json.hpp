@@ -1,0 +1,22 @@
+#pragma once
+// The JSON shapes of runs and their points, shared by the API and the events.
+#include <boost/json/object.hpp>
+
+#include "acquisition/balance.hpp"
+#include "analysis/aircraft.hpp"
+#include "server/store/run_repository.hpp"
+
+namespace rotary::runs {
+
+// CX…Cn, CL, CD and "uncertainty" (null when not measured), added to `o`.
+void add_coefficients(boost::json::object& o, const analysis::TestPoint& p);
+boost::json::object to_json(const store::RunRecord& r);
+boost::json::object to_json(const store::RunPointRecord& p);
+boost::json::array flag_list(std::uint32_t flags);
+boost::json::array six(const store::Six& v);
+
+// Model-scale geometry of a configuration: the stored one, else the default for its aircraft.
+acquisition::ModelGeometry model_geometry_of(const std::optional<std::string>& model_json,
+                                             const analysis::ReferenceGeometry& aircraft);
+
+}  // namespace rotary::runs

@@ -1,0 +1,478 @@
+#include "server/runs/run_manager.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include "server/json/json_text.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <ctime>
+
+#include "acquisition/rig_simulator.hpp"
+#include "server/runs/run_json.hpp"
+#include "server/store/aircraft_repository.hpp"
+#include "server/store/dataset_repository.hpp"
+#include "server/store/store.hpp"
+#include "server/store/token_repository.hpp"
+
+namespace rotary::runs {
+
+using acquisition::PointBegin;
+using acquisition::PointKind;
+using Clock = std::chrono::steady_clock;
+
+struct RunManager::ActiveRun {
+  explicit ActiveRun(RunContext c) : ctx(std::move(c)), points_done(ctx.run.points_done) {}
+  RunContext ctx;                 // the zero is filled in under point_mutex
+  std::mutex point_mutex;         // one point of the run stored at a time
+  std::mutex m;                   // guards what follows
+  std::condition_variable cv;
+  bool abort = false;
+  bool stop = false;
+  bool finished = false;
+  std::int64_t points_done = 0;
+  std::optional<PointBegin> current;
+  std::optional<store::AuditEntry> abort_audit;
+};
+
+struct RunManager::Rig {
+  std::string id;
+  std::thread thread;
+  bool wake = false;
+};
+
+namespace {
+
+// The hello a run's rig gives: rotaryd's own rig marks itself, so that a TCP rig
+// cannot stream into a simulated run by naming the same rig.
+std::string expected_rig_id(const store::RunRecord& r) {
+  return r.source == "simulated" ? r.rig + "@in-process" : r.rig;
+}
+
+std::string iso_utc(std::chrono::system_clock::time_point t) {
+  const std::time_t tt = std::chrono::system_clock::to_time_t(t);
+  std::tm tm{};
+  gmtime_r(&tt, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%S.000Z", &tm);
+  return buf;
+}
+
+bool same(double a, double b) { return std::abs(a - b) <= 1e-9 * std::max(1.0, std::abs(a)); }
+
+}  // namespace
+
+RunManager::RunManager(store::Store& store, events::EventHub& events, std::shared_ptr<spdlog::logger> log,
+                       RunManagerOptions options)
+    : store_(store), events_(events), log_(std::move(log)), options_(options) {}
+
+RunManager::~RunManager() { stop(); }
+
+void RunManager::start() {
+  const auto interrupted = store_.write([](store::Connection& c) { return store::interrupt_running_runs(c); });
+  for (auto id : interrupted) log_->warn("run {} was running when the daemon stopped: now interrupted", id);
+  prune_raw();
+  const auto queued_runs = store_.read([](store::Connection& c) { return store::queued_runs(c); });
+  for (const auto& r : queued_runs) queued(r.rig);
+}
+
+void RunManager::stop() {
+  std::vector<std::thread> threads;
+  {
+    std::lock_guard lock(mutex_);
+    if (stopping_) return;
+    stopping_ = true;
+    for (auto& [id, a] : active_) {
+      std::lock_guard l(a->m);
+      a->stop = true;
+      a->cv.notify_all();
+    }
+    for (auto& [id, rig] : rigs_) threads.push_back(std::move(rig->thread));
+  }
+  changed_.notify_all();
+  for (auto& t : threads) {
+    if (t.joinable()) t.join();
+  }
+}
+
+void RunManager::queued(const std::string& rig_id) {
+  std::lock_guard lock(mutex_);
+  if (stopping_) return;
+  auto& rig = rigs_[rig_id];
+  if (!rig) {
+    rig = std::make_unique<Rig>();
+    rig->id = rig_id;
+    rig->thread = std::thread([this, r = rig.get()] { rig_loop(*r); });
+  }
+  rig->wake = true;
+  changed_.notify_all();
+}
+
+void RunManager::rig_loop(Rig& rig) {
+  for (;;) {
+    {
+      std::lock_guard lock(mutex_);
+      if (stopping_) return;
+      rig.wake = false;
+    }
+    std::optional<store::RunRecord> next;
+    try {
+      next = store_.read([&](store::Connection& c) { return store::next_queued_run(c, rig.id); });
+      if (next) execute(rig, *next);
+    } catch (const std::exception& e) {
+      log_->error("rig {}: {}", rig.id, e.what());
+      if (next) {
+        try {
+          const auto rec = store_.write([&](store::Connection& c) {
+            store::set_run_state(c, next->id, "failed", e.what(), false, true);
+            return *store::find_run(c, next->id);
+          });
+          publish_run(rec);
+        } catch (const std::exception& e2) {
+          log_->error("rig {}: run {} could not be marked failed: {}", rig.id, next->id, e2.what());
+        }
+      }
+      // Not in a tight loop if the store itself is failing.
+      std::unique_lock lock(mutex_);
+      changed_.wait_for(lock, std::chrono::seconds(1), [&] { return stopping_; });
+      continue;
+    }
+    if (next) continue;
+    std::unique_lock lock(mutex_);
+    changed_.wait(lock, [&] { return stopping_ || rig.wake; });
+  }
+}
+
+void RunManager::execute(Rig& rig, const store::RunRecord& queued_run) {
+  const acquisition::RigCharacteristics simulated;
+  const std::string default_calibration = json::to_json_text(acquisition::to_json(simulated.balance));
+  // Queued → running, unless an abort got there first.
+  const bool started = store_.write([&](store::Connection& c) {
+    const auto r = store::find_run(c, queued_run.id);
+    if (!r || r->state != "queued") return false;
+    store::get_or_create_rig(c, r->rig, default_calibration, simulated.saturation_mv_v);
+    const std::string message = r->source == "external" ? "waiting for rig " + r->rig + " to stream" : "";
+    store::set_run_state(c, r->id, "running", message, true, false);
+    return true;
+  });
+  if (!started) return;
+  auto active = std::make_shared<ActiveRun>(
+      store_.read([&](store::Connection& c) { return load_run_context(c, queued_run.id); }));
+  {
+    std::lock_guard lock(mutex_);
+    active_[queued_run.id] = active;
+    if (stopping_) active->stop = true;
+  }
+  publish_run(active->ctx.run);
+  log_->info("run {} started on rig {} ({} of {} points done)", queued_run.id, rig.id, active->points_done,
+             active->ctx.run.points_total);
+  std::string failure;
+  try {
+    if (active->ctx.run.source == "simulated") {
+      stream_simulated(*active);
+    } else {
+      wait_external(*active);
+    }
+  } catch (const std::exception& e) {
+    failure = e.what();
+    log_->error("run {} failed: {}", queued_run.id, failure);
+  }
+  std::unique_lock l(active->m);
+  const bool all_done = active->points_done >= active->ctx.run.points_total;
+  std::string state = "completed";
+  std::string message;
+  if (!failure.empty()) {
+    state = "failed";
+    message = failure;
+  } else if (active->abort) {
+    state = "aborted";
+    message = "aborted by the operator at point " + std::to_string(active->points_done);
+  } else if (!all_done) {
+    state = "interrupted";
+    message = "the daemon was stopped at point " + std::to_string(active->points_done);
+  }
+  l.unlock();
+  finish(*active, state, message);
+  {
+    std::lock_guard lock(mutex_);
+    active_.erase(queued_run.id);
+  }
+  prune_raw();
+}
+
+void RunManager::finish(ActiveRun& active, const std::string& state, const std::string& message) {
+  std::optional<store::AuditEntry> audit;
+  {
+    std::lock_guard l(active.m);
+    audit = active.abort_audit;
+  }
+  const auto rec = store_.write([&](store::Connection& c) {
+    store::set_run_state(c, active.ctx.run.id, state, message, false, true);
+    if (audit && state == "aborted") store::append_audit(c, *audit);
+    return *store::find_run(c, active.ctx.run.id);
+  });
+  {
+    std::lock_guard l(active.m);
+    active.finished = true;
+    active.current.reset();
+  }
+  active.cv.notify_all();
+  publish_run(rec);
+  log_->info("run {} {}{}{}", rec.id, state, message.empty() ? "" : ": ", message);
+}
+
+void RunManager::stream_simulated(ActiveRun& active) {
+  const auto& spec = active.ctx.spec;
+  const auto cfg = store_.read(
+      [&](store::Connection& c) { return store::find_configuration(c, active.ctx.run.configuration_id); });
+  const auto truth = acquisition::truth_for(spec, cfg ? cfg->components : std::vector<std::string>{}, [&] {
+    const auto stored = store_.read([&](store::Connection& c) { return store::list_points(c, spec.truth.dataset_id); });
+    std::vector<analysis::TestPoint> points;
+    for (const auto& p : stored) points.push_back(p.point);
+    return points;
+  });
+  const acquisition::RigSimulator sim(acquisition::rig_for(spec),
+                                      acquisition::plan_for(active.ctx.run.id, spec, active.ctx.model, truth));
+  IngestSession session(*this, "in-process rig", "rotaryd");
+  acquisition::Decoder replies;
+  auto feed = [&](std::span<const std::uint8_t> bytes) {
+    auto out = session.feed(bytes);
+    replies.feed(out.reply);
+    while (auto f = replies.next()) {
+      if (const auto* e = std::get_if<acquisition::Error>(&*f)) throw std::runtime_error(e->message);
+    }
+    if (out.close) throw std::runtime_error(out.reason);
+  };
+  feed(acquisition::encode(acquisition::Hello{expected_rig_id(active.ctx.run), "rotaryd simulated rig"}));
+  std::vector<std::uint8_t> buffer;
+  const auto cancelled = [&] {
+    std::lock_guard l(active.m);
+    return active.abort || active.stop;
+  };
+  std::size_t first;
+  {
+    std::lock_guard l(active.m);
+    first = static_cast<std::size_t>(active.points_done);
+  }
+  for (std::size_t i = first; i < sim.point_count(); ++i) {
+    const auto t0 = Clock::now();
+    const bool streamed = sim.stream_point(
+        i,
+        [&](const acquisition::Frame& f) {
+          acquisition::encode(f, buffer);
+          if (buffer.size() >= (std::size_t{1} << 18) || std::holds_alternative<acquisition::PointEnd>(f)) {
+            feed(buffer);
+            buffer.clear();
+          }
+        },
+        [&](double t_s) {
+          if (spec.fast) return !cancelled();
+          std::unique_lock l(active.m);
+          const auto when = t0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(t_s));
+          active.cv.wait_until(l, when, [&] { return active.abort || active.stop; });
+          return !(active.abort || active.stop);
+        });
+    buffer.clear();
+    if (!streamed) return;
+  }
+}
+
+void RunManager::wait_external(ActiveRun& active) {
+  std::unique_lock l(active.m);
+  active.cv.wait(l, [&] { return active.abort || active.stop || active.points_done >= active.ctx.run.points_total; });
+}
+
+std::shared_ptr<RunManager::ActiveRun> RunManager::active_run(store::Id run_id) const {
+  std::lock_guard lock(mutex_);
+  const auto it = active_.find(run_id);
+  return it == active_.end() ? nullptr : it->second;
+}
+
+std::optional<PointBegin> RunManager::current_point(store::Id run_id) const {
+  const auto a = active_run(run_id);
+  if (!a) return std::nullopt;
+  std::lock_guard l(a->m);
+  return a->current;
+}
+
+PointSink::Admission RunManager::admit(const std::string& rig_id, const PointBegin& b) {
+  using K = Admission::Kind;
+  using acquisition::ErrorCode;
+  const auto id = static_cast<store::Id>(b.run_id);
+  const std::string name = "run " + std::to_string(b.run_id);
+  const auto stored_ack = [&]() -> Admission {
+    const auto p = store_.read([&](store::Connection& c) { return store::find_run_point(c, id, b.point); });
+    return {K::already_stored, {}, {}, p && p->test_point_id ? static_cast<std::uint64_t>(*p->test_point_id) : 0};
+  };
+  const auto a = active_run(id);
+  if (!a) {
+    const auto run = store_.read([&](store::Connection& c) { return store::find_run(c, id); });
+    if (!run) return {K::refuse, ErrorCode::unknown_run, name + " does not exist"};
+    if (b.point < run->points_done && expected_rig_id(*run) == rig_id) return stored_ack();
+    return {K::refuse, ErrorCode::unknown_run, name + " is " + run->state + ", not running"};
+  }
+  const auto& run = a->ctx.run;
+  if (expected_rig_id(run) != rig_id) {
+    return {K::refuse, ErrorCode::unknown_run, name + " is for rig '" + expected_rig_id(run) + "', not '" + rig_id + "'"};
+  }
+  if (b.point >= run.points_total) {
+    return {K::refuse, ErrorCode::unknown_point,
+            name + " has " + std::to_string(run.points_total) + " points; there is no point " + std::to_string(b.point)};
+  }
+  // The set-point must be the one the run asked for.
+  const auto& spec = a->ctx.spec;
+  acquisition::SetPoint want{};
+  PointKind kind = PointKind::zero;
+  if (b.point > 0) {
+    want = acquisition::matrix_points(spec)[b.point - 1];
+    kind = spec.kind;
+  }
+  if (b.kind != kind || !same(b.alpha_deg, want.alpha_deg) || !same(b.beta_deg, want.beta_deg) ||
+      !same(b.omega_b_2v, want.omega_b_2v) || !same(b.de_deg, spec.controls.de_deg) ||
+      !same(b.da_deg, spec.controls.da_deg) || !same(b.dr_deg, spec.controls.dr_deg)) {
+    return {K::refuse, ErrorCode::unknown_point,
+            "point " + std::to_string(b.point) + " of " + name + " is α " + std::to_string(want.alpha_deg) + "°, β " +
+                std::to_string(want.beta_deg) + "°, Ω̄ " + std::to_string(want.omega_b_2v) +
+                " at the run's controls; the rig sent another set-point"};
+  }
+  std::lock_guard l(a->m);
+  if (b.point < a->points_done) return stored_ack();
+  if (b.point > a->points_done) {
+    return {K::refuse, ErrorCode::out_of_order,
+            name + " needs point " + std::to_string(a->points_done) + " next, not " + std::to_string(b.point)};
+  }
+  a->current = b;
+  return {K::accept, {}, {}, 0};
+}
+
+acquisition::Ack RunManager::complete(const std::string& rig_id, CompletedPoint&& p) {
+  using acquisition::AckStatus;
+  const auto id = static_cast<store::Id>(p.begin.run_id);
+  const auto a = active_run(id);
+  acquisition::Ack ack{p.begin.run_id, p.begin.point, AckStatus::rejected, 0, ""};
+  if (!a || expected_rig_id(a->ctx.run) != rig_id) {
+    ack.message = "run " + std::to_string(id) + " is not running on this rig any more";
+    return ack;
+  }
+  std::lock_guard serial(a->point_mutex);
+  {
+    std::lock_guard l(a->m);
+    if (p.begin.point < a->points_done) {
+      ack.status = AckStatus::already_stored;
+      ack.message = "already stored";
+      return ack;
+    }
+    if (p.begin.point != a->points_done || a->finished) {
+      ack.message = "run " + std::to_string(id) + " needs point " + std::to_string(a->points_done) + " next";
+      return ack;
+    }
+  }
+  const StoredOutcome out =
+      store_.write([&](store::Connection& c) { return reduce_and_store(c, a->ctx, p, options_.keep_raw); });
+  if (out.zero) a->ctx.zero = out.zero;
+  {
+    std::lock_guard l(a->m);
+    a->points_done = out.run_point.seq + 1;
+    a->current.reset();
+  }
+  a->cv.notify_all();
+  boost::json::object ev = to_json(out.run_point);
+  ev.erase("stored_at");  // the database stamps it; the event is as good as that
+  ev["dataset_id"] = a->ctx.run.dataset_id ? boost::json::value(*a->ctx.run.dataset_id) : nullptr;
+  ev["points_done"] = out.run_point.seq + 1;
+  ev["points_total"] = a->ctx.run.points_total;
+  if (out.point) add_coefficients(ev, *out.point);
+  events_.publish("point", json::to_json_text(ev));
+  ack.status = AckStatus::stored;
+  ack.test_point_id = out.run_point.test_point_id ? static_cast<std::uint64_t>(*out.run_point.test_point_id) : 0;
+  ack.message = acquisition::flag_names(out.run_point.flags);
+  return ack;
+}
+
+store::RunRecord RunManager::abort(store::Id run_id, const store::AuditEntry& audit) {
+  for (int attempt = 0; attempt < 2; ++attempt) {
+    if (const auto a = active_run(run_id)) {
+      std::unique_lock l(a->m);
+      a->abort = true;
+      a->abort_audit = audit;
+      a->cv.notify_all();
+      if (!a->cv.wait_for(l, options_.abort_wait, [&] { return a->finished; })) {
+        throw RunStateError("run " + std::to_string(run_id) + " did not stop within " +
+                            std::to_string(options_.abort_wait.count()) + " ms; it will stop at the end of its point");
+      }
+      l.unlock();
+      return store_.read([&](store::Connection& c) { return *store::find_run(c, run_id); });
+    }
+    // Not running here: a queued run is aborted in the database, unless its rig
+    // has just picked it up (then it is active: go round again).
+    const auto rec = store_.write([&](store::Connection& c) -> std::optional<store::RunRecord> {
+      const auto r = store::find_run(c, run_id);
+      if (!r) throw std::out_of_range("run " + std::to_string(run_id) + " does not exist");
+      if (r->state == "running") return std::nullopt;
+      if (r->state != "queued") {
+        throw RunStateError("run " + std::to_string(run_id) + " is " + r->state +
+                            "; only a queued or running run can be aborted");
+      }
+      store::set_run_state(c, run_id, "aborted", "aborted by the operator before it started", false, true);
+      store::append_audit(c, audit);
+      return *store::find_run(c, run_id);
+    });
+    if (rec) {
+      publish_run(*rec);
+      return *rec;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  throw RunStateError("run " + std::to_string(run_id) + " is changing state; try again");
+}
+
+store::RunRecord RunManager::resume(store::Id run_id, const store::AuditEntry& audit) {
+  if (active_run(run_id)) throw RunStateError("run " + std::to_string(run_id) + " is running");
+  const auto rec = store_.write([&](store::Connection& c) {
+    const auto r = store::find_run(c, run_id);
+    if (!r) throw std::out_of_range("run " + std::to_string(run_id) + " does not exist");
+    if (r->state != "aborted" && r->state != "interrupted" && r->state != "failed") {
+      throw RunStateError("run " + std::to_string(run_id) + " is " + r->state +
+                          "; only an aborted, interrupted or failed run can be resumed");
+    }
+    if (r->points_done >= r->points_total) {
+      throw RunStateError("run " + std::to_string(run_id) + " has all its points; nothing to resume");
+    }
+    store::set_run_state(c, run_id, "queued", "resumed at point " + std::to_string(r->points_done), false, false);
+    store::append_audit(c, audit);
+    return *store::find_run(c, run_id);
+  });
+  publish_run(rec);
+  queued(rec.rig);
+  return rec;
+}
+
+RereductionSummary RunManager::reduce_again(store::Id run_id, const store::AuditEntry& audit) {
+  if (active_run(run_id)) throw RunStateError("run " + std::to_string(run_id) + " is running; reduce it once it ends");
+  const auto [summary, rec] = store_.write([&](store::Connection& c) {
+    const auto r = store::find_run(c, run_id);
+    if (!r) throw std::out_of_range("run " + std::to_string(run_id) + " does not exist");
+    if (r->state == "running" || r->state == "queued") {
+      throw RunStateError("run " + std::to_string(run_id) + " is " + r->state + "; reduce it once it ends");
+    }
+    auto s = rereduce_run(c, run_id);
+    store::append_audit(c, audit);
+    return std::pair{s, *store::find_run(c, run_id)};
+  });
+  events_.publish("reduced", json::to_json_text(boost::json::object{{"run_id", run_id},
+                                                                         {"dataset_id", rec.dataset_id ? boost::json::value(*rec.dataset_id) : nullptr},
+                                                                         {"points_reduced", summary.reduced},
+                                                                         {"points_without_raw", summary.without_raw}}));
+  return summary;
+}
+
+void RunManager::publish_run(const store::RunRecord& r) { events_.publish("run", json::to_json_text(to_json(r))); }
+
+void RunManager::prune_raw() {
+  if (options_.raw_retention_days <= 0) return;
+  const auto cutoff = iso_utc(std::chrono::system_clock::now() - std::chrono::hours(24) * options_.raw_retention_days);
+  const auto dropped = store_.write([&](store::Connection& c) { return store::prune_raw_blocks(c, cutoff); });
+  if (dropped > 0) log_->info("raw blocks of runs finished before {}: {} dropped (retention)", cutoff, dropped);
+}
+
+}  // namespace rotary::runs

@@ -1,0 +1,288 @@
+// rotary-rig-sim: the simulated rotary-balance rig as a process of its own. It
+// fetches a run (external source) from rotaryd over HTTP, builds the very rig that
+// rotaryd would run in-process for the same seed, and streams it over TCP from the
+// run's first unfinished point, waiting for each point's acknowledgement.
+#include <boost/json/parse.hpp>
+#include <boost/json/serialize.hpp>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <thread>
+
+#include "acquisition/rig_simulator.hpp"
+#include "acquisition/run_spec.hpp"
+#include "server/store/sqlite.hpp"
+#include "tools/rig-sim/rig_link.hpp"
+#include "tools/rotaryctl/cli.hpp"
+
+namespace {
+
+using namespace rotary;
+using Clock = std::chrono::steady_clock;
+namespace json = boost::json;
+
+constexpr const char* usage = R"(Usage: rotary-rig-sim --run ID [options]
+
+Streams an external run of rotaryd from a simulated rig, as rotaryd's own rig would.
+  --url URL, --data-dir DIR, --token T, --token-file F   as rotaryctl (any role can read a run)
+  --acquisition HOST:PORT   rotaryd's rig port (default: DATA_DIR/rotaryd.acquisition-port, else 127.0.0.1:9090)
+  --pace realtime|fast      override the run's pacing
+  --preload                 generate every point before connecting (benchmarks time the ingest alone)
+  --window N                points sent ahead of their acknowledgement (default 4)
+  --retry-s S               after a lost connection, reconnect for this long (default 30)
+  --blob-baseline FILE      afterwards, time plain SQLite inserts of the same blocks into FILE
+  --report                  print the figures as one JSON line
+
+Exit status: 0 the run's points are all acknowledged, 1 refused, 2 usage, 3 no connection.
+)";
+
+struct Target {
+  std::string host = "127.0.0.1";
+  std::uint16_t port = 9090;
+};
+
+Target acquisition_target(const std::optional<std::string>& flag, const std::string& data_dir) {
+  Target t;
+  std::string text = flag.value_or("");
+  if (text.empty() && !data_dir.empty()) {
+    std::ifstream f(data_dir + "/rotaryd.acquisition-port");
+    std::string port;
+    if (f >> port) text = "127.0.0.1:" + port;
+  }
+  if (text.empty()) return t;
+  const auto colon = text.rfind(':');
+  if (colon == std::string::npos) throw ctl::CliError(ctl::exit_usage, "--acquisition must be HOST:PORT");
+  t.host = text.substr(0, colon);
+  const int port = std::atoi(text.c_str() + colon + 1);
+  if (port <= 0 || port > 65535) throw ctl::CliError(ctl::exit_usage, "--acquisition: bad port in '" + text + "'");
+  t.port = static_cast<std::uint16_t>(port);
+  return t;
+}
+
+std::vector<analysis::TestPoint> dataset_points(ctl::Session& s, std::int64_t id) {
+  const auto v = s.call("GET", "/api/v1/datasets/" + std::to_string(id) + "/points");
+  std::vector<analysis::TestPoint> out;
+  for (const auto& e : v.at("points").as_array()) {
+    const auto& o = e.as_object();
+    analysis::TestPoint p;
+    p.alpha_deg = o.at("alpha_deg").to_number<double>();
+    p.beta_deg = o.at("beta_deg").to_number<double>();
+    p.omega_b_2v = o.at("omega_b_2v").to_number<double>();
+    p.controls = {o.at("de_deg").to_number<double>(), o.at("da_deg").to_number<double>(),
+                  o.at("dr_deg").to_number<double>()};
+    p.coefficients = {o.at("CX").to_number<double>(), o.at("CY").to_number<double>(), o.at("CZ").to_number<double>(),
+                      o.at("Cl").to_number<double>(), o.at("Cm").to_number<double>(), o.at("Cn").to_number<double>()};
+    out.push_back(p);
+  }
+  return out;
+}
+
+// The run, once it is the rig's turn (a queued run waits for the one before it).
+json::object running_run(ctl::Session& s, std::int64_t id) {
+  const auto deadline = Clock::now() + std::chrono::minutes(10);
+  for (;;) {
+    auto v = s.call("GET", "/api/v1/runs/" + std::to_string(id));
+    auto& run = v.as_object();
+    const auto state = std::string(run.at("state").as_string());
+    if (run.at("source").as_string() != "external") {
+      throw ctl::CliError(ctl::exit_api, "run " + std::to_string(id) + " is " + std::string(run.at("source").as_string()) +
+                                             "; rotaryd streams it itself");
+    }
+    if (state == "running") return run;
+    if (state != "queued") throw ctl::CliError(ctl::exit_api, "run " + std::to_string(id) + " is " + state);
+    if (Clock::now() > deadline) throw ctl::CliError(ctl::exit_api, "run " + std::to_string(id) + " stayed queued");
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  }
+}
+
+struct Figures {
+  std::uint64_t samples = 0;
+  std::uint64_t bytes = 0;
+  std::uint32_t points = 0;
+  double seconds = 0.0;
+};
+
+// The same blocks inserted into a bare table with nothing else going on: the bound
+// the ingest is compared with.
+double blob_baseline(const std::string& path, const std::vector<std::vector<acquisition::SampleBlock>>& points) {
+  std::filesystem::remove(path);
+  std::filesystem::remove(path + "-wal");
+  std::filesystem::remove(path + "-shm");
+  store::Connection c(path, store::Connection::Mode::read_write_create);
+  c.exec("PRAGMA journal_mode = WAL");
+  c.exec("PRAGMA synchronous = FULL");  // as rotaryd's store
+  c.exec("CREATE TABLE raw_block (run_point_id INTEGER NOT NULL, block INTEGER NOT NULL, t0_s REAL NOT NULL, "
+         "samples INTEGER NOT NULL, data BLOB NOT NULL, PRIMARY KEY (run_point_id, block)) WITHOUT ROWID");
+  std::uint64_t samples = 0;
+  const auto t0 = Clock::now();
+  std::int64_t point_id = 0;
+  for (const auto& blocks : points) {
+    ++point_id;
+    store::Transaction tx(c);
+    for (const auto& b : blocks) {
+      auto& st = c.cached("INSERT INTO raw_block(run_point_id, block, t0_s, samples, data) VALUES (?,?,?,?,?)");
+      st.bind(1, point_id)
+          .bind(2, static_cast<std::int64_t>(b.block))
+          .bind(3, b.t0_s)
+          .bind(4, static_cast<std::int64_t>(b.count()))
+          .bind_blob(5, b.samples.data(), b.samples.size() * sizeof(float))
+          .run();
+      samples += b.count();
+    }
+    tx.commit();
+  }
+  const double s = std::chrono::duration<double>(Clock::now() - t0).count();
+  return static_cast<double>(samples) / s;
+}
+
+int run(ctl::GlobalOptions g, ctl::Args args) {
+  const auto run_flag = args.take_flag("--run");
+  if (!run_flag) throw ctl::CliError(ctl::exit_usage, "--run ID is required");
+  const std::int64_t run_id = std::atoll(run_flag->c_str());
+  if (run_id <= 0) throw ctl::CliError(ctl::exit_usage, "--run must be a run id");
+  const Target target = acquisition_target(args.take_flag("--acquisition"), g.data_dir);
+  const auto pace = args.take_flag("--pace");
+  const bool preload = args.take_switch("--preload");
+  const auto window = static_cast<std::size_t>(std::atoi(args.take_flag("--window").value_or("4").c_str()));
+  const double retry_s = std::atof(args.take_flag("--retry-s").value_or("30").c_str());
+  const auto baseline_file = args.take_flag("--blob-baseline");
+  const bool report = args.take_switch("--report");
+  args.finish();
+  if (pace && *pace != "realtime" && *pace != "fast") throw ctl::CliError(ctl::exit_usage, "--pace realtime|fast");
+
+  ctl::Session http(std::move(g), "engineer");
+  json::object run = running_run(http, run_id);
+  acquisition::RunSpec spec = acquisition::run_spec_from_json(run.at("spec"));
+  if (pace) spec.fast = *pace == "fast";
+  const auto cfg = http.call("GET", "/api/v1/configurations/" + std::to_string(spec.configuration_id));
+  std::vector<std::string> components;
+  for (const auto& c : cfg.at("components").as_array()) components.emplace_back(c.as_string());
+  const auto model = acquisition::model_geometry_from_json(cfg.at("model"));
+  const auto truth = acquisition::truth_for(spec, components, [&] { return dataset_points(http, spec.truth.dataset_id); });
+  const acquisition::RigSimulator sim(acquisition::rig_for(spec), acquisition::plan_for(run_id, spec, model, truth));
+
+  // Each point's bytes, made when needed or all at once before connecting.
+  std::vector<std::vector<std::uint8_t>> preloaded;
+  std::vector<std::vector<acquisition::SampleBlock>> blocks_for_baseline;
+  const auto make_point = [&](std::size_t i, const acquisition::RigSimulator::Wait& wait,
+                              const std::function<void(std::vector<std::uint8_t>&, bool)>& flush) {
+    std::vector<std::uint8_t> bytes;
+    std::vector<acquisition::SampleBlock> kept;
+    const bool done = sim.stream_point(
+        i,
+        [&](const acquisition::Frame& f) {
+          acquisition::encode(f, bytes);
+          if (baseline_file) {
+            if (const auto* b = std::get_if<acquisition::SampleBlock>(&f)) kept.push_back(*b);
+          }
+          const bool end = std::holds_alternative<acquisition::PointEnd>(f);
+          if (end || bytes.size() >= (std::size_t{1} << 18)) flush(bytes, end);
+        },
+        wait);
+    if (baseline_file) blocks_for_baseline.push_back(std::move(kept));
+    return done;
+  };
+  const auto next_point = [&] {
+    const auto v = http.call("GET", "/api/v1/runs/" + std::to_string(run_id));
+    const auto& np = v.at("next_point");
+    return np.is_null() ? sim.point_count() : static_cast<std::size_t>(np.to_number<std::int64_t>());
+  };
+  std::size_t first = static_cast<std::size_t>(run.at("points_done").to_number<std::int64_t>());
+  if (preload) {
+    preloaded.resize(sim.point_count());
+    for (std::size_t i = first; i < sim.point_count(); ++i) {
+      make_point(i, [](double) { return true; }, [&](std::vector<std::uint8_t>& b, bool) {
+        preloaded[i].insert(preloaded[i].end(), b.begin(), b.end());
+        b.clear();
+      });
+    }
+  }
+
+  Figures fig;
+  const auto t_start = Clock::now();
+  auto retry_until = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(retry_s));
+  for (;;) {
+    try {
+      rigsim::RigLink link(target.host, target.port, spec.rig, window);
+      retry_until = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(retry_s));
+      for (std::size_t i = first; i < sim.point_count(); ++i) {
+        if (preload) {
+          link.send(preloaded[i], true);
+          fig.bytes += preloaded[i].size();
+        } else {
+          const auto t0 = Clock::now();
+          make_point(
+              i,
+              [&](double t_s) {
+                if (!spec.fast) std::this_thread::sleep_until(t0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(t_s)));
+                return true;
+              },
+              [&](std::vector<std::uint8_t>& b, bool end) {
+                link.send(b, end);
+                fig.bytes += b.size();
+                b.clear();
+              });
+        }
+        std::fprintf(stderr, "\rrotary-rig-sim: run %lld point %zu/%zu sent", static_cast<long long>(run_id), i + 1,
+                     sim.point_count());
+      }
+      fig.points = link.drain();
+      std::fprintf(stderr, "\rrotary-rig-sim: run %lld: %u points stored, %u acknowledged in all (%s)\n",
+                   static_cast<long long>(run_id), fig.points, link.acknowledged(), link.server().c_str());
+      break;
+    } catch (const rigsim::Lost& e) {
+      if (Clock::now() > retry_until) throw ctl::CliError(ctl::exit_connection, e.what());
+      std::fprintf(stderr, "\nrotary-rig-sim: %s; reconnecting\n", e.what());
+      std::this_thread::sleep_for(std::chrono::seconds(1));
+      try {
+        first = next_point();
+      } catch (const ctl::CliError&) {
+        // rotaryd itself is not back yet: keep trying
+      }
+    } catch (const rigsim::Refused& e) {
+      throw ctl::CliError(ctl::exit_api, std::string("rotaryd refused the stream: ") + e.what());
+    }
+  }
+  fig.seconds = std::chrono::duration<double>(Clock::now() - t_start).count();
+  const auto points = http.call("GET", "/api/v1/runs/" + std::to_string(run_id) + "/points");
+  for (const auto& p : points.at("points").as_array()) fig.samples += p.at("samples").to_number<std::uint64_t>();
+  if (report) {
+    json::object o{{"run_id", run_id},
+                   {"points", fig.points},
+                   {"samples", fig.samples},
+                   {"bytes", fig.bytes},
+                   {"seconds", fig.seconds},
+                   {"samples_per_s", static_cast<double>(fig.samples) / fig.seconds}};
+    if (baseline_file) o["baseline_samples_per_s"] = blob_baseline(*baseline_file, blocks_for_baseline);
+    std::cout << json::serialize(o) << std::endl;
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::vector<std::string> argv_list(argv + 1, argv + argc);
+  try {
+    ctl::Args args(argv_list);
+    if (args.take_switch("--help") || args.take_switch("-h") || argv_list.empty()) {
+      std::cout << usage;
+      return argv_list.empty() ? ctl::exit_usage : 0;
+    }
+    ctl::GlobalOptions g;
+    g.url = args.take_flag("--url").value_or("");
+    g.data_dir = args.take_flag("--data-dir").value_or("");
+    g.token = args.take_flag("--token").value_or("");
+    g.token_file = args.take_flag("--token-file").value_or("");
+    return run(std::move(g), std::move(args));
+  } catch (const ctl::CliError& e) {
+    std::cerr << "\nrotary-rig-sim: " << e.what() << "\n";
+    return e.code();
+  } catch (const std::exception& e) {
+    std::cerr << "\nrotary-rig-sim: " << e.what() << "\n";
+    return 1;
+  }
+}
