@@ -22,7 +22,7 @@ struct RigCharacteristics {
   double white_noise_mv_v = 2e-4;       // per sample, rms
   double vibration_mv_v = 4e-3;         // once-per-revolution amplitude at the reference rate
   double vibration_reference_rad_s = 10.0;  // the amplitude grows with Ω²
-  double drift_mv_v_per_s = 2e-7;       // slow drift of each bridge's zero
+  double drift_mv_v_per_s = 5e-8;       // slow drift of each bridge's zero: 0.01 % of full scale per hour
   double zero_offset_mv_v = 0.05;       // spread of the bridges' zero offsets
   double saturation_mv_v = 2.5;         // bridge outputs clip here
   double q_fluctuation = 0.003;         // tunnel dynamic pressure, relative rms

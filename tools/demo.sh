@@ -1,11 +1,16 @@
 #!/usr/bin/env bash
 # The Rotary demo on its embedded default: installs what is missing, builds, starts
 # rotaryd on a SQLite file under ./var, loads the GTM T2 aircraft and its four
-# rotary-balance tables through the public API, and keeps serving until Ctrl-C.
+# rotary-balance tables through the public API, runs a test campaign on the
+# simulated rig (tare, then neutral, pro-spin-right and recovery-right controls),
+# and keeps serving until Ctrl-C.
 #
-#   ROTARY_HTTP=127.0.0.1:8080   where rotaryd listens (port 0: any free port)
-#   ROTARY_DATA_DIR=./var        its data directory
-#   ROTARY_DEMO_EXIT=1           stop after loading instead of serving on
+#   ROTARY_HTTP=127.0.0.1:8080          where rotaryd listens (port 0: any free port)
+#   ROTARY_ACQUISITION=127.0.0.1:9090   where rigs connect (port 0: any free port)
+#   ROTARY_DATA_DIR=./var               its data directory
+#   ROTARY_DEMO_PACE=fast               realtime: each point takes as long as in the tunnel
+#   ROTARY_DEMO_ALPHA / _BETA / _RATE   the test matrix (0:80:10, -10,0,10, nine rates)
+#   ROTARY_DEMO_EXIT=1                  stop after the campaign instead of serving on
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -15,7 +20,7 @@ http=${ROTARY_HTTP:-127.0.0.1:8080}
 tools/setup-deps.sh
 echo "rotary: building (first time: a few minutes on 2 cores)"
 cmake --preset default >/dev/null
-cmake --build --preset default --target rotaryd rotaryctl -- --no-print-directory >/dev/null
+cmake --build --preset default --target rotaryd rotaryctl rotary-rig-sim -- --no-print-directory >/dev/null
 
 rotaryd=build/default/server/daemon/rotaryd
 ctl=(build/default/tools/rotaryctl/rotaryctl --data-dir "$data_dir")
@@ -23,7 +28,8 @@ ctl=(build/default/tools/rotaryctl/rotaryctl --data-dir "$data_dir")
 mkdir -p "$data_dir"
 rm -f "$data_dir/rotaryd.port"
 # The console shows warnings only; everything is in $data_dir/log/rotaryd.log.
-"$rotaryd" --data-dir "$data_dir" --http "$http" --console-log-level warn &
+"$rotaryd" --data-dir "$data_dir" --http "$http" --acquisition "${ROTARY_ACQUISITION:-127.0.0.1:9090}" \
+  --console-log-level warn &
 pid=$!
 stop() {
   if kill -0 "$pid" 2>/dev/null; then
@@ -50,6 +56,30 @@ url="http://$host:$port"
 "${ctl[@]}" load data/gtm-t2/aircraft.json \
   data/gtm-t2/rb_neutral.csv data/gtm-t2/rb_prospin_right.csv \
   data/gtm-t2/rb_recovery_right.csv data/gtm-t2/rb_rudder_right.csv
+"${ctl[@]}" datasets
+
+# The campaign: a wind-off rotating tare run, then wind-on runs of the GTM T2 model
+# at neutral, pro-spin-right and recovery-right controls, measured by rotaryd's own
+# simulated rig through the full reduction. The points go to the datasets of the
+# configuration "BWHV-rotary" (the imported tables stay in "BWHV").
+pace=${ROTARY_DEMO_PACE:-fast}   # realtime: each point takes as long as in the tunnel
+matrix=(--alpha "${ROTARY_DEMO_ALPHA:-0:80:10}" --beta "${ROTARY_DEMO_BETA:--10,0,10}"
+        --rate "${ROTARY_DEMO_RATE:--0.5,-0.3,-0.15,-0.05,0,0.05,0.15,0.3,0.5}" --revolutions 8 --pace "$pace")
+aircraft_id=$("${ctl[@]}" --json aircraft list | python3 -c 'import json,sys; print(json.load(sys.stdin)["aircraft"][0]["id"])')
+config_id=$("${ctl[@]}" --json get "/api/v1/aircraft/$aircraft_id" | python3 -c '
+import json, sys
+for c in json.load(sys.stdin)["configurations"]:
+    if c["name"] == "BWHV-rotary": print(c["id"])')
+if [ -z "$config_id" ]; then
+  config_id=$("${ctl[@]}" --json configuration add --aircraft "$aircraft_id" --components B,W,H,V BWHV-rotary |
+    python3 -c 'import json,sys; print(json.load(sys.stdin)["id"])')
+fi
+echo "rotary: campaign on configuration $config_id (BWHV-rotary), pace $pace"
+"${ctl[@]}" runs start --configuration "$config_id" --kind tare "${matrix[@]}" --seed 100 --watch
+"${ctl[@]}" runs start --configuration "$config_id" "${matrix[@]}" --seed 101 --watch
+"${ctl[@]}" runs start --configuration "$config_id" --de -20 --dr -30 "${matrix[@]}" --seed 102 --watch
+"${ctl[@]}" runs start --configuration "$config_id" --de 20 --dr 30 "${matrix[@]}" --seed 103 --watch
+"${ctl[@]}" runs list
 "${ctl[@]}" datasets
 
 cat <<MSG

@@ -9,6 +9,7 @@
 #include "acquisition/run_spec.hpp"
 #include "server/api/handler_support.hpp"
 #include "server/runs/run_json.hpp"
+#include "server/events/event_hub.hpp"
 #include "server/runs/run_manager.hpp"
 #include "server/store/aircraft_repository.hpp"
 #include "server/store/dataset_repository.hpp"
@@ -185,6 +186,9 @@ store::RunRecord require_run(Connection& c, Id id) {
 
 Response get_run(Services& s, const RouteContext& ctx) {
   const Id id = ctx.id("id");
+  // Read before the run: every event after this id happened after the state below
+  // was read, so a client that follows /events?since=events_after misses nothing.
+  const std::uint64_t events_after = s.events != nullptr ? s.events->published() : 0;
   boost::json::object o = s.store.read([&](Connection& c) {
     const auto r = require_run(c, id);
     boost::json::object out = runs::to_json(r);
@@ -194,6 +198,7 @@ Response get_run(Services& s, const RouteContext& ctx) {
     }
     return out;
   });
+  o["events_after"] = events_after;
   o["current_point"] = nullptr;
   if (s.runs != nullptr) {
     if (const auto p = s.runs->current_point(id)) {

@@ -55,7 +55,8 @@ DaemonProcess::~DaemonProcess() {
 }
 
 void DaemonProcess::spawn() {
-  std::vector<std::string> args{ROTARYD_PATH, "--data-dir", data_dir_.string(), "--http", "127.0.0.1:0"};
+  std::vector<std::string> args{ROTARYD_PATH, "--data-dir", data_dir_.string(), "--http", "127.0.0.1:0",
+                                "--acquisition", "127.0.0.1:0"};
   args.insert(args.end(), extra_args_.begin(), extra_args_.end());
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
@@ -90,6 +91,9 @@ void DaemonProcess::start(std::chrono::seconds timeout) {
     unsigned port = 0;
     if (port_file >> port && port > 0) {
       port_ = static_cast<std::uint16_t>(port);
+      std::ifstream acq_file(data_dir_ / "rotaryd.acquisition-port");
+      unsigned acq = 0;
+      if (acq_file >> acq) acquisition_port_ = static_cast<std::uint16_t>(acq);
       return;
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(10));

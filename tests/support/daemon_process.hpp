@@ -36,6 +36,8 @@ class DaemonProcess {
   int run_to_exit(std::chrono::seconds timeout = std::chrono::seconds(20));
 
   [[nodiscard]] std::uint16_t port() const { return port_; }
+  [[nodiscard]] std::uint16_t acquisition_port() const { return acquisition_port_; }
+  [[nodiscard]] const std::filesystem::path& data_dir() const { return data_dir_; }
   [[nodiscard]] std::string url() const { return "http://127.0.0.1:" + std::to_string(port_); }
   [[nodiscard]] std::string token(const std::string& role) const;  // from tokens.json
   [[nodiscard]] std::string output() const;                        // stdout and stderr so far
@@ -54,6 +56,7 @@ class DaemonProcess {
   std::filesystem::path output_file_;
   pid_t pid_ = -1;
   std::uint16_t port_ = 0;
+  std::uint16_t acquisition_port_ = 0;
   int status_ = 0;
 };
 

@@ -192,7 +192,7 @@ int HttpClient::stream(std::string_view target, const std::function<bool(std::st
     parser.get().body().data = chunk.data();
     parser.get().body().size = chunk.size();
     boost::system::error_code ec;
-    http::read(s, buf, parser, ec);
+    http::read_some(s, buf, parser, ec);  // what has arrived: events must not wait for a full buffer
     if (ec && ec != http::error::need_buffer) break;
     const std::size_t n = chunk.size() - parser.get().body().size;
     if (n > 0 && !on_data(std::string_view(chunk.data(), n))) break;

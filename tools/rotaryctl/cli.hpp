@@ -76,5 +76,8 @@ std::string url_encode(std::string_view s);  // for a query parameter value
 CliError api_error(const client::HttpResponse& r);
 
 int run_command(GlobalOptions options, Args args, const std::string& command);
+int runs_cmd(const GlobalOptions& options, Args& args, const std::string& sub);
+int configuration_cmd(const GlobalOptions& options, Args& args, const std::string& sub);
+int rigs_cmd(const GlobalOptions& options, Args& args, const std::string& sub);
 
 }  // namespace rotary::ctl

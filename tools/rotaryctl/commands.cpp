@@ -275,6 +275,11 @@ int run_command(GlobalOptions options, Args args, const std::string& command) {
     Session s(options, "admin");
     return tokens_cmd(s, args, args.take_optional_positional().value_or("list"));
   }
+  if (command == "runs") return runs_cmd(options, args, args.take_optional_positional().value_or("list"));
+  if (command == "configuration") {
+    return configuration_cmd(options, args, args.take_optional_positional().value_or("show"));
+  }
+  if (command == "rigs") return rigs_cmd(options, args, args.take_optional_positional().value_or("list"));
   if (command == "get") {
     // Any GET, body to stdout: for scripts and for looking at what the API says.
     Session s(options, "engineer");

@@ -28,6 +28,17 @@ Commands:
                                           a dataset's points
   mass-case add --aircraft ID FILE | show ID | delete ID
   tokens [list] | create ROLE [--name N] | revoke ID
+  configuration add --aircraft ID NAME [--components B,W,H,V] [--model FILE] | show ID
+                                          a configuration (build-up state) with its model-scale geometry
+  runs [list] [--state S] | show ID | points ID
+  runs start --configuration ID [--kind wind_on|tare] [--de X] [--da X] [--dr X]
+             --alpha LIST --beta LIST --rate LIST [--revolutions N] [--sample-rate HZ] [--velocity M_S]
+             [--source simulated|external] [--rig ID] [--seed N] [--truth gtm-t2|trainer|dataset:ID]
+             [--pace realtime|fast] [--file RUN.json] [--watch]
+                                          queue a run; LIST is 0,10,20 or first:last:step
+  runs watch ID                           a line per reduced point until the run ends (exit 0 if completed)
+  runs abort ID | resume ID [--watch] | reduce ID
+  rigs [list] | show | calibrate RIG FILE  balance calibrations ({"interactions": 6×6, "second_order": 6×6})
   get PATH                                any GET; the body as the server sent it
 
 Exit status: 0 success, 1 the server refused (its problem detail is printed), 2 usage, 3 no connection.

@@ -42,6 +42,16 @@ const std::map<std::string, std::set<Role>>& expected_policy() {
       {"POST /api/v1/tokens", admins},
       {"DELETE /api/v1/tokens/{id}", admins},
       {"GET /api/v1/audit", admins},
+      {"POST /api/v1/runs", operators},
+      {"GET /api/v1/runs", all},
+      {"GET /api/v1/runs/{id}", all},
+      {"GET /api/v1/runs/{id}/points", all},
+      {"POST /api/v1/runs/{id}/abort", operators},
+      {"POST /api/v1/runs/{id}/resume", operators},
+      {"POST /api/v1/runs/{id}/reduce", operators},
+      {"GET /api/v1/rigs", all},
+      {"PUT /api/v1/rigs/{id}/calibration", operators},
+      {"GET /api/v1/events", all},
   };
   return policy;
 }
