@@ -59,3 +59,12 @@ target_link_libraries(rotary_acquisition_tests PRIVATE rotary::acquisition GTest
 target_compile_definitions(rotary_acquisition_tests PRIVATE ROTARY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 rotary_configure_test_target(rotary_acquisition_tests)
 gtest_discover_tests(rotary_acquisition_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+
+# Runs: event hub, ingest of rig streams, the run manager on an in-memory store.
+add_executable(rotary_runs_tests
+  unit/runs/test_event_hub.cpp
+  unit/runs/test_ingest_session.cpp
+  unit/runs/test_run_manager.cpp)
+target_link_libraries(rotary_runs_tests PRIVATE rotary::runs GTest::gtest_main)
+rotary_configure_test_target(rotary_runs_tests)
+gtest_discover_tests(rotary_runs_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)

@@ -1,0 +1,96 @@
+// The event hub: fan-out, bounded queues that drop a slow subscriber, replay.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <thread>
+
+#include "server/events/event_hub.hpp"
+
+using rotary::events::Event;
+using rotary::events::EventHub;
+
+TEST(EventHub, EverySubscriberGetsEveryEventInOrder) {
+  EventHub hub;
+  auto a = hub.subscribe(100);
+  auto b = hub.subscribe(100);
+  for (int i = 0; i < 10; ++i) hub.publish("point", "{\"i\":" + std::to_string(i) + "}");
+  for (auto* s : {&a, &b}) {
+    std::vector<Event> got;
+    EXPECT_TRUE((*s)->take(got));
+    ASSERT_EQ(got.size(), 10u);
+    for (std::size_t i = 0; i < got.size(); ++i) {
+      EXPECT_EQ(got[i].id, i + 1);
+      EXPECT_EQ(got[i].data, "{\"i\":" + std::to_string(i) + "}");
+    }
+  }
+  EXPECT_EQ(hub.published(), 10u);
+}
+
+TEST(EventHub, ASubscriberThatFallsBehindIsDroppedAndTheOthersCarryOn) {
+  EventHub hub;
+  auto slow = hub.subscribe(5);
+  auto fast = hub.subscribe(1000);
+  for (int i = 0; i < 20; ++i) {
+    hub.publish("run", "{}");
+    std::vector<Event> drain;
+    fast->take(drain);
+  }
+  std::vector<Event> got;
+  EXPECT_FALSE(slow->take(got)) << "the slow subscription must have ended";
+  EXPECT_TRUE(slow->dropped());
+  EXPECT_EQ(got.size(), 5u) << "it keeps what was queued before the limit";
+  EXPECT_EQ(hub.dropped(), 1u);
+  EXPECT_EQ(hub.subscribers(), 1u);
+  std::vector<Event> more;
+  hub.publish("run", "{}");
+  EXPECT_TRUE(fast->take(more));
+  EXPECT_EQ(more.size(), 1u);
+}
+
+TEST(EventHub, AReconnectingClientGetsWhatItMissed) {
+  EventHub hub(8);
+  for (int i = 0; i < 12; ++i) hub.publish("point", std::to_string(i));
+  auto s = hub.subscribe(100, 9);  // saw up to id 9
+  std::vector<Event> got;
+  s->take(got);
+  ASSERT_EQ(got.size(), 3u);
+  EXPECT_EQ(got.front().id, 10u);
+  EXPECT_EQ(got.back().id, 12u);
+  auto fresh = hub.subscribe(100);
+  got.clear();
+  fresh->take(got);
+  EXPECT_TRUE(got.empty()) << "without Last-Event-ID only new events";
+}
+
+TEST(EventHub, TheWakerFiresFromThePublisherAndOnClose) {
+  EventHub hub;
+  auto s = hub.subscribe(100);
+  std::atomic<int> wakes{0};
+  s->on_ready([&] { ++wakes; });
+  EXPECT_EQ(wakes.load(), 0) << "nothing queued yet";
+  std::thread publisher([&] { hub.publish("run", "{}"); });
+  publisher.join();
+  EXPECT_EQ(wakes.load(), 1);
+  hub.close_all();
+  EXPECT_EQ(wakes.load(), 2);
+  std::vector<Event> got;
+  EXPECT_FALSE(s->take(got));
+  EXPECT_EQ(got.size(), 1u);
+  EXPECT_FALSE(s->dropped());
+}
+
+TEST(EventHub, ConcurrentPublishersLoseNothingAndKeepIdsUnique) {
+  EventHub hub;
+  auto s = hub.subscribe(100'000);
+  std::vector<std::thread> threads;
+  for (int t = 0; t < 4; ++t) {
+    threads.emplace_back([&] {
+      for (int i = 0; i < 1000; ++i) hub.publish("point", "{}");
+    });
+  }
+  for (auto& t : threads) t.join();
+  std::vector<Event> got;
+  s->take(got);
+  ASSERT_EQ(got.size(), 4000u);
+  for (std::size_t i = 0; i < got.size(); ++i) EXPECT_EQ(got[i].id, i + 1) << "ids are increasing in queue order";
+}
