@@ -12,6 +12,8 @@
 #include "server/api/auth.hpp"
 #include "server/api/metrics.hpp"
 #include "server/api/router.hpp"
+#include "server/events/event_hub.hpp"
+#include "server/runs/run_manager.hpp"
 #include "server/store/store.hpp"
 #include "server/store/token_repository.hpp"
 #include "tests/support/test_paths.hpp"
@@ -23,7 +25,8 @@ class ApiFixture : public ::testing::Test {
   ApiFixture()
       : store_({":memory:"}),
         log_(std::make_shared<spdlog::logger>("test", std::make_shared<spdlog::sinks::null_sink_mt>())),
-        services_{store_, tokens_, metrics_, log_, "test"},
+        runs_(store_, hub_, log_),
+        services_{store_, tokens_, metrics_, log_, "test", &runs_, &hub_},
         router_(services_, api::api_routes()) {
     for (auto role : {store::Role::admin, store::Role::operator_, store::Role::engineer}) {
       const std::string t = api::generate_token();
@@ -93,6 +96,8 @@ class ApiFixture : public ::testing::Test {
   api::TokenRegistry tokens_;
   api::Metrics metrics_;
   std::shared_ptr<spdlog::logger> log_;
+  events::EventHub hub_;
+  runs::RunManager runs_;
   api::Services services_;
   api::Router router_;
   std::map<store::Role, std::string> token_;
