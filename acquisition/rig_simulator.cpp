@@ -151,7 +151,9 @@ bool RigSimulator::stream_point(std::size_t index, const Emit& emit, const Wait&
   const double vib = omega == 0.0 ? 0.0
                                   : rig_.vibration_mv_v *
                                         std::min(5.0, std::pow(omega / rig_.vibration_reference_rad_s, 2.0));
-  const double window_start_s = point_start_s_[index] + point_duration_s(index) - window_s(index);
+  // The arm spins up and settles before the window opens; pacing counts that time too.
+  const double before_window_s = point_duration_s(index) - window_s(index);
+  const double window_start_s = point_start_s_[index] + before_window_s;
   const auto& cal = rig_.balance;
 
   std::uint32_t tunnel_records = 0;
@@ -164,7 +166,7 @@ bool RigSimulator::stream_point(std::size_t index, const Emit& emit, const Wait&
     const std::uint64_t n = std::min(block_size, total - first);
     const double t0 = static_cast<double>(first) * dt;
     const double t_end = static_cast<double>(first + n) * dt;
-    if (!wait(t_end)) return false;
+    if (!wait(before_window_s + t_end)) return false;
     SampleBlock block;
     block.run_id = plan_.run_id;
     block.point = begin.point;

@@ -42,9 +42,12 @@ add_dependencies(rotary_test_support rotaryd)
 add_executable(rotary_integration_tests
   integration/test_bad_inputs.cpp
   integration/test_crash_safety.cpp
-  integration/test_daemon_api.cpp)
+  integration/test_daemon_api.cpp
+  integration/test_runs.cpp)
 target_link_libraries(rotary_integration_tests PRIVATE
-  rotary_test_support rotary::client rotary::analysis rotary::store GTest::gtest_main)
+  rotary_test_support rotary::client rotary::acquisition rotary::analysis rotary::store GTest::gtest_main)
+target_compile_definitions(rotary_integration_tests PRIVATE ROTARY_RIG_SIM_PATH="$<TARGET_FILE:rotary-rig-sim>")
+add_dependencies(rotary_integration_tests rotary-rig-sim)
 rotary_configure_test_target(rotary_integration_tests)
 gtest_discover_tests(rotary_integration_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS integration TIMEOUT 300)
 

@@ -10,6 +10,5 @@ add_library(rotary_store
   token_repository.cpp)
 add_library(rotary::store ALIAS rotary_store)
 target_include_directories(rotary_store PUBLIC "${PROJECT_SOURCE_DIR}")
-target_link_libraries(rotary_store PUBLIC rotary::analysis rotary::schema SQLite::SQLite3 Threads::Threads
-  PRIVATE Boost::json)
+target_link_libraries(rotary_store PUBLIC rotary::analysis rotary::schema SQLite::SQLite3 Threads::Threads)
 rotary_configure_target(rotary_store)

@@ -1,10 +1,7 @@
 #include "server/store/run_repository.hpp"
 
-#include <boost/json/parse.hpp>
-#include <boost/json/serialize.hpp>
-#include <boost/json/value.hpp>
-
 #include <bit>
+#include <charconv>
 #include <cstring>
 #include <stdexcept>
 
@@ -13,18 +10,35 @@ namespace {
 
 static_assert(std::endian::native == std::endian::little, "raw blocks are stored as the wire has them: little-endian");
 
+// Six numbers as a JSON array in the shortest form that reads back to the same
+// double. Written and read with to_chars/from_chars, which are exact: Boost.JSON 1.81
+// parses some doubles one unit in the last place off, and a zero or a tare that
+// comes back different would make a resumed run differ from an uninterrupted one.
 std::string six_json(const Six& v) {
-  boost::json::array a;
-  for (double d : v) a.emplace_back(d);
-  return boost::json::serialize(a);
+  std::string out = "[";
+  char buf[32];
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    if (i > 0) out += ',';
+    const auto r = std::to_chars(buf, buf + sizeof buf, v[i]);
+    out.append(buf, r.ptr);
+  }
+  return out + "]";
 }
 
 Six six_from_json(const std::string& text) {
-  const auto v = boost::json::parse(text);
-  const auto& a = v.as_array();
-  if (a.size() != 6) throw std::runtime_error("a stored six-component vector has " + std::to_string(a.size()));
   Six out{};
-  for (std::size_t i = 0; i < 6; ++i) out[i] = a[i].to_number<double>();
+  const char* p = text.data();
+  const char* end = p + text.size();
+  const auto fail = [&] { return std::runtime_error("a stored six-component vector is damaged: " + text); };
+  if (p == end || *p++ != '[') throw fail();
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    while (p != end && *p == ' ') ++p;
+    const auto r = std::from_chars(p, end, out[i]);
+    if (r.ec != std::errc{}) throw fail();
+    p = r.ptr;
+    while (p != end && *p == ' ') ++p;
+    if (p == end || *p++ != (i + 1 < out.size() ? ',' : ']')) throw fail();
+  }
   return out;
 }
 
