@@ -241,11 +241,39 @@ Frame decode_payload(FrameType type, std::span<const std::uint8_t> payload) {
 
 }  // namespace
 
-std::uint32_t crc32c(std::span<const std::uint8_t> bytes) {
+std::uint32_t crc32c_portable(std::span<const std::uint8_t> bytes) {
   CrcCastagnoli crc;
   crc.process_bytes(bytes.data(), bytes.size());
   return crc.checksum();
 }
+
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+namespace {
+// CRC-32C is the polynomial of the SSE 4.2 crc32 instruction: eight bytes a cycle or
+// so, against one byte a few cycles for the table. Boost.CRC (above) is the fallback
+// and the reference the tests compare with.
+__attribute__((target("sse4.2"))) std::uint32_t crc32c_sse42(std::span<const std::uint8_t> bytes) {
+  std::uint64_t crc = 0xFFFFFFFFu;
+  const std::uint8_t* p = bytes.data();
+  std::size_t n = bytes.size();
+  for (; n >= 8; n -= 8, p += 8) {
+    std::uint64_t word;
+    std::memcpy(&word, p, 8);
+    crc = __builtin_ia32_crc32di(crc, word);
+  }
+  auto c = static_cast<std::uint32_t>(crc);
+  for (; n > 0; --n, ++p) c = __builtin_ia32_crc32qi(c, *p);
+  return c ^ 0xFFFFFFFFu;
+}
+const bool have_sse42 = __builtin_cpu_supports("sse4.2");
+}  // namespace
+
+std::uint32_t crc32c(std::span<const std::uint8_t> bytes) {
+  return have_sse42 ? crc32c_sse42(bytes) : crc32c_portable(bytes);
+}
+#else
+std::uint32_t crc32c(std::span<const std::uint8_t> bytes) { return crc32c_portable(bytes); }
+#endif
 
 FrameType frame_type(const Frame& f) {
   static constexpr FrameType types[] = {FrameType::hello,    FrameType::point_begin, FrameType::sample_block,

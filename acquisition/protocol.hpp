@@ -148,6 +148,7 @@ class Decoder {
   std::size_t start_ = 0;
 };
 
-std::uint32_t crc32c(std::span<const std::uint8_t> bytes);
+std::uint32_t crc32c(std::span<const std::uint8_t> bytes);  // the CPU's crc32 instruction where it has one
+std::uint32_t crc32c_portable(std::span<const std::uint8_t> bytes);  // Boost.CRC's table
 
 }  // namespace rotary::acquisition

@@ -32,7 +32,7 @@ IngestSession::Output IngestSession::feed(std::span<const std::uint8_t> bytes) {
     while (!failed_) {
       auto frame = decoder_.next();
       if (!frame) break;
-      handle(*frame, out);
+      handle(std::move(*frame), out);
     }
   } catch (const ProtocolError& e) {
     fail(e.code(), e.what(), out);
@@ -52,7 +52,7 @@ void IngestSession::fail(ErrorCode code, const std::string& message, Output& out
   out.reason = message;
 }
 
-void IngestSession::handle(const Frame& f, Output& out) {
+void IngestSession::handle(Frame&& f, Output& out) {
   if (!greeted_) {
     const auto* hello = std::get_if<Hello>(&f);
     if (!hello) {
@@ -68,12 +68,12 @@ void IngestSession::handle(const Frame& f, Output& out) {
     return;
   }
   std::visit(
-      [&](const auto& frame) {
+      [&](auto& frame) {
         using T = std::decay_t<decltype(frame)>;
         if constexpr (std::is_same_v<T, PointBegin>) {
           on_begin(frame, out);
         } else if constexpr (std::is_same_v<T, SampleBlock>) {
-          on_block(SampleBlock(frame));
+          on_block(std::move(frame));  // its samples are moved, never copied
         } else if constexpr (std::is_same_v<T, Tunnel>) {
           on_tunnel(frame);
         } else if constexpr (std::is_same_v<T, PointEnd>) {

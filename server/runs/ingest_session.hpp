@@ -51,7 +51,7 @@ class IngestSession {
   [[nodiscard]] std::uint64_t samples_received() const { return samples_; }
 
  private:
-  void handle(const acquisition::Frame& f, Output& out);
+  void handle(acquisition::Frame&& f, Output& out);
   void on_begin(const acquisition::PointBegin& b, Output& out);
   void on_block(acquisition::SampleBlock&& b);
   void on_tunnel(const acquisition::Tunnel& t);

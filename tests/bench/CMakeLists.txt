@@ -12,3 +12,7 @@ rotary_configure_test_target(rotary_bench_import)
 add_executable(rotary_bench_router bench_router.cpp)
 target_link_libraries(rotary_bench_router PRIVATE rotary_test_support rotary::api benchmark::benchmark)
 rotary_configure_test_target(rotary_bench_router)
+
+add_executable(rotary_bench_reduction bench_reduction.cpp)
+target_link_libraries(rotary_bench_reduction PRIVATE rotary::acquisition benchmark::benchmark)
+rotary_configure_test_target(rotary_bench_reduction)

@@ -34,6 +34,8 @@ Streams an external run of rotaryd from a simulated rig, as rotaryd's own rig wo
   --window N                points sent ahead of their acknowledgement (default 4)
   --retry-s S               after a lost connection, reconnect for this long (default 30)
   --blob-baseline FILE      afterwards, time plain SQLite inserts of the same blocks into FILE
+  --ready-file F --go-file G  (with --preload) create F once loaded, then wait for G to exist:
+                            several rigs start streaming at the same moment
   --report                  print the figures as one JSON line
 
 Exit status: 0 the run's points are all acknowledged, 1 refused, 2 usage, 3 no connection.
@@ -150,6 +152,8 @@ int run(ctl::GlobalOptions g, ctl::Args args) {
   const double retry_s = std::atof(args.take_flag("--retry-s").value_or("30").c_str());
   const auto baseline_file = args.take_flag("--blob-baseline");
   const bool report = args.take_switch("--report");
+  const auto ready_file = args.take_flag("--ready-file");
+  const auto go_file = args.take_flag("--go-file");
   args.finish();
   if (pace && *pace != "realtime" && *pace != "fast") throw ctl::CliError(ctl::exit_usage, "--pace realtime|fast");
 
@@ -201,8 +205,16 @@ int run(ctl::GlobalOptions g, ctl::Args args) {
     }
   }
 
+  if (ready_file) std::ofstream(*ready_file) << "ready\n";
+  if (go_file) {
+    while (!std::filesystem::exists(*go_file)) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
   Figures fig;
   const auto t_start = Clock::now();
+  const auto unix_now = [] {
+    return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+  };
+  const double unix_start = unix_now();
   auto retry_until = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(retry_s));
   for (;;) {
     try {
@@ -247,6 +259,7 @@ int run(ctl::GlobalOptions g, ctl::Args args) {
     }
   }
   fig.seconds = std::chrono::duration<double>(Clock::now() - t_start).count();
+  const double unix_end = unix_now();
   const auto points = http.call("GET", "/api/v1/runs/" + std::to_string(run_id) + "/points");
   for (const auto& p : points.at("points").as_array()) fig.samples += p.at("samples").to_number<std::uint64_t>();
   if (report) {
@@ -255,7 +268,9 @@ int run(ctl::GlobalOptions g, ctl::Args args) {
                    {"samples", fig.samples},
                    {"bytes", fig.bytes},
                    {"seconds", fig.seconds},
-                   {"samples_per_s", static_cast<double>(fig.samples) / fig.seconds}};
+                   {"samples_per_s", static_cast<double>(fig.samples) / fig.seconds},
+                   {"start_unix_s", unix_start},
+                   {"end_unix_s", unix_end}};
     if (baseline_file) o["baseline_samples_per_s"] = blob_baseline(*baseline_file, blocks_for_baseline);
     std::cout << json::serialize(o) << std::endl;
   }

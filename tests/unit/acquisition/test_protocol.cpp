@@ -65,6 +65,19 @@ TEST(Protocol, Crc32cMatchesTheStandardCheckValue) {
   EXPECT_EQ(crc32c(std::span(reinterpret_cast<const std::uint8_t*>(check.data()), check.size())), 0xE3069283u);
 }
 
+// The hardware CRC and Boost's table agree on every length and alignment.
+TEST(Protocol, Crc32cOfTheCpuEqualsTheTableImplementation) {
+  std::vector<std::uint8_t> data(4099);
+  std::uint32_t x = 12345;
+  for (auto& b : data) b = static_cast<std::uint8_t>((x = x * 1103515245u + 12345u) >> 24);
+  for (std::size_t offset : {0u, 1u, 3u, 7u}) {
+    for (std::size_t len : {0u, 1u, 7u, 8u, 9u, 63u, 64u, 1000u, 4092u}) {
+      const std::span<const std::uint8_t> s(data.data() + offset, len);
+      EXPECT_EQ(crc32c(s), crc32c_portable(s)) << offset << " " << len;
+    }
+  }
+}
+
 TEST(Protocol, EveryFrameTypeRoundTripsWhateverTheChunking) {
   const auto frames = every_frame_type();
   std::vector<std::uint8_t> bytes;
