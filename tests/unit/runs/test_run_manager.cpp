@@ -292,3 +292,34 @@ TEST_F(RunManagerTest, ReductionAgainUsesTheCurrentCalibration) {
     EXPECT_EQ(again[i].point.coefficients.as_array(), before[i].point.coefficients.as_array()) << i;
   }
 }
+
+// Retention: the raw blocks of runs finished before the cutoff go; their reduced
+// points stay, and reducing the run again keeps them as they were.
+TEST_F(RunManagerTest, RawBlocksPastTheRetentionAreDroppedAndThePointsKept) {
+  const auto id = queue(spec(config_));
+  const auto r = wait_for(id, {"completed", "failed"});
+  ASSERT_EQ(r.state, "completed");
+  const auto before = points_of(r);
+  const auto first_point = store_.read([&](store::Connection& c) { return *store::find_run_point(c, id, 1); });
+  const auto has_raw = [&] {
+    return store_.read([&](store::Connection& c) {
+      return store::for_each_raw_block(c, first_point.id, [](const store::RawBlockView&) {});
+    });
+  };
+  ASSERT_TRUE(has_raw());
+  // A cutoff before the run finished keeps everything.
+  EXPECT_EQ(store_.write([](store::Connection& c) { return store::prune_raw_blocks(c, "2000-01-01T00:00:00.000Z"); }), 0);
+  EXPECT_TRUE(has_raw());
+  const auto dropped =
+      store_.write([](store::Connection& c) { return store::prune_raw_blocks(c, "2999-01-01T00:00:00.000Z"); });
+  EXPECT_GT(dropped, 0);
+  EXPECT_FALSE(has_raw());
+  const auto summary = manager_.reduce_again(id, {});
+  EXPECT_EQ(summary.reduced, 0);
+  EXPECT_EQ(summary.without_raw, 9);
+  const auto after = points_of(r);
+  ASSERT_EQ(after.size(), before.size());
+  for (std::size_t i = 0; i < after.size(); ++i) {
+    EXPECT_EQ(after[i].point.coefficients.as_array(), before[i].point.coefficients.as_array());
+  }
+}
