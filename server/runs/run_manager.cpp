@@ -146,24 +146,36 @@ void RunManager::rig_loop(Rig& rig) {
 void RunManager::execute(Rig& rig, const store::RunRecord& queued_run) {
   const acquisition::RigCharacteristics simulated;
   const std::string default_calibration = json::to_json_text(acquisition::to_json(simulated.balance));
-  // Queued → running, unless an abort got there first.
-  const bool started = store_.write([&](store::Connection& c) {
-    const auto r = store::find_run(c, queued_run.id);
-    if (!r || r->state != "queued") return false;
-    store::get_or_create_rig(c, r->rig, default_calibration, simulated.saturation_mv_v);
-    const std::string message = r->source == "external" ? "waiting for rig " + r->rig + " to stream" : "";
-    store::set_run_state(c, r->id, "running", message, true, false);
-    return true;
-  });
-  if (!started) return;
+  // The run is registered before it is marked running: a rig that sees it running
+  // and connects at once must find it.
   auto active = std::make_shared<ActiveRun>(
       store_.read([&](store::Connection& c) { return load_run_context(c, queued_run.id); }));
+  if (active->ctx.run.state != "queued") return;
   {
     std::lock_guard lock(mutex_);
     active_[queued_run.id] = active;
     if (stopping_) active->stop = true;
   }
-  publish_run(active->ctx.run);
+  // Queued → running, unless an abort got there first.
+  const auto started = store_.write([&](store::Connection& c) -> std::optional<store::RunRecord> {
+    const auto r = store::find_run(c, queued_run.id);
+    if (!r || r->state != "queued") return std::nullopt;
+    store::get_or_create_rig(c, r->rig, default_calibration, simulated.saturation_mv_v);
+    const std::string message = r->source == "external" ? "waiting for rig " + r->rig + " to stream" : "";
+    store::set_run_state(c, r->id, "running", message, true, false);
+    return store::find_run(c, r->id);
+  });
+  if (!started) {
+    {
+      std::lock_guard lock(mutex_);
+      active_.erase(queued_run.id);
+    }
+    std::lock_guard l(active->m);
+    active->finished = true;  // an abort waiting for it returns
+    active->cv.notify_all();
+    return;
+  }
+  publish_run(*started);
   log_->info("run {} started on rig {} ({} of {} points done)", queued_run.id, rig.id, active->points_done,
              active->ctx.run.points_total);
   std::string failure;

@@ -23,17 +23,23 @@ namespace {
 // Follows /api/v1/events on a thread of its own.
 class EventLog {
  public:
-  EventLog(const std::string& url, const std::string& token) {
-    thread_ = std::thread([this, url, token] {
+  struct Entry {
+    std::string type;
+    boost::json::value data;
+  };
+  EventLog(const std::string& url, const std::string& token) : state_(std::make_shared<State>()) {
+    // The thread owns the state with the log: it may outlive the log (it ends at the
+    // next event or heartbeat after stop, or when the daemon goes).
+    thread_ = std::thread([s = state_, url, token] {
       client::HttpClient c(url);
       c.set_bearer_token(token);
       try {
-        c.stream("/api/v1/events", [this](std::string_view chunk) {
-          std::lock_guard lock(mutex_);
-          pending_.append(chunk);
-          for (std::size_t end; (end = pending_.find("\n\n")) != std::string::npos;) {
-            std::string block = pending_.substr(0, end);
-            pending_.erase(0, end + 2);
+        c.stream("/api/v1/events", [&s](std::string_view chunk) {
+          std::lock_guard lock(s->mutex);
+          s->pending.append(chunk);
+          for (std::size_t end; (end = s->pending.find("\n\n")) != std::string::npos;) {
+            std::string block = s->pending.substr(0, end);
+            s->pending.erase(0, end + 2);
             std::string type;
             std::string data;
             std::size_t pos = 0;
@@ -45,27 +51,22 @@ class EventLog {
               if (line.rfind("data: ", 0) == 0) data = line.substr(6);
               pos = nl + 1;
             }
-            if (!type.empty()) events_.push_back({type, boost::json::parse(data)});
+            if (!type.empty()) s->events.push_back({type, boost::json::parse(data)});
           }
-          return !stop_.load();
+          return !s->stop.load();
         });
       } catch (const std::exception&) {
         // the daemon went away (kill -9): the log keeps what it had
       }
-      ended_ = true;
     });
   }
   ~EventLog() {
-    stop_ = true;
-    thread_.detach();  // ends with the stream (at the next event or when the daemon stops)
+    state_->stop = true;
+    thread_.detach();
   }
-  struct Entry {
-    std::string type;
-    boost::json::value data;
-  };
   std::vector<Entry> snapshot() {
-    std::lock_guard lock(mutex_);
-    return events_;
+    std::lock_guard lock(state_->mutex);
+    return state_->events;
   }
   // Waits until `pred` holds for the events so far.
   bool wait(const std::function<bool(const std::vector<Entry>&)>& pred, std::chrono::seconds timeout = 60s) {
@@ -88,12 +89,14 @@ class EventLog {
   }
 
  private:
+  struct State {
+    std::mutex mutex;
+    std::string pending;
+    std::vector<Entry> events;
+    std::atomic<bool> stop{false};
+  };
+  std::shared_ptr<State> state_;
   std::thread thread_;
-  std::mutex mutex_;
-  std::string pending_;
-  std::vector<Entry> events_;
-  std::atomic<bool> stop_{false};
-  std::atomic<bool> ended_{false};
 };
 
 class RunsTest : public DaemonTest {
