@@ -1,6 +1,7 @@
 # Pure numerics and the interchange formats' text: no files, no logging, no SQLite.
 add_library(rotary_analysis
   analytic_aircraft.cpp
+  atmosphere.cpp
   buildup_model.cpp
   coefficients.cpp
   coefficient_table.cpp
@@ -8,8 +9,9 @@ add_library(rotary_analysis
   grid_table.cpp
   gtm_t2_model.cpp
   number_text.cpp
+  spin_prediction.cpp
   validation.cpp)
 add_library(rotary::analysis ALIAS rotary_analysis)
 target_include_directories(rotary_analysis PUBLIC "${PROJECT_SOURCE_DIR}")
-target_link_libraries(rotary_analysis PUBLIC Eigen3::Eigen)
+target_link_libraries(rotary_analysis PUBLIC Eigen3::Eigen Boost::headers)
 rotary_configure_target(rotary_analysis)
