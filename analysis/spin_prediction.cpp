@@ -31,7 +31,7 @@ Sample lerp(const Sample& a, const Sample& b, double t) {
           mix(a.c_drag, b.c_drag)};
 }
 
-using Column = std::vector<Sample>;                      // one (α, β), by Ω̄
+using Column = std::vector<Sample>;                      // one (α, β), by Ω̄ ascending
 using Grid = std::map<double, std::map<double, Column>>;  // α → β → column
 
 // Repeated points are averaged; keys are rounded so that 10 and 10.0000000001 are one.
@@ -41,29 +41,52 @@ Grid build_grid(const SpinPredictionInputs& in, std::size_t& distinct) {
   const auto& ref = in.reference;
   // Positions are fractions of c̄ aft of the leading edge: Δ > 0 is a cg aft of the MRC.
   const double delta = in.mass_case.cg_x_frac_chord - ref.mrc_x_frac_chord;
-  struct Sum {
+  struct Keyed {
+    double a, b;
     Sample s;
-    int n = 0;
   };
-  std::map<std::array<double, 3>, Sum> sums;
+  std::vector<Keyed> keyed;
+  keyed.reserve(in.points.size());
   for (const auto& p : in.points) {
-    auto& e = sums[{key(p.alpha_deg), key(p.beta_deg), key(p.omega_b_2v)}];
     const auto& c = p.coefficients;
-    e.s.omega += key(p.omega_b_2v);
-    e.s.cm += c.cm - delta * c.cz;
-    e.s.cl += c.cl;
-    e.s.cn += c.cn + delta * (ref.chord_m / ref.span_m) * c.cy;
-    e.s.c_lift += p.lift_drag.c_lift;
-    e.s.c_drag += p.lift_drag.c_drag;
-    ++e.n;
+    keyed.push_back({key(p.alpha_deg), key(p.beta_deg),
+                     {key(p.omega_b_2v), c.cm - delta * c.cz, c.cl, c.cn + delta * (ref.chord_m / ref.span_m) * c.cy,
+                      p.lift_drag.c_lift, p.lift_drag.c_drag}});
   }
+  // Sorted, equal conditions are neighbours; a stable sort keeps the sums the same
+  // whatever the order in which the points came.
+  std::stable_sort(keyed.begin(), keyed.end(), [](const Keyed& x, const Keyed& y) {
+    if (x.a != y.a) return x.a < y.a;
+    if (x.b != y.b) return x.b < y.b;
+    return x.s.omega < y.s.omega;
+  });
   Grid g;
-  for (auto& [k, e] : sums) {
-    const double n = e.n;
-    Sample s{e.s.omega / n, e.s.cm / n, e.s.cl / n, e.s.cn / n, e.s.c_lift / n, e.s.c_drag / n};
-    g[k[0]][k[1]].push_back(s);
+  distinct = 0;
+  Column* column = nullptr;
+  for (std::size_t i = 0; i < keyed.size();) {
+    std::size_t j = i + 1;
+    Sample sum = keyed[i].s;
+    while (j < keyed.size() && keyed[j].a == keyed[i].a && keyed[j].b == keyed[i].b &&
+           keyed[j].s.omega == keyed[i].s.omega) {
+      const auto& t = keyed[j].s;
+      sum.cm += t.cm;
+      sum.cl += t.cl;
+      sum.cn += t.cn;
+      sum.c_lift += t.c_lift;
+      sum.c_drag += t.c_drag;
+      ++j;
+    }
+    const double n = static_cast<double>(j - i);
+    sum.cm /= n;
+    sum.cl /= n;
+    sum.cn /= n;
+    sum.c_lift /= n;
+    sum.c_drag /= n;
+    if (i == 0 || keyed[i].a != keyed[i - 1].a || keyed[i].b != keyed[i - 1].b) column = &g[keyed[i].a][keyed[i].b];
+    column->push_back(sum);
+    ++distinct;
+    i = j;
   }
-  distinct = sums.size();
   return g;
 }
 
@@ -73,18 +96,35 @@ struct Physics {
   [[nodiscard]] double sigma(double omega, double c_lift) const {
     return std::atan(rho * area * span * c_lift / (4.0 * mass * omega));
   }
+  // cos(σ+β) and sin(σ+β) without the trigonometric functions: tan σ is known.
+  [[nodiscard]] std::pair<double, double> sigma_beta(double b, double w, double c_lift) const {
+    const double x = rho * area * span * c_lift / (4.0 * mass * w);
+    const double cs = 1.0 / std::sqrt(1.0 + x * x);
+    const double ss = x * cs;
+    const double cb = std::cos(b);
+    const double sb = std::sin(b);
+    return {cs * cb - ss * sb, ss * cb + cs * sb};
+  }
   [[nodiscard]] double cm_i(double a, double b, double w, double c_lift) const {
+    return cm_i_fast(std::sin(2.0 * a), std::cos(b), std::sin(b), w, c_lift);
+  }
+  // With sin 2α, cos β and sin β of the column given: the pitch root evaluates this often.
+  [[nodiscard]] double cm_i_fast(double s2a, double cb, double sb, double w, double c_lift) const {
     if (w == 0.0) return 0.0;
-    const double c = std::cos(sigma(w, c_lift) + b);
-    return km * w * w * (ix - iz) * std::sin(2.0 * a) * c * c;
+    const double x = rho * area * span * c_lift / (4.0 * mass * w);
+    const double cs = 1.0 / std::sqrt(1.0 + x * x);
+    const double c = cs * cb - x * cs * sb;
+    return km * w * w * (ix - iz) * s2a * c * c;
   }
   [[nodiscard]] double cl_i(double a, double b, double w, double c_lift) const {
     if (w == 0.0) return 0.0;
-    return kl * w * w * (iz - iy) * std::sin(a) * std::sin(2.0 * (sigma(w, c_lift) + b));
+    const auto [c, s] = sigma_beta(b, w, c_lift);
+    return kl * w * w * (iz - iy) * std::sin(a) * 2.0 * s * c;
   }
   [[nodiscard]] double cn_i(double a, double b, double w, double c_lift) const {
     if (w == 0.0) return 0.0;
-    return kl * w * w * (iy - ix) * std::cos(a) * std::sin(2.0 * (sigma(w, c_lift) + b));
+    const auto [c, s] = sigma_beta(b, w, c_lift);
+    return kl * w * w * (iy - ix) * std::cos(a) * 2.0 * s * c;
   }
 };
 
@@ -96,26 +136,32 @@ struct PitchRoot {
   double hi = 0.0;
 };
 
-std::optional<PitchRoot> pitch_root(const Physics& ph, double a_deg, double b_deg, const Column& all, double sign) {
-  Column c;
-  for (const auto& s : all) {
-    if (s.omega * sign >= 0.0) c.push_back(s);
+std::optional<PitchRoot> pitch_root(const Physics& ph, double a_deg, double b_deg, const Column& c, double sign) {
+  // The column is sorted by Ω̄: walk out from the smallest |Ω̄| of this direction.
+  const auto n = static_cast<std::ptrdiff_t>(c.size());
+  std::ptrdiff_t start = 0;
+  while (start < n && c[static_cast<std::size_t>(start)].omega < 0.0) ++start;  // first Ω̄ ≥ 0
+  if (sign < 0.0) {
+    start = start < n && c[static_cast<std::size_t>(start)].omega == 0.0 ? start : start - 1;
   }
-  std::sort(c.begin(), c.end(), [](const Sample& x, const Sample& y) { return std::abs(x.omega) < std::abs(y.omega); });
-  const double a = a_deg * deg;
-  const double b = b_deg * deg;
-  const auto f = [&](const Sample& s) { return s.cm - ph.cm_i(a, b, s.omega, s.c_lift); };
-  for (std::size_t i = 0; i + 1 < c.size(); ++i) {
-    const double f0 = f(c[i]);
-    const double f1 = f(c[i + 1]);
-    if (f0 == 0.0 && c[i].omega != 0.0) return PitchRoot{c[i], c[i].omega, c[i].omega};
+  const double s2a = std::sin(2.0 * a_deg * deg);
+  const double cb = std::cos(b_deg * deg);
+  const double sb = std::sin(b_deg * deg);
+  const auto f = [&](const Sample& s) { return s.cm - ph.cm_i_fast(s2a, cb, sb, s.omega, s.c_lift); };
+  const std::ptrdiff_t step = sign > 0.0 ? 1 : -1;
+  for (std::ptrdiff_t i = start; i >= 0 && i + step >= 0 && i + step < n; i += step) {
+    const Sample& s0 = c[static_cast<std::size_t>(i)];
+    const Sample& s1 = c[static_cast<std::size_t>(i + step)];
+    const double f0 = f(s0);
+    const double f1 = f(s1);
+    if (f0 == 0.0 && s0.omega != 0.0) return PitchRoot{s0, s0.omega, s0.omega};
     if (f0 * f1 > 0.0 || (f0 == 0.0 && f1 == 0.0)) continue;
-    const auto at = [&](double t) { return lerp(c[i], c[i + 1], t); };
+    const auto at = [&](double t) { return lerp(s0, s1, t); };
     const auto ft = [&](double t) { return f(at(t)); };
     boost::uintmax_t iterations = 60;
     const auto [t0, t1] = boost::math::tools::toms748_solve(ft, 0.0, 1.0, f0, f1,
-                                                           boost::math::tools::eps_tolerance<double>(40), iterations);
-    return PitchRoot{at(0.5 * (t0 + t1)), c[i].omega, c[i + 1].omega};
+                                                           boost::math::tools::eps_tolerance<double>(22), iterations);
+    return PitchRoot{at(0.5 * (t0 + t1)), s0.omega, s1.omega};
   }
   return std::nullopt;
 }
@@ -161,9 +207,7 @@ void predict_direction(const Physics& ph, const Grid& grid, SpinDirection dir, S
     SpinCurves::Fig2 f2;
     f2.alpha_deg = alpha;
     f2.beta_deg = nearest->first;
-    Column sorted = nearest->second;
-    std::sort(sorted.begin(), sorted.end(), [](const Sample& x, const Sample& y) { return x.omega < y.omega; });
-    for (const auto& s : sorted) {
+    for (const auto& s : nearest->second) {
       if (s.omega * sign < 0.0) continue;
       f2.omega_b_2v.push_back(s.omega);
       f2.cm_aero.push_back(s.cm);

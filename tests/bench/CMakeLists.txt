@@ -16,3 +16,8 @@ rotary_configure_test_target(rotary_bench_router)
 add_executable(rotary_bench_reduction bench_reduction.cpp)
 target_link_libraries(rotary_bench_reduction PRIVATE rotary::acquisition benchmark::benchmark)
 rotary_configure_test_target(rotary_bench_reduction)
+
+add_executable(rotary_bench_predictor bench_predictor.cpp)
+target_link_libraries(rotary_bench_predictor PRIVATE rotary::analysis benchmark::benchmark)
+target_compile_definitions(rotary_bench_predictor PRIVATE ROTARY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+rotary_configure_test_target(rotary_bench_predictor)
