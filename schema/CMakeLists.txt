@@ -4,5 +4,6 @@ rotary_embed_files(rotary_schema
   FUNCTION migration_files
   FILES
     0001_init.sql
-    0002_acquisition.sql)
+    0002_acquisition.sql
+    0003_prediction.sql)
 add_library(rotary::schema ALIAS rotary_schema)

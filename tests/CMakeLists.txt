@@ -19,6 +19,7 @@ add_executable(rotary_server_tests
   unit/server/test_auth.cpp
   unit/server/test_handlers.cpp
   unit/server/test_options.cpp
+  unit/server/test_prediction_routes.cpp
   unit/server/test_route_table.cpp
   unit/server/test_run_handlers.cpp
   unit/server/test_sqlite_migrations.cpp

@@ -14,6 +14,7 @@ add_library(rotary_api
   handlers_datasets.cpp
   handlers_events.cpp
   handlers_import.cpp
+  handlers_predictions.cpp
   handlers_runs.cpp
   handlers_system.cpp
   http_types.cpp

@@ -5,6 +5,7 @@
 #include "analysis/coefficient_table.hpp"
 #include "server/api/handler_support.hpp"
 #include "server/store/aircraft_repository.hpp"
+#include "server/runs/prediction_service.hpp"
 #include "server/store/dataset_repository.hpp"
 #include "server/store/store.hpp"
 #include "server/store/token_repository.hpp"
@@ -107,6 +108,9 @@ Response import_table(Services& s, const RouteContext& ctx) {
                                        {{"rows", table.rows.size()}, {"datasets", o.datasets}}));
     return o;
   });
+  if (s.predictions != nullptr) {
+    for (const auto& d : out.datasets) s.predictions->dataset_changed(d.as_object().at("id").as_int64());
+  }
   return created({{"import_id", out.import_id},
                   {"configuration_id", out.first_configuration},
                   {"configurations", out.configurations},

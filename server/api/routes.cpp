@@ -11,6 +11,7 @@ std::vector<Route> api_routes() {
   add_admin_routes(routes);
   add_run_routes(routes);
   add_event_routes(routes);
+  add_prediction_routes(routes);
   return routes;
 }
 

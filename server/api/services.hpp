@@ -12,6 +12,7 @@ class Store;
 }
 namespace rotary::runs {
 class RunManager;
+class PredictionService;
 }
 namespace rotary::events {
 class EventHub;
@@ -31,6 +32,7 @@ struct Services {
   // Runs and live events; absent in tests of the other routes (the routes then answer 503).
   runs::RunManager* runs = nullptr;
   events::EventHub* events = nullptr;
+  runs::PredictionService* predictions = nullptr;
 };
 
 }  // namespace rotary::api

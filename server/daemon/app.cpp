@@ -16,6 +16,7 @@
 #include "server/events/event_hub.hpp"
 #include "server/net/acquisition_server.hpp"
 #include "server/net/http_server.hpp"
+#include "server/runs/prediction_service.hpp"
 #include "server/runs/run_manager.hpp"
 #include "server/net/io_runtime.hpp"
 #include "server/store/migrations.hpp"
@@ -82,10 +83,12 @@ int run_daemon(const DaemonOptions& o) {
     bootstrap_tokens(store, tokens, *dir, *logs.main);
     api::Metrics metrics;
     events::EventHub hub;
+    runs::PredictionService predictions(store, hub, logs.main);
     runs::RunManagerOptions run_options;
     run_options.raw_retention_days = o.raw_retention_days;
+    run_options.dataset_changed = [&predictions](store::Id id) { predictions.dataset_changed(id); };
     runs::RunManager run_manager(store, hub, logs.acquisition, run_options);
-    api::Services services{store, tokens, metrics, logs.main, ROTARY_VERSION, &run_manager, &hub};
+    api::Services services{store, tokens, metrics, logs.main, ROTARY_VERSION, &run_manager, &hub, &predictions};
     const api::Router router(services, api::api_routes());
 
     net::IoRuntime io(o.io_threads);
@@ -135,6 +138,7 @@ int run_daemon(const DaemonOptions& o) {
       return 1;
     }
     dir->write_acquisition_port(acquisition_port);
+    predictions.start();
     run_manager.start();
     std::uint16_t port = 0;
     try {
@@ -153,6 +157,7 @@ int run_daemon(const DaemonOptions& o) {
 
     io.run();
     run_manager.stop();
+    predictions.stop();
     dir->remove_port();
     store.stop();
     logs.main->info("stopped; database closed");

@@ -3,6 +3,8 @@
 # recovery). No sockets here: the TCP front end is in server/net.
 add_library(rotary_runs
   ingest_session.cpp
+  prediction_json.cpp
+  prediction_service.cpp
   reduction_stage.cpp
   run_json.cpp
   run_manager.cpp)

@@ -205,10 +205,6 @@ void RunManager::execute(Rig& rig, const store::RunRecord& queued_run) {
   }
   l.unlock();
   finish(*active, state, message);
-  {
-    std::lock_guard lock(mutex_);
-    active_.erase(queued_run.id);
-  }
   prune_raw();
 }
 
@@ -223,6 +219,12 @@ void RunManager::finish(ActiveRun& active, const std::string& state, const std::
     if (audit && state == "aborted") store::append_audit(c, *audit);
     return *store::find_run(c, active.ctx.run.id);
   });
+  {
+    // No longer active before anyone waiting on it learns it finished: an abort or
+    // resume that follows must see the run as it is stored.
+    std::lock_guard lock(mutex_);
+    active_.erase(active.ctx.run.id);
+  }
   {
     std::lock_guard l(active.m);
     active.finished = true;
@@ -395,6 +397,7 @@ acquisition::Ack RunManager::complete(const std::string& rig_id, CompletedPoint&
   ev["points_total"] = a->ctx.run.points_total;
   if (out.point) add_coefficients(ev, *out.point);
   events_.publish("point", json::to_json_text(ev));
+  if (out.point && a->ctx.run.dataset_id && options_.dataset_changed) options_.dataset_changed(*a->ctx.run.dataset_id);
   ack.status = AckStatus::stored;
   ack.test_point_id = out.run_point.test_point_id ? static_cast<std::uint64_t>(*out.run_point.test_point_id) : 0;
   ack.message = acquisition::flag_names(out.run_point.flags);
@@ -471,6 +474,7 @@ RereductionSummary RunManager::reduce_again(store::Id run_id, const store::Audit
     store::append_audit(c, audit);
     return std::pair{s, *store::find_run(c, run_id)};
   });
+  if (rec.dataset_id && options_.dataset_changed) options_.dataset_changed(*rec.dataset_id);
   events_.publish("reduced", json::to_json_text(boost::json::object{{"run_id", run_id},
                                                                          {"dataset_id", rec.dataset_id ? boost::json::value(*rec.dataset_id) : nullptr},
                                                                          {"points_reduced", summary.reduced},

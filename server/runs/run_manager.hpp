@@ -6,6 +6,7 @@
 // on the event hub.
 #include <atomic>
 #include <condition_variable>
+#include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -31,6 +32,8 @@ struct RunManagerOptions {
   bool keep_raw = true;
   int raw_retention_days = 0;  // 0: raw blocks are kept for ever
   std::chrono::milliseconds abort_wait{10'000};
+  // Called after points of a dataset were stored or reduced again (live prediction).
+  std::function<void(store::Id dataset_id)> dataset_changed;
 };
 
 // A request that the run's state does not allow (the API answers 409).

@@ -185,4 +185,22 @@ std::int64_t count_points(Connection& c) {
   return st.step() ? st.get_int64(0) : 0;
 }
 
+void upsert_prediction(Connection& c, Id dataset_id, Id mass_case_id, std::int64_t points_used,
+                       const std::string& result_json) {
+  auto& st = c.cached(
+      "INSERT INTO prediction(dataset_id, mass_case_id, points_used, result_json) VALUES (?,?,?,?) "
+      "ON CONFLICT(dataset_id, mass_case_id) DO UPDATE SET points_used = excluded.points_used, "
+      "result_json = excluded.result_json, computed_at = strftime('%Y-%m-%dT%H:%M:%fZ', 'now')");
+  st.bind(1, dataset_id).bind(2, mass_case_id).bind(3, points_used).bind(4, result_json).run();
+}
+
+std::optional<PredictionRecord> find_prediction(Connection& c, Id dataset_id, Id mass_case_id) {
+  auto& st = c.cached(
+      "SELECT dataset_id, mass_case_id, points_used, result_json, computed_at FROM prediction "
+      "WHERE dataset_id = ? AND mass_case_id = ?");
+  st.bind(1, dataset_id).bind(2, mass_case_id);
+  if (!st.step()) return std::nullopt;
+  return PredictionRecord{st.get_int64(0), st.get_int64(1), st.get_int64(2), st.get_text(3), st.get_text(4)};
+}
+
 }  // namespace rotary::store

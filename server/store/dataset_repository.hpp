@@ -48,4 +48,15 @@ bool dataset_has_uncertainty(Connection& c, Id dataset_id);
 
 std::int64_t count_points(Connection& c);
 
+struct PredictionRecord {
+  Id dataset_id = 0;
+  Id mass_case_id = 0;
+  std::int64_t points_used = 0;
+  std::string result_json;
+  std::string computed_at;
+};
+void upsert_prediction(Connection& c, Id dataset_id, Id mass_case_id, std::int64_t points_used,
+                       const std::string& result_json);
+std::optional<PredictionRecord> find_prediction(Connection& c, Id dataset_id, Id mass_case_id);
+
 }  // namespace rotary::store

@@ -13,6 +13,7 @@
 #include "server/api/metrics.hpp"
 #include "server/api/router.hpp"
 #include "server/events/event_hub.hpp"
+#include "server/runs/prediction_service.hpp"
 #include "server/runs/run_manager.hpp"
 #include "server/store/store.hpp"
 #include "server/store/token_repository.hpp"
@@ -25,8 +26,9 @@ class ApiFixture : public ::testing::Test {
   ApiFixture()
       : store_({":memory:"}),
         log_(std::make_shared<spdlog::logger>("test", std::make_shared<spdlog::sinks::null_sink_mt>())),
-        runs_(store_, hub_, log_),
-        services_{store_, tokens_, metrics_, log_, "test", &runs_, &hub_},
+        predictions_(store_, hub_, log_),
+        runs_(store_, hub_, log_, run_options()),
+        services_{store_, tokens_, metrics_, log_, "test", &runs_, &hub_, &predictions_},
         router_(services_, api::api_routes()) {
     for (auto role : {store::Role::admin, store::Role::operator_, store::Role::engineer}) {
       const std::string t = api::generate_token();
@@ -34,6 +36,12 @@ class ApiFixture : public ::testing::Test {
       store_.write([&](store::Connection& c) { store::insert_token(c, "test", role, api::sha256_hex(t)); });
     }
     tokens_.replace(store_.read([](store::Connection& c) { return store::list_active_tokens(c); }));
+  }
+
+  runs::RunManagerOptions run_options() {
+    runs::RunManagerOptions o;
+    o.dataset_changed = [this](store::Id id) { predictions_.dataset_changed(id); };
+    return o;
   }
 
   struct Call {
@@ -97,6 +105,7 @@ class ApiFixture : public ::testing::Test {
   api::Metrics metrics_;
   std::shared_ptr<spdlog::logger> log_;
   events::EventHub hub_;
+  runs::PredictionService predictions_;  // not started: tests compute on demand or start it
   runs::RunManager runs_;
   api::Services services_;
   api::Router router_;

@@ -52,6 +52,8 @@ const std::map<std::string, std::set<Role>>& expected_policy() {
       {"GET /api/v1/rigs", all},
       {"PUT /api/v1/rigs/{id}/calibration", operators},
       {"GET /api/v1/events", all},
+      {"GET /api/v1/datasets/{id}/prediction", all},
+      {"POST /api/v1/datasets/{id}/predict", all},
   };
   return policy;
 }

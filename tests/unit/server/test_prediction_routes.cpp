@@ -1,0 +1,92 @@
+// Predictions through the router: the live one after an import, an inline mass
+// case, the choice of mass case, and recomputation announced on the event hub.
+#include <thread>
+
+#include "tests/unit/server/api_fixture.hpp"
+
+using namespace rotary;
+using rotary::test::ApiFixture;
+
+namespace {
+
+class PredictionRoutes : public ApiFixture {
+ protected:
+  std::int64_t import_neutral() {
+    const auto aircraft = create_gtm();
+    const auto r = post_csv("/api/v1/aircraft/" + std::to_string(aircraft) + "/import",
+                            test::read_text(test::gtm_dir() / "rb_neutral.csv"));
+    EXPECT_EQ(r.status, 201) << r.body;
+    return json_of(r).at("datasets").at(0).at("id").as_int64();
+  }
+  static const boost::json::value* stable_right(const boost::json::value& v) {
+    for (const auto& m : v.at("modes").as_array()) {
+      if (m.at("direction") == "right" && m.at("stable").as_bool()) return &m;
+    }
+    return nullptr;
+  }
+};
+
+}  // namespace
+
+TEST_F(PredictionRoutes, TheLivePredictionOfAnImportedTable) {
+  const auto dataset = import_neutral();
+  const auto r = get("/api/v1/datasets/" + std::to_string(dataset) + "/prediction", store::Role::engineer);
+  ASSERT_EQ(r.status, 200) << r.body;
+  const auto v = json_of(r);
+  EXPECT_EQ(v.at("points_used").as_int64(), 4347);
+  const auto* m = stable_right(v);
+  ASSERT_NE(m, nullptr);
+  EXPECT_NEAR(m->at("alpha_deg").as_double(), 37.6, 0.3);  // DESIGN.md's worked example
+  EXPECT_GT(m->at("velocity_m_s").as_double(), 0.0);
+  EXPECT_FALSE(v.at("curves").at("right").at("equilibria").as_array().empty());
+  EXPECT_TRUE(v.at("computed_at").is_string());
+  expect_problem(get("/api/v1/datasets/" + std::to_string(dataset) + "/prediction?mass_case=99"), 404);
+  expect_problem(get("/api/v1/datasets/" + std::to_string(dataset) + "/prediction?mass_case=x"), 400);
+  expect_problem(get("/api/v1/datasets/999/prediction"), 404);
+}
+
+// Moving the cg aft (less nose-down Cm about it) and adding mass moves the mode:
+// the on-site evaluation an engineer makes while the tunnel runs.
+TEST_F(PredictionRoutes, AnInlineMassCaseMovesTheModes) {
+  const auto dataset = import_neutral();
+  const std::string target = "/api/v1/datasets/" + std::to_string(dataset) + "/predict";
+  const auto base = json_of(get("/api/v1/datasets/" + std::to_string(dataset) + "/prediction"));
+  const auto r = post_json(target,
+                           R"({"name":"aft cg","mass_kg":26.19,"ixx_kg_m2":1.655,"iyy_kg_m2":6.311,"izz_kg_m2":7.575,)"
+                           R"("ixz_kg_m2":0.371,"cg_x_frac_chord":0.30,"altitude_m":1219.2})",
+                           store::Role::engineer);
+  ASSERT_EQ(r.status, 200) << r.body;
+  const auto inline_prediction = json_of(r);  // kept: stable_right points into it
+  const auto* moved = stable_right(inline_prediction);
+  const auto* was = stable_right(base);
+  ASSERT_TRUE(moved && was);
+  EXPECT_GT(std::abs(moved->at("alpha_deg").as_double() - was->at("alpha_deg").as_double()), 0.1);
+  const auto bad = post_json(target, R"({"name":"x","mass_kg":-1,"ixx_kg_m2":1,"iyy_kg_m2":1,"izz_kg_m2":1,)"
+                                     R"("ixz_kg_m2":0,"cg_x_frac_chord":0.25,"altitude_m":0})",
+                             store::Role::engineer);
+  expect_problem(bad, 422);
+  EXPECT_EQ(json_of(bad).at("field").as_string(), "mass_kg");
+}
+
+TEST_F(PredictionRoutes, StoredPointsAreFollowedByAnAnnouncedPrediction) {
+  auto sub = hub_.subscribe(100'000);
+  predictions_.start();
+  const auto dataset = import_neutral();
+  bool announced = false;
+  for (int i = 0; i < 2000 && !announced; ++i) {
+    std::vector<events::Event> got;
+    sub->take(got);
+    for (const auto& e : got) {
+      if (e.type != "prediction") continue;
+      const auto v = boost::json::parse(e.data);
+      announced = v.at("dataset_id").as_int64() == dataset && v.at("points_used").as_int64() == 4347;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  EXPECT_TRUE(announced);
+  predictions_.stop();
+  // Many changes at once are one computation, not a queue of them.
+  const auto before = predictions_.computed();
+  for (int i = 0; i < 100; ++i) predictions_.dataset_changed(dataset);
+  EXPECT_EQ(predictions_.computed(), before) << "stopped: nothing runs";
+}
