@@ -9,7 +9,7 @@
 #   ROTARY_ACQUISITION=127.0.0.1:9090   where rigs connect (port 0: any free port)
 #   ROTARY_DATA_DIR=./var               its data directory
 #   ROTARY_DEMO_PACE=fast               realtime: each point takes as long as in the tunnel
-#   ROTARY_DEMO_ALPHA / _BETA / _RATE   the test matrix (0:80:10, -10,0,10, nine rates)
+#   ROTARY_DEMO_ALPHA / _BETA / _RATE   the test matrix (12 α finer about the spin, 5 β, 9 rates)
 #   ROTARY_DEMO_EXIT=1                  stop after the campaign instead of serving on
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -63,7 +63,7 @@ url="http://$host:$port"
 # simulated rig through the full reduction. The points go to the datasets of the
 # configuration "BWHV-rotary" (the imported tables stay in "BWHV").
 pace=${ROTARY_DEMO_PACE:-fast}   # realtime: each point takes as long as in the tunnel
-matrix=(--alpha "${ROTARY_DEMO_ALPHA:-0:80:10}" --beta "${ROTARY_DEMO_BETA:--10,0,10}"
+matrix=(--alpha "${ROTARY_DEMO_ALPHA:-0,10,20,25,30,35,40,45,50,60,70,80}" --beta "${ROTARY_DEMO_BETA:--10,-5,0,5,10}"
         --rate "${ROTARY_DEMO_RATE:--0.5,-0.3,-0.15,-0.05,0,0.05,0.15,0.3,0.5}" --revolutions 8 --pace "$pace")
 aircraft_id=$("${ctl[@]}" --json aircraft list | python3 -c 'import json,sys; print(json.load(sys.stdin)["aircraft"][0]["id"])')
 config_id=$("${ctl[@]}" --json get "/api/v1/aircraft/$aircraft_id" | python3 -c '
@@ -81,6 +81,12 @@ echo "rotary: campaign on configuration $config_id (BWHV-rotary), pace $pace"
 "${ctl[@]}" runs start --configuration "$config_id" --de 20 --dr 30 "${matrix[@]}" --seed 103 --watch
 "${ctl[@]}" runs list
 "${ctl[@]}" datasets
+# The steady spins predicted from what the rig measured (recomputed after every point).
+for run in 2 3 4; do
+  dataset=$("${ctl[@]}" --json runs show "$run" | python3 -c 'import json,sys; print(json.load(sys.stdin)["dataset_id"])')
+  echo "rotary: predicted steady spins, run $run (dataset $dataset)"
+  "${ctl[@]}" predictions --dataset "$dataset"
+done
 
 cat <<MSG
 

@@ -79,5 +79,6 @@ int run_command(GlobalOptions options, Args args, const std::string& command);
 int runs_cmd(const GlobalOptions& options, Args& args, const std::string& sub);
 int configuration_cmd(const GlobalOptions& options, Args& args, const std::string& sub);
 int rigs_cmd(const GlobalOptions& options, Args& args, const std::string& sub);
+int predictions_cmd(const GlobalOptions& options, Args& args);
 
 }  // namespace rotary::ctl

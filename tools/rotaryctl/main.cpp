@@ -38,6 +38,8 @@ Commands:
                                           queue a run; LIST is 0,10,20 or first:last:step
   runs watch ID                           a line per reduced point until the run ends (exit 0 if completed)
   runs abort ID | resume ID [--watch] | reduce ID
+  predictions --dataset ID [--mass-case ID | --inline MASS_CASE.json]
+                                          the predicted steady spins (live, or for a mass case given inline)
   rigs [list] | show | calibrate RIG FILE  balance calibrations ({"interactions": 6×6, "second_order": 6×6})
   get PATH                                any GET; the body as the server sent it
 

@@ -82,14 +82,29 @@ int watch(Session& s, const std::string& id) {
             << " points" << std::endl;
   if (terminal_states.contains(state)) return state == "completed" ? 0 : 1;
   const std::string since = num(run.at("events_after"));
+  const std::string dataset = run.at("dataset_id").is_null() ? "" : num(run.at("dataset_id"));
   std::string pending;
   std::string result;
+  std::string last_modes;
   const auto on_event = [&](const std::string& type, const std::string& data) {
     boost::system::error_code ec;
     const auto v = json::parse(data, ec);
     if (ec || !v.is_object()) return true;
     const auto& o = v.get_object();
     if (type == "point" && o.contains("run_id") && num(o.at("run_id")) == id) print_point(o);
+    // The live prediction of the run's dataset: a line whenever its modes change.
+    if (type == "prediction" && !dataset.empty() && num(o.at("dataset_id")) == dataset) {
+      std::string modes;
+      for (const auto& m : o.at("modes").as_array()) {
+        modes += "  " + text(m.at("direction")) + (m.at("stable").as_bool() ? " stable" : " unstable") + " α " +
+                 num(m.at("alpha_deg"), 3) + " Ω̄ " + num(m.at("omega_b_2v"), 3);
+      }
+      if (modes.empty()) modes = "  none";
+      if (modes != last_modes) {
+        std::cout << "run " << id << " predicted spins (" << num(o.at("points_used")) << " points):" << modes << std::endl;
+        last_modes = modes;
+      }
+    }
     if (type == "run" && num(o.at("id")) == id) {
       const std::string st(o.at("state").as_string());
       if (st != state) std::cout << "run " << id << ": " << st << (o.at("message") != "" ? " — " + text(o.at("message")) : "") << std::endl;
@@ -292,6 +307,49 @@ int rigs_cmd(const GlobalOptions& options, Args& a, const std::string& sub) {
   std::vector<std::vector<std::string>> rows{{"RIG", "SATURATION_MV_V", "UPDATED"}};
   for (const auto& r : v.at("rigs").as_array()) rows.push_back({text(r.at("id")), num(r.at("saturation_mv_v")), text(r.at("updated_at"))});
   print_table(rows);
+  return 0;
+}
+
+}  // namespace rotary::ctl
+
+namespace rotary::ctl {
+namespace {
+
+void print_modes(const boost::json::value& v) {
+  std::vector<std::vector<std::string>> rows{
+      {"DIR", "MODE", "ALPHA", "BETA", "RATE", "V_M_S", "RPM", "RADIUS_M", "S/TURN", "M/TURN", "CL", "CD"}};
+  for (const auto& m : v.at("modes").as_array()) {
+    rows.push_back({std::string(m.at("direction").as_string()), m.at("stable").as_bool() ? "stable" : "unstable",
+                    num(m.at("alpha_deg"), 3), num(m.at("beta_deg"), 3), num(m.at("omega_b_2v"), 3),
+                    num(m.at("velocity_m_s"), 3), num(m.at("rate_rpm"), 3), num(m.at("radius_m"), 2),
+                    num(m.at("turn_period_s"), 3), num(m.at("height_loss_per_turn_m"), 3), num(m.at("CL"), 3),
+                    num(m.at("CD"), 3)});
+  }
+  if (rows.size() == 1) {
+    std::cout << "no steady spin predicted (" << num(v.at("points_used")) << " points)\n";
+    return;
+  }
+  print_table(rows);
+  std::cout << "(" << num(v.at("points_used")) << " points";
+  if (const auto* at = v.as_object().if_contains("computed_at")) std::cout << ", computed " << std::string(at->as_string());
+  std::cout << ")\n";
+}
+
+}  // namespace
+
+int predictions_cmd(const GlobalOptions& options, Args& a) {
+  Session s(options, "engineer");
+  const auto dataset = a.take_flag("--dataset");
+  if (!dataset) throw CliError(exit_usage, "predictions --dataset ID [--mass-case ID | --inline MASS_CASE.json]");
+  const auto mass_case = a.take_flag("--mass-case");
+  const auto inline_file = a.take_flag("--inline");
+  a.finish();
+  const auto v = inline_file ? s.call("POST", "/api/v1/datasets/" + *dataset + "/predict", read_file(*inline_file),
+                                      "application/json")
+                             : s.call("GET", "/api/v1/datasets/" + *dataset + "/prediction" +
+                                                 (mass_case ? "?mass_case=" + *mass_case : std::string()));
+  if (s.options().json) return print_json(v), 0;
+  print_modes(v);
   return 0;
 }
 
