@@ -90,3 +90,34 @@ TEST_F(PredictionRoutes, StoredPointsAreFollowedByAnAnnouncedPrediction) {
   for (int i = 0; i < 100; ++i) predictions_.dataset_changed(dataset);
   EXPECT_EQ(predictions_.computed(), before) << "stopped: nothing runs";
 }
+
+// A sweep of the cg: the value of the stored mass case gives exactly the live
+// prediction, other values move the mode (Cm about the cg changes by Δ·CZ), and a
+// value that breaks the mass case is refused naming it.
+TEST_F(PredictionRoutes, SensitivityToTheCgSweepsTheModes) {
+  const auto dataset = import_neutral();
+  const std::string target = "/api/v1/datasets/" + std::to_string(dataset) + "/sensitivity";
+  const auto r = post_json(target, R"({"mass_case":1,"parameter":"cg_x_frac_chord","values":[0.20,0.2199,0.24]})",
+                           store::Role::engineer);
+  ASSERT_EQ(r.status, 200) << r.body;
+  const auto v = json_of(r);
+  const auto& results = v.at("results").as_array();
+  ASSERT_EQ(results.size(), 3u);
+  std::vector<double> alphas;
+  for (const auto& res : results) {
+    for (const auto& m : res.at("modes").as_array()) {
+      if (m.at("direction") == "right" && m.at("stable").as_bool()) alphas.push_back(m.at("alpha_deg").as_double());
+    }
+  }
+  ASSERT_EQ(alphas.size(), 3u);
+  EXPECT_NEAR(alphas[1], 37.6, 0.3) << "the stored mass case's own cg gives the worked example";
+  const auto live = json_of(get("/api/v1/datasets/" + std::to_string(dataset) + "/prediction"));
+  EXPECT_EQ(results[1].at("modes"), live.at("modes"));
+  EXPECT_NE(alphas[0], alphas[1]);
+  EXPECT_NE(alphas[2], alphas[1]);
+  const auto bad = post_json(target, R"({"mass_case":1,"parameter":"mass_kg","values":[20,-5]})", store::Role::engineer);
+  expect_problem(bad, 422);
+  EXPECT_EQ(json_of(bad).at("field").as_string(), "values[1]");
+  expect_problem(post_json(target, R"({"mass_case":1,"parameter":"wingspan","values":[1]})"), 422);
+  expect_problem(post_json(target, R"({"mass_case":7,"parameter":"mass_kg","values":[1]})"), 422);
+}

@@ -54,6 +54,7 @@ const std::map<std::string, std::set<Role>>& expected_policy() {
       {"GET /api/v1/events", all},
       {"GET /api/v1/datasets/{id}/prediction", all},
       {"POST /api/v1/datasets/{id}/predict", all},
+      {"POST /api/v1/datasets/{id}/sensitivity", all},
   };
   return policy;
 }
