@@ -2,6 +2,7 @@
 // inline one for a mass case given in the request (stored nowhere).
 #include <boost/json/parse.hpp>
 
+#include <algorithm>
 #include <map>
 
 #include "analysis/spin_prediction.hpp"
@@ -123,6 +124,117 @@ Response sensitivity(Services& s, const RouteContext& ctx) {
                                                 {"results", std::move(results)}});
 }
 
+// How a control setting acts on a spin in direction `sign` (+1 right, −1 left): the
+// rudder decides, as DESIGN.md reads the GTM tables (recovery controls for a right
+// spin are pro-spin for a left one): with the spin (δr < 0 for a right spin) is
+// pro-spin, against it recovery; all at zero is neutral.
+std::string control_role(const analysis::ControlSetting& c, double sign) {
+  if (c.de_deg == 0.0 && c.da_deg == 0.0 && c.dr_deg == 0.0) return "neutral";
+  const double rudder_with_spin = -sign * c.dr_deg;
+  if (rudder_with_spin > 0.0) return "pro_spin";
+  if (rudder_with_spin < 0.0) return "recovery";
+  return "other";
+}
+
+boost::json::object prediction_of(Services& s, Id dataset, Id mass_case) {
+  auto stored = s.store.read([&](Connection& c) { return store::find_prediction(c, dataset, mass_case); });
+  if (!stored && s.predictions != nullptr) {
+    s.predictions->compute(dataset);
+    stored = s.store.read([&](Connection& c) { return store::find_prediction(c, dataset, mass_case); });
+  }
+  if (!stored) return {};
+  return boost::json::parse(stored->result_json).as_object();
+}
+
+// Across the datasets of one configuration: is a spin predicted with pro-spin,
+// neutral and recovery controls, the paper's verdict, and below the pro-spin mode's
+// α the yawing moment with recovery controls against Ω̄ (damping or autorotative).
+Response recovery(Services& s, const RouteContext& ctx) {
+  const Id config = ctx.id("id");
+  const auto [datasets, mass_case] = s.store.read([&](Connection& c) {
+    const auto cfg = store::find_configuration(c, config);
+    if (!cfg) throw not_found("configuration " + std::to_string(config) + " does not exist");
+    std::vector<store::DatasetRecord> ds;
+    for (const auto& d : store::list_datasets(c, cfg->aircraft_id)) {
+      if (d.configuration_id == config) ds.push_back(d);
+    }
+    if (ds.empty()) throw not_found("configuration " + std::to_string(config) + " has no datasets");
+    return std::pair{ds, mass_case_of(c, ctx, ds.front())};
+  });
+  boost::json::array directions;
+  for (const double sign : {1.0, -1.0}) {
+    const char* name = sign > 0 ? "right" : "left";
+    boost::json::object by_role;
+    std::optional<double> pro_spin_alpha;
+    const store::DatasetRecord* recovery_dataset = nullptr;
+    for (const auto& d : datasets) {
+      const std::string role = control_role(d.controls, sign);
+      if (role == "other") continue;
+      const auto pred = prediction_of(s, d.id, mass_case);
+      boost::json::array modes;
+      if (!pred.empty()) {
+        for (const auto& m : pred.at("modes").as_array()) {
+          if (m.at("direction").as_string() == name && m.at("stable").as_bool()) modes.push_back(m);
+        }
+      }
+      if (role == "pro_spin" && !modes.empty()) pro_spin_alpha = modes.front().at("alpha_deg").as_double();
+      if (role == "recovery") recovery_dataset = &d;
+      boost::json::object entry{{"dataset_id", d.id}, {"controls", to_json(d.controls)}, {"spin", !modes.empty()},
+                                {"modes", std::move(modes)}};
+      by_role[role] = std::move(entry);  // one dataset per role: the last of several wins
+    }
+    const auto spins = [&](const char* role) -> std::optional<bool> {
+      const auto* e = by_role.if_contains(role);
+      if (!e) return std::nullopt;
+      return e->at("spin").as_bool();
+    };
+    std::string verdict;
+    const auto pro = spins("pro_spin");
+    const auto rec = spins("recovery");
+    const auto neu = spins("neutral");
+    if (!pro || !rec) {
+      verdict = "insufficient data";  // pro-spin and recovery datasets are both needed
+    } else if (!*pro) {
+      verdict = "no spin";
+    } else if (*rec) {
+      verdict = "not recoverable";
+    } else {
+      verdict = (neu && *neu) ? "recoverable with recovery controls" : "recoverable";
+    }
+    // Below the spin α with recovery controls: Cn against Ω̄ in the spin's sense, at
+    // the β nearest zero. Negative (in the spin's sense) opposes the rotation.
+    boost::json::array cn_map;
+    if (recovery_dataset && pro_spin_alpha) {
+      const auto points = s.store.read([&](Connection& c) { return store::list_points(c, recovery_dataset->id); });
+      std::map<double, std::map<double, std::vector<std::pair<double, double>>>> grid;  // α → β → (Ω̄, Cn)
+      for (const auto& p : points) {
+        if (p.point.alpha_deg <= *pro_spin_alpha && p.point.omega_b_2v * sign > 0.0) {
+          grid[p.point.alpha_deg][p.point.beta_deg].emplace_back(p.point.omega_b_2v, p.point.coefficients.cn);
+        }
+      }
+      for (auto& [alpha, betas] : grid) {
+        auto& [beta, column] = *std::min_element(betas.begin(), betas.end(), [](const auto& a, const auto& b) {
+          return std::abs(a.first) < std::abs(b.first);
+        });
+        std::sort(column.begin(), column.end());
+        boost::json::array entries;
+        for (const auto& [w, cn] : column) {
+          entries.push_back({{"omega_b_2v", w}, {"Cn", cn}, {"effect", cn * sign < 0.0 ? "damping" : "autorotative"}});
+        }
+        cn_map.push_back({{"alpha_deg", alpha}, {"beta_deg", beta}, {"points", std::move(entries)}});
+      }
+    }
+    directions.push_back({{"direction", name},
+                          {"controls", std::move(by_role)},
+                          {"verdict", verdict},
+                          {"pro_spin_alpha_deg", pro_spin_alpha ? boost::json::value(*pro_spin_alpha) : nullptr},
+                          {"recovery_cn_map", std::move(cn_map)}});
+  }
+  return json_response(200, boost::json::object{{"configuration_id", config},
+                                                {"mass_case_id", mass_case},
+                                                {"directions", std::move(directions)}});
+}
+
 }  // namespace
 
 void add_prediction_routes(std::vector<Route>& routes) {
@@ -134,6 +246,8 @@ void add_prediction_routes(std::vector<Route>& routes) {
                     predict_inline});
   routes.push_back({Method::post, "/api/v1/datasets/{id}/sensitivity", any, default_body_limit,
                     "The predicted modes as one mass-case parameter takes each of several values", sensitivity});
+  routes.push_back({Method::get, "/api/v1/configurations/{id}/recovery", any, 0,
+                    "Spin or none with pro-spin, neutral and recovery controls, and the recovery verdict", recovery});
 }
 
 }  // namespace rotary::api

@@ -121,3 +121,42 @@ TEST_F(PredictionRoutes, SensitivityToTheCgSweepsTheModes) {
   expect_problem(post_json(target, R"({"mass_case":1,"parameter":"wingspan","values":[1]})"), 422);
   expect_problem(post_json(target, R"({"mass_case":7,"parameter":"mass_kg","values":[1]})"), 422);
 }
+
+// The GTM T2's four tables as one configuration: with pro-spin-right controls a
+// right spin is predicted, with recovery-right controls none (DESIGN.md: they give
+// only a left spin), so the right spin is recoverable; below the spin α the
+// recovery controls' yawing moment is reported point by point.
+TEST_F(PredictionRoutes, TheGtmRightSpinIsRecoverable) {
+  const auto aircraft = create_gtm();
+  for (const char* t : {"rb_neutral.csv", "rb_prospin_right.csv", "rb_recovery_right.csv"}) {
+    const auto r = post_csv("/api/v1/aircraft/" + std::to_string(aircraft) + "/import", test::read_text(test::gtm_dir() / t));
+    ASSERT_EQ(r.status, 201) << r.body;
+  }
+  const auto config = json_of(get("/api/v1/aircraft/" + std::to_string(aircraft))).at("configurations").at(0).at("id").as_int64();
+  const auto r = get("/api/v1/configurations/" + std::to_string(config) + "/recovery", store::Role::engineer);
+  ASSERT_EQ(r.status, 200) << r.body;
+  const auto v = json_of(r);
+  const auto& right = v.at("directions").at(0);
+  EXPECT_EQ(right.at("direction"), "right");
+  EXPECT_TRUE(right.at("controls").at("pro_spin").at("spin").as_bool());
+  EXPECT_FALSE(right.at("controls").at("recovery").at("spin").as_bool());
+  EXPECT_TRUE(right.at("controls").at("neutral").at("spin").as_bool());
+  EXPECT_EQ(right.at("verdict"), "recoverable with recovery controls");
+  const auto& map = right.at("recovery_cn_map").as_array();
+  ASSERT_FALSE(map.empty());
+  for (const auto& row : map) {
+    EXPECT_LE(row.at("alpha_deg").as_double(), right.at("pro_spin_alpha_deg").as_double());
+    for (const auto& p : row.at("points").as_array()) {
+      const double cn = p.at("Cn").as_double();
+      EXPECT_EQ(p.at("effect"), cn < 0.0 ? "damping" : "autorotative");
+    }
+  }
+  // Left: the recovery-right controls are pro-spin for a left spin (a left spin at
+  // α 42.8°), the pro-spin-right ones stop it.
+  const auto& left = v.at("directions").at(1);
+  EXPECT_TRUE(left.at("controls").at("pro_spin").at("spin").as_bool());
+  EXPECT_NEAR(left.at("pro_spin_alpha_deg").as_double(), 42.8, 0.5);
+  EXPECT_FALSE(left.at("controls").at("recovery").at("spin").as_bool());
+  EXPECT_EQ(left.at("verdict"), "recoverable with recovery controls");
+  expect_problem(get("/api/v1/configurations/999/recovery"), 404);
+}

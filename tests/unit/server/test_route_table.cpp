@@ -55,6 +55,7 @@ const std::map<std::string, std::set<Role>>& expected_policy() {
       {"GET /api/v1/datasets/{id}/prediction", all},
       {"POST /api/v1/datasets/{id}/predict", all},
       {"POST /api/v1/datasets/{id}/sensitivity", all},
+      {"GET /api/v1/configurations/{id}/recovery", all},
   };
   return policy;
 }
