@@ -1,7 +1,7 @@
 #include "acquisition/balance.hpp"
 
-#include <array>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numbers>
 
@@ -62,7 +62,11 @@ analysis::BodyCoefficients coefficients_from_loads(const ModelGeometry& g, const
   const Vector3 f = aero.head<3>();
   const Vector3 m_mrc = aero.tail<3>() + g.balance_centre_m.cross(f);
   const double qs = q_pa * g.area_m2;
-  return {f.x() / qs, f.y() / qs, f.z() / qs, m_mrc.x() / (qs * g.span_m), m_mrc.y() / (qs * g.chord_m),
+  return {f.x() / qs,
+          f.y() / qs,
+          f.z() / qs,
+          m_mrc.x() / (qs * g.span_m),
+          m_mrc.y() / (qs * g.chord_m),
           m_mrc.z() / (qs * g.span_m)};
 }
 

@@ -24,7 +24,7 @@ struct ModelGeometry {
   double mrc_x_frac_chord = 0.25;
   Vector3 balance_centre_m = Vector3::Zero();  // relative to the MRC
   double mass_kg = 0.0;
-  Vector3 cg_m = Vector3::Zero();               // relative to the MRC
+  Vector3 cg_m = Vector3::Zero();                           // relative to the MRC
   Eigen::Matrix3d inertia_kg_m2 = Eigen::Matrix3d::Zero();  // about the cg, body axes
 };
 
@@ -41,8 +41,8 @@ Vector3 wind_direction(double alpha_deg, double beta_deg);
 struct LoadInputs {
   double alpha_deg = 0.0;
   double beta_deg = 0.0;
-  double omega_rad_s = 0.0;  // arm rate, positive for a right (clockwise from above) spin
-  double q_pa = 0.0;         // 0 for wind off
+  double omega_rad_s = 0.0;                 // arm rate, positive for a right (clockwise from above) spin
+  double q_pa = 0.0;                        // 0 for wind off
   analysis::BodyCoefficients coefficients;  // about the MRC (ignored when q is 0)
 };
 
@@ -58,7 +58,7 @@ analysis::BodyCoefficients coefficients_from_loads(const ModelGeometry& g, const
 // The calibration inverts it, iterating on the second-order terms.
 struct BalanceCalibration {
   Matrix6 interactions = Matrix6::Identity();  // K [mV/V per N or N·m]
-  Matrix6 second_order = Matrix6::Zero();       // Q [mV/V per (N or N·m)²]
+  Matrix6 second_order = Matrix6::Zero();      // Q [mV/V per (N or N·m)²]
 
   [[nodiscard]] Vector6 bridges(const Vector6& loads) const;
   // Loads for bridge outputs already relative to the unloaded zero.

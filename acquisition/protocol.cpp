@@ -98,8 +98,8 @@ void encode_payload(const Frame& f, Writer& w) {
           w.put(v.point);
           w.put_enum(v.kind);
           w.put(std::array<std::uint8_t, 3>{});
-          for (double d : {v.alpha_deg, v.beta_deg, v.omega_b_2v, v.omega_rad_s, v.de_deg, v.da_deg, v.dr_deg,
-                           v.sample_rate_hz}) {
+          for (double d :
+               {v.alpha_deg, v.beta_deg, v.omega_b_2v, v.omega_rad_s, v.de_deg, v.da_deg, v.dr_deg, v.sample_rate_hz}) {
             w.put(d);
           }
           w.put(v.revolutions);
@@ -184,8 +184,7 @@ Frame decode_payload(FrameType type, std::span<const std::uint8_t> payload) {
       const auto count = r.get<std::uint32_t>();
       const auto rest = r.rest();
       if (rest.size() != std::size_t{count} * sample_floats * sizeof(float)) {
-        r.fail("declares " + std::to_string(count) + " samples but carries " + std::to_string(rest.size()) +
-               " bytes");
+        r.fail("declares " + std::to_string(count) + " samples but carries " + std::to_string(rest.size()) + " bytes");
       }
       b.samples.resize(std::size_t{count} * sample_floats);
       std::memcpy(b.samples.data(), rest.data(), rest.size());
@@ -276,9 +275,9 @@ std::uint32_t crc32c(std::span<const std::uint8_t> bytes) { return crc32c_portab
 #endif
 
 FrameType frame_type(const Frame& f) {
-  static constexpr FrameType types[] = {FrameType::hello,    FrameType::point_begin, FrameType::sample_block,
-                                        FrameType::tunnel,   FrameType::point_end,   FrameType::ack,
-                                        FrameType::error,    FrameType::welcome};
+  static constexpr FrameType types[] = {FrameType::hello,  FrameType::point_begin, FrameType::sample_block,
+                                        FrameType::tunnel, FrameType::point_end,   FrameType::ack,
+                                        FrameType::error,  FrameType::welcome};
   return types[f.index()];
 }
 

@@ -16,7 +16,7 @@ inline constexpr std::uint8_t protocol_version = 1;
 inline constexpr std::size_t frame_header_bytes = 12;
 inline constexpr std::size_t frame_trailer_bytes = 4;
 inline constexpr std::uint32_t max_payload_bytes = 4u << 20;  // anything longer is refused
-inline constexpr std::size_t sample_floats = 8;              // t offset, encoder, six bridges
+inline constexpr std::size_t sample_floats = 8;               // t offset, encoder, six bridges
 
 enum class FrameType : std::uint8_t {
   hello = 1,
@@ -148,7 +148,7 @@ class Decoder {
   std::size_t start_ = 0;
 };
 
-std::uint32_t crc32c(std::span<const std::uint8_t> bytes);  // the CPU's crc32 instruction where it has one
+std::uint32_t crc32c(std::span<const std::uint8_t> bytes);           // the CPU's crc32 instruction where it has one
 std::uint32_t crc32c_portable(std::span<const std::uint8_t> bytes);  // Boost.CRC's table
 
 }  // namespace rotary::acquisition

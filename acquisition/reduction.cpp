@@ -52,10 +52,12 @@ Vector6 to_vector(const analysis::BodyCoefficients& c) {
 }  // namespace
 
 std::string flag_names(std::uint32_t flags) {
-  static const std::pair<std::uint32_t, const char*> names[] = {
-      {flag_too_few_revolutions, "too_few_revolutions"}, {flag_scatter_over_limit, "scatter_over_limit"},
-      {flag_saturated, "saturated"},                     {flag_no_tare, "no_tare"},
-      {flag_tare_fitted, "tare_fitted"},                 {flag_no_zero, "no_zero"}};
+  static const std::pair<std::uint32_t, const char*> names[] = {{flag_too_few_revolutions, "too_few_revolutions"},
+                                                                {flag_scatter_over_limit, "scatter_over_limit"},
+                                                                {flag_saturated, "saturated"},
+                                                                {flag_no_tare, "no_tare"},
+                                                                {flag_tare_fitted, "tare_fitted"},
+                                                                {flag_no_zero, "no_zero"}};
   std::string out;
   for (const auto& [bit, name] : names) {
     if ((flags & bit) == 0) continue;
@@ -165,7 +167,8 @@ std::optional<TareMatch> match_tare(std::span<const TareRecord> tares, double al
   constexpr double angle_tolerance_deg = 1e-6;
   std::vector<const TareRecord*> same_attitude;
   for (const auto& t : tares) {
-    if (std::abs(t.alpha_deg - alpha_deg) <= angle_tolerance_deg && std::abs(t.beta_deg - beta_deg) <= angle_tolerance_deg) {
+    if (std::abs(t.alpha_deg - alpha_deg) <= angle_tolerance_deg &&
+        std::abs(t.beta_deg - beta_deg) <= angle_tolerance_deg) {
       same_attitude.push_back(&t);
     }
   }

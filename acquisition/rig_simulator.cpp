@@ -45,8 +45,10 @@ double arm_rate_rad_s(const RunPlan& plan, const SetPoint& p) {
 
 RigSimulator::RigSimulator(RigCharacteristics rig, RunPlan plan) : rig_(std::move(rig)), plan_(std::move(plan)) {
   if (plan_.kind == PointKind::zero) throw std::invalid_argument("a run plan is wind-on or tare");
-  if (plan_.kind == PointKind::wind_on && !plan_.truth) throw std::invalid_argument("a wind-on run needs a truth model");
-  if (plan_.sample_rate_hz <= 0.0 || plan_.velocity_m_s <= 0.0) throw std::invalid_argument("bad sample rate or velocity");
+  if (plan_.kind == PointKind::wind_on && !plan_.truth)
+    throw std::invalid_argument("a wind-on run needs a truth model");
+  if (plan_.sample_rate_hz <= 0.0 || plan_.velocity_m_s <= 0.0)
+    throw std::invalid_argument("bad sample rate or velocity");
   boost::random::mt19937_64 rng(splitmix64(rig_.seed));
   boost::random::normal_distribution<double> normal;
   boost::random::uniform_real_distribution<double> phase(0.0, two_pi);
@@ -148,9 +150,8 @@ bool RigSimulator::stream_point(std::size_t index, const Emit& emit, const Wait&
                                         GaussMarkov(dt * static_cast<double>(step_every), rig_.unsteady_correlation_s),
                                         GaussMarkov(dt * static_cast<double>(step_every), rig_.unsteady_correlation_s)};
   const double psi0 = uniform(rng);
-  const double vib = omega == 0.0 ? 0.0
-                                  : rig_.vibration_mv_v *
-                                        std::min(5.0, std::pow(omega / rig_.vibration_reference_rad_s, 2.0));
+  const double vib =
+      omega == 0.0 ? 0.0 : rig_.vibration_mv_v * std::min(5.0, std::pow(omega / rig_.vibration_reference_rad_s, 2.0));
   // The arm spins up and settles before the window opens; pacing counts that time too.
   const double before_window_s = point_duration_s(index) - window_s(index);
   const double window_start_s = point_start_s_[index] + before_window_s;

@@ -19,19 +19,19 @@ namespace rotary::acquisition {
 // What varies from one rig (balance, electronics) to another.
 struct RigCharacteristics {
   BalanceCalibration balance = default_balance_calibration();
-  double white_noise_mv_v = 2e-4;       // per sample, rms
-  double vibration_mv_v = 4e-3;         // once-per-revolution amplitude at the reference rate
+  double white_noise_mv_v = 2e-4;           // per sample, rms
+  double vibration_mv_v = 4e-3;             // once-per-revolution amplitude at the reference rate
   double vibration_reference_rad_s = 10.0;  // the amplitude grows with Ω²
-  double drift_mv_v_per_s = 5e-8;       // slow drift of each bridge's zero: 0.01 % of full scale per hour
-  double zero_offset_mv_v = 0.05;       // spread of the bridges' zero offsets
-  double saturation_mv_v = 2.5;         // bridge outputs clip here
-  double q_fluctuation = 0.003;         // tunnel dynamic pressure, relative rms
+  double drift_mv_v_per_s = 5e-8;           // slow drift of each bridge's zero: 0.01 % of full scale per hour
+  double zero_offset_mv_v = 0.05;           // spread of the bridges' zero offsets
+  double saturation_mv_v = 2.5;             // bridge outputs clip here
+  double q_fluctuation = 0.003;             // tunnel dynamic pressure, relative rms
   double q_correlation_s = 0.5;
-  double unsteady_force = 0.003;        // flow unsteadiness of CX, CY, CZ, rms (attached flow)
-  double unsteady_moment = 0.001;       // of Cl, Cm, Cn
+  double unsteady_force = 0.003;           // flow unsteadiness of CX, CY, CZ, rms (attached flow)
+  double unsteady_moment = 0.001;          // of Cl, Cm, Cn
   double unsteady_separated_factor = 4.0;  // how much rougher it is once the wing has stalled
   double unsteady_correlation_s = 0.02;
-  std::uint64_t seed = 1;               // fixes zero offsets, drift directions, vibration phases
+  std::uint64_t seed = 1;  // fixes zero offsets, drift directions, vibration phases
 };
 
 struct SetPoint {

@@ -88,20 +88,20 @@ json::object to_json(const RunSpec& s) {
       truth["dataset_id"] = s.truth.dataset_id;
       break;
   }
-  return {{"configuration_id", s.configuration_id},
-          {"kind", s.kind == PointKind::tare ? "tare" : "wind_on"},
-          {"controls", {{"de_deg", s.controls.de_deg}, {"da_deg", s.controls.da_deg}, {"dr_deg", s.controls.dr_deg}}},
-          {"matrix", {{"alpha_deg", numbers(s.alpha_deg)},
-                      {"beta_deg", numbers(s.beta_deg)},
-                      {"omega_b_2v", numbers(s.omega_b_2v)}}},
-          {"revolutions", s.revolutions},
-          {"sample_rate_hz", s.sample_rate_hz},
-          {"tunnel", {{"velocity_m_s", s.velocity_m_s}}},
-          {"source", s.external ? "external" : "simulated"},
-          {"rig", s.rig},
-          {"seed", s.seed},
-          {"truth", std::move(truth)},
-          {"pace", s.fast ? "fast" : "realtime"}};
+  return {
+      {"configuration_id", s.configuration_id},
+      {"kind", s.kind == PointKind::tare ? "tare" : "wind_on"},
+      {"controls", {{"de_deg", s.controls.de_deg}, {"da_deg", s.controls.da_deg}, {"dr_deg", s.controls.dr_deg}}},
+      {"matrix",
+       {{"alpha_deg", numbers(s.alpha_deg)}, {"beta_deg", numbers(s.beta_deg)}, {"omega_b_2v", numbers(s.omega_b_2v)}}},
+      {"revolutions", s.revolutions},
+      {"sample_rate_hz", s.sample_rate_hz},
+      {"tunnel", {{"velocity_m_s", s.velocity_m_s}}},
+      {"source", s.external ? "external" : "simulated"},
+      {"rig", s.rig},
+      {"seed", s.seed},
+      {"truth", std::move(truth)},
+      {"pace", s.fast ? "fast" : "realtime"}};
 }
 
 RunSpec run_spec_from_json(const json::value& v) {
@@ -164,7 +164,9 @@ json::object to_json(const ModelGeometry& g) {
           {"mass_kg", g.mass_kg},
           {"cg_m", vec3(g.cg_m)},
           {"inertia_kg_m2",
-           {{"ixx", g.inertia_kg_m2(0, 0)}, {"iyy", g.inertia_kg_m2(1, 1)}, {"izz", g.inertia_kg_m2(2, 2)},
+           {{"ixx", g.inertia_kg_m2(0, 0)},
+            {"iyy", g.inertia_kg_m2(1, 1)},
+            {"izz", g.inertia_kg_m2(2, 2)},
             {"ixz", -g.inertia_kg_m2(0, 2)}}}};
 }
 

@@ -20,8 +20,8 @@ namespace rotary::acquisition {
 struct TruthSpec {
   enum class Kind { gtm_t2, analytic, dataset };
   Kind kind = Kind::gtm_t2;
-  std::string model = "gtm-t2";    // gtm-t2 or trainer
-  std::int64_t dataset_id = 0;     // Kind::dataset
+  std::string model = "gtm-t2";  // gtm-t2 or trainer
+  std::int64_t dataset_id = 0;   // Kind::dataset
 };
 
 struct RunSpec {
@@ -35,11 +35,11 @@ struct RunSpec {
   std::uint32_t revolutions = 10;
   double sample_rate_hz = 1000.0;
   double velocity_m_s = 25.0;
-  bool external = false;     // source: simulated (in rotaryd) or external (a rig over TCP)
+  bool external = false;  // source: simulated (in rotaryd) or external (a rig over TCP)
   std::string rig = "sim-1";
   std::uint64_t seed = 1;
   TruthSpec truth;
-  bool fast = false;         // pace: as fast as possible instead of real time
+  bool fast = false;  // pace: as fast as possible instead of real time
 };
 
 std::vector<SetPoint> matrix_points(const RunSpec& spec);

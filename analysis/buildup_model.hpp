@@ -17,10 +17,10 @@ enum class FlowVariable { alpha_deg, beta_deg, omega_b_2v, de_deg, da_deg, dr_de
 double flow_value(const FlowState& s, FlowVariable v);
 
 struct BuildupTerm {
-  std::string name;                     // "static", "rotary", "rudder", …
+  std::string name;  // "static", "rotary", "rudder", …
   GridTable table;
-  std::vector<FlowVariable> axes;       // what each table axis reads
-  std::vector<Coefficient> outputs;     // what each table output adds to
+  std::vector<FlowVariable> axes;    // what each table axis reads
+  std::vector<Coefficient> outputs;  // what each table output adds to
   // A deflection tabulated on one side only (GTM's rudder: δr ≤ 0). For the other
   // side the term is evaluated at −δ and −β and its lateral outputs (CY, Cl, Cn)
   // change sign: the left-right mirror image of the aircraft.

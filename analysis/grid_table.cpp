@@ -127,8 +127,8 @@ NamedGrid parse_grid_csv(std::string_view csv, std::size_t axis_count, const std
   for (std::size_t r = 0; r < rows.size(); ++r) {
     std::size_t index = 0;
     for (std::size_t d = 0; d < axis_count; ++d) {
-      const auto pos = static_cast<std::size_t>(std::lower_bound(axes[d].begin(), axes[d].end(), rows[r][d]) -
-                                                axes[d].begin());
+      const auto pos =
+          static_cast<std::size_t>(std::lower_bound(axes[d].begin(), axes[d].end(), rows[r][d]) - axes[d].begin());
       index = index * axes[d].size() + pos;
     }
     if (seen[index] != 0) {

@@ -27,11 +27,11 @@ struct Sample {
 
 Sample lerp(const Sample& a, const Sample& b, double t) {
   const auto mix = [t](double x, double y) { return x + t * (y - x); };
-  return {mix(a.omega, b.omega), mix(a.cm, b.cm), mix(a.cl, b.cl), mix(a.cn, b.cn), mix(a.c_lift, b.c_lift),
-          mix(a.c_drag, b.c_drag)};
+  return {mix(a.omega, b.omega), mix(a.cm, b.cm),         mix(a.cl, b.cl),
+          mix(a.cn, b.cn),       mix(a.c_lift, b.c_lift), mix(a.c_drag, b.c_drag)};
 }
 
-using Column = std::vector<Sample>;                      // one (α, β), by Ω̄ ascending
+using Column = std::vector<Sample>;                       // one (α, β), by Ω̄ ascending
 using Grid = std::map<double, std::map<double, Column>>;  // α → β → column
 
 // Repeated points are averaged; keys are rounded so that 10 and 10.0000000001 are one.
@@ -49,7 +49,8 @@ Grid build_grid(const SpinPredictionInputs& in, std::size_t& distinct) {
   keyed.reserve(in.points.size());
   for (const auto& p : in.points) {
     const auto& c = p.coefficients;
-    keyed.push_back({key(p.alpha_deg), key(p.beta_deg),
+    keyed.push_back({key(p.alpha_deg),
+                     key(p.beta_deg),
                      {key(p.omega_b_2v), c.cm - delta * c.cz, c.cl, c.cn + delta * (ref.chord_m / ref.span_m) * c.cy,
                       p.lift_drag.c_lift, p.lift_drag.c_drag}});
   }
@@ -131,7 +132,7 @@ struct Physics {
 // Pitch equilibrium on one (α, β) column: the first root out from Ω̄ = 0 of
 // Cm(Ω̄) − Cm_i(Ω̄), Cm and CL linear between tested rates.
 struct PitchRoot {
-  Sample at;  // coefficients at the root
+  Sample at;        // coefficients at the root
   double lo = 0.0;  // the tested rates around it
   double hi = 0.0;
 };
@@ -160,7 +161,7 @@ std::optional<PitchRoot> pitch_root(const Physics& ph, double a_deg, double b_de
     const auto ft = [&](double t) { return f(at(t)); };
     boost::uintmax_t iterations = 60;
     const auto [t0, t1] = boost::math::tools::toms748_solve(ft, 0.0, 1.0, f0, f1,
-                                                           boost::math::tools::eps_tolerance<double>(22), iterations);
+                                                            boost::math::tools::eps_tolerance<double>(22), iterations);
     return PitchRoot{at(0.5 * (t0 + t1)), s0.omega, s1.omega};
   }
   return std::nullopt;
@@ -201,9 +202,8 @@ void predict_direction(const Physics& ph, const Grid& grid, SpinDirection dir, S
   for (const auto& [alpha, betas] : grid) {
     const double a = alpha * deg;
     // Fig. 2 at the β nearest zero.
-    const auto nearest = std::min_element(betas.begin(), betas.end(), [](const auto& x, const auto& y) {
-      return std::abs(x.first) < std::abs(y.first);
-    });
+    const auto nearest = std::min_element(
+        betas.begin(), betas.end(), [](const auto& x, const auto& y) { return std::abs(x.first) < std::abs(y.first); });
     SpinCurves::Fig2 f2;
     f2.alpha_deg = alpha;
     f2.beta_deg = nearest->first;
@@ -261,9 +261,9 @@ void predict_direction(const Physics& ph, const Grid& grid, SpinDirection dir, S
       for (const auto& r : roots) {
         if (&r != &*best) others += (others.empty() ? "" : ", ") + std::to_string(r.beta_deg);
       }
-      out.notes.push_back(std::string(direction_name(dir)) + " spin, α " + std::to_string(alpha) + "°: " +
-                          std::to_string(roots.size()) + " roll equilibria; kept β " + std::to_string(best->beta_deg) +
-                          "°, also at β " + others);
+      out.notes.push_back(std::string(direction_name(dir)) + " spin, α " + std::to_string(alpha) +
+                          "°: " + std::to_string(roots.size()) + " roll equilibria; kept β " +
+                          std::to_string(best->beta_deg) + "°, also at β " + others);
     }
     equilibria.emplace_back(alpha, *best);
     curves.equilibria.push_back({alpha, best->beta_deg, best->at.omega, best->at.cn,

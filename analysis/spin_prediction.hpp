@@ -78,10 +78,10 @@ struct SpinCurves {
 };
 
 struct SpinPrediction {
-  std::vector<SpinMode> modes;   // right then left, by α
+  std::vector<SpinMode> modes;  // right then left, by α
   SpinCurves right;
   SpinCurves left;
-  std::size_t points_used = 0;   // distinct (α, β, Ω̄) after repeats are combined
+  std::size_t points_used = 0;  // distinct (α, β, Ω̄) after repeats are combined
   double density_kg_m3 = 0.0;
   std::vector<std::string> notes;  // e.g. several roll roots at one α, which was kept
 };

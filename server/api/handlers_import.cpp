@@ -4,8 +4,8 @@
 
 #include "analysis/coefficient_table.hpp"
 #include "server/api/handler_support.hpp"
-#include "server/store/aircraft_repository.hpp"
 #include "server/runs/prediction_service.hpp"
+#include "server/store/aircraft_repository.hpp"
 #include "server/store/dataset_repository.hpp"
 #include "server/store/store.hpp"
 #include "server/store/token_repository.hpp"
@@ -39,7 +39,8 @@ std::vector<Group> group_rows(const analysis::CoefficientTable& table, const std
     const auto key = std::pair{config, row.point.controls};
     auto [it, inserted] = index.emplace(key, groups.size());
     if (inserted) groups.push_back({config, row.point.controls, {}});
-    groups[it->second].points.push_back({&row.point, "line " + std::to_string(row.line), std::nullopt, std::nullopt, 0});
+    groups[it->second].points.push_back(
+        {&row.point, "line " + std::to_string(row.line), std::nullopt, std::nullopt, 0});
   }
   return groups;
 }
@@ -78,8 +79,9 @@ Response import_table(Services& s, const RouteContext& ctx) {
       throw not_found("aircraft " + std::to_string(aircraft_id) + " does not exist");
     }
     Outcome o;
-    const Id import_id = store::insert_import(c, aircraft_id, label, static_cast<std::int64_t>(table.rows.size()),
-                                              ctx.principal ? std::optional<Id>(ctx.principal->token_id) : std::nullopt);
+    const Id import_id =
+        store::insert_import(c, aircraft_id, label, static_cast<std::int64_t>(table.rows.size()),
+                             ctx.principal ? std::optional<Id>(ctx.principal->token_id) : std::nullopt);
     o.import_id = import_id;
     std::map<std::string, Id> config_ids;
     for (const auto& g : groups) {

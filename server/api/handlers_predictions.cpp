@@ -112,7 +112,8 @@ Response sensitivity(Services& s, const RouteContext& ctx) {
     in.mass_case.*(member->second) = values[i];
     if (const auto problem = analysis::check_mass_case(in.mass_case)) {
       throw invalid_field("values[" + std::to_string(i) + "]", parameter + " " + std::to_string(values[i]) +
-                                                                   " makes the mass case invalid: " + problem->field + " " + problem->message);
+                                                                   " makes the mass case invalid: " + problem->field +
+                                                                   " " + problem->message);
     }
     boost::json::array modes;
     for (const auto& m : analysis::predict_spins(in).modes) modes.push_back(runs::to_json(m));
@@ -179,7 +180,9 @@ Response recovery(Services& s, const RouteContext& ctx) {
       }
       if (role == "pro_spin" && !modes.empty()) pro_spin_alpha = modes.front().at("alpha_deg").as_double();
       if (role == "recovery") recovery_dataset = &d;
-      boost::json::object entry{{"dataset_id", d.id}, {"controls", to_json(d.controls)}, {"spin", !modes.empty()},
+      boost::json::object entry{{"dataset_id", d.id},
+                                {"controls", to_json(d.controls)},
+                                {"spin", !modes.empty()},
                                 {"modes", std::move(modes)}};
       by_role[role] = std::move(entry);  // one dataset per role: the last of several wins
     }
@@ -230,9 +233,9 @@ Response recovery(Services& s, const RouteContext& ctx) {
                           {"pro_spin_alpha_deg", pro_spin_alpha ? boost::json::value(*pro_spin_alpha) : nullptr},
                           {"recovery_cn_map", std::move(cn_map)}});
   }
-  return json_response(200, boost::json::object{{"configuration_id", config},
-                                                {"mass_case_id", mass_case},
-                                                {"directions", std::move(directions)}});
+  return json_response(
+      200, boost::json::object{
+               {"configuration_id", config}, {"mass_case_id", mass_case}, {"directions", std::move(directions)}});
 }
 
 }  // namespace

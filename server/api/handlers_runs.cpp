@@ -8,8 +8,8 @@
 
 #include "acquisition/run_spec.hpp"
 #include "server/api/handler_support.hpp"
-#include "server/runs/run_json.hpp"
 #include "server/events/event_hub.hpp"
+#include "server/runs/run_json.hpp"
 #include "server/runs/run_manager.hpp"
 #include "server/store/aircraft_repository.hpp"
 #include "server/store/dataset_repository.hpp"
@@ -84,7 +84,8 @@ acq::RunSpec read_run_spec(const boost::json::value& body) {
     t.finish();
   }
   const auto source = r.optional_string("source").value_or("simulated");
-  if (source != "simulated" && source != "external") throw invalid_field("source", "must be \"simulated\" or \"external\"");
+  if (source != "simulated" && source != "external")
+    throw invalid_field("source", "must be \"simulated\" or \"external\"");
   s.external = source == "external";
   s.rig = r.optional_string("rig").value_or("sim-1");
   if (!valid_rig_id(s.rig)) throw invalid_field("rig", "must be 1 to 64 letters, digits, '-', '_' or '.'");
@@ -133,7 +134,8 @@ Response start_run(Services& s, const RouteContext& ctx) {
   }
   const auto record = s.store.write([&](Connection& c) {
     if (!store::find_configuration(c, spec.configuration_id)) {
-      throw invalid_field("configuration_id", "configuration " + std::to_string(spec.configuration_id) + " does not exist");
+      throw invalid_field("configuration_id",
+                          "configuration " + std::to_string(spec.configuration_id) + " does not exist");
     }
     store::NewRun nr;
     nr.configuration_id = spec.configuration_id;
@@ -148,8 +150,9 @@ Response start_run(Services& s, const RouteContext& ctx) {
     }
     if (ctx.principal) nr.token_id = ctx.principal->token_id;
     const Id id = store::insert_run(c, nr);
-    store::append_audit(c, audit_entry(ctx, "run.start", "runs/" + std::to_string(id),
-                                       {{"configuration_id", spec.configuration_id}, {"kind", nr.kind}, {"rig", spec.rig}}));
+    store::append_audit(
+        c, audit_entry(ctx, "run.start", "runs/" + std::to_string(id),
+                       {{"configuration_id", spec.configuration_id}, {"kind", nr.kind}, {"rig", spec.rig}}));
     return *store::find_run(c, id);
   });
   manager.publish_run(record);
@@ -243,7 +246,8 @@ Response abort_run(Services& s, const RouteContext& ctx) {
 
 Response resume_run(Services& s, const RouteContext& ctx) {
   return run_action(s, ctx, [&](runs::RunManager& m, Id id) {
-    return json_response(202, runs::to_json(m.resume(id, audit_entry(ctx, "run.resume", "runs/" + std::to_string(id)))));
+    return json_response(202,
+                         runs::to_json(m.resume(id, audit_entry(ctx, "run.resume", "runs/" + std::to_string(id)))));
   });
 }
 
@@ -332,8 +336,8 @@ void add_run_routes(std::vector<Route>& routes) {
   routes.push_back({Method::get, "/api/v1/runs/{id}", any, 0, "A run: state, progress, current set-point", get_run});
   routes.push_back({Method::get, "/api/v1/runs/{id}/points", any, 0, "The reduced points of a run", list_run_points});
   routes.push_back({Method::post, "/api/v1/runs/{id}/abort", ops, 0, "Abort a queued or running run", abort_run});
-  routes.push_back({Method::post, "/api/v1/runs/{id}/resume", ops, 0, "Resume a run from its first unfinished point",
-                    resume_run});
+  routes.push_back(
+      {Method::post, "/api/v1/runs/{id}/resume", ops, 0, "Resume a run from its first unfinished point", resume_run});
   routes.push_back({Method::post, "/api/v1/runs/{id}/reduce", ops, 0,
                     "Reduce a run again from its raw blocks with the current calibration and tares", reduce_run});
   routes.push_back({Method::get, "/api/v1/rigs", any, 0, "Rigs and their balance calibrations", list_rigs});

@@ -13,7 +13,7 @@ class Store;
 namespace rotary::runs {
 class RunManager;
 class PredictionService;
-}
+}  // namespace rotary::runs
 namespace rotary::events {
 class EventHub;
 }

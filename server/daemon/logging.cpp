@@ -47,7 +47,8 @@ Loggers make_loggers(const std::filesystem::path& log_dir, const std::string& le
   l.http = make("http");
   l.store = make("store");
   l.acquisition = make("acquisition");
-  l.flusher = std::make_shared<PeriodicFlusher>(std::vector{l.main, l.http, l.store, l.acquisition}, std::chrono::seconds(1));
+  l.flusher =
+      std::make_shared<PeriodicFlusher>(std::vector{l.main, l.http, l.store, l.acquisition}, std::chrono::seconds(1));
   return l;
 }
 

@@ -26,11 +26,11 @@ class PeriodicFlusher {
 };
 
 struct Loggers {
-  std::shared_ptr<spdlog::logger> main;      // "rotaryd"
-  std::shared_ptr<spdlog::logger> http;      // "http": one line per request
-  std::shared_ptr<spdlog::logger> store;     // "store"
+  std::shared_ptr<spdlog::logger> main;         // "rotaryd"
+  std::shared_ptr<spdlog::logger> http;         // "http": one line per request
+  std::shared_ptr<spdlog::logger> store;        // "store"
   std::shared_ptr<spdlog::logger> acquisition;  // "acquisition": runs, rigs, points
-  std::shared_ptr<PeriodicFlusher> flusher;  // stops first (declared last)
+  std::shared_ptr<PeriodicFlusher> flusher;     // stops first (declared last)
 };
 
 // `console_level` empty: the console shows what the file shows.

@@ -20,7 +20,7 @@ namespace rotary::net {
 
 struct AcquisitionServerOptions {
   std::string address = "127.0.0.1";
-  std::uint16_t port = 9090;  // 0 picks a free port
+  std::uint16_t port = 9090;                        // 0 picks a free port
   std::chrono::milliseconds idle_timeout{120'000};  // a rig between points sends nothing for a while
   std::chrono::milliseconds write_timeout{30'000};
   int ingest_threads = 2;

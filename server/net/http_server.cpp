@@ -154,8 +154,8 @@ class Session : public std::enable_shared_from_this<Session> {
   std::string remote_;
   bool idle_ = false;
   bool closing_ = false;
-  unsigned version_ = 11;  // of the request being answered
-  bool head_ = false;      // answering HEAD: headers only
+  unsigned version_ = 11;                            // of the request being answered
+  bool head_ = false;                                // answering HEAD: headers only
   std::shared_ptr<asio::steady_timer> event_timer_;  // while serving an event stream
 };
 

@@ -81,8 +81,8 @@ void IngestSession::handle(Frame&& f, Output& out) {
         } else if constexpr (std::is_same_v<T, Hello>) {
           throw Violation{ErrorCode::malformed, "a second hello on the connection"};
         } else {
-          throw Violation{ErrorCode::malformed, std::string("a rig does not send ") + frame_type_name(frame_type(f)) +
-                                                    " frames"};
+          throw Violation{ErrorCode::malformed,
+                          std::string("a rig does not send ") + frame_type_name(frame_type(f)) + " frames"};
         }
       },
       f);
@@ -103,13 +103,13 @@ void IngestSession::on_begin(const PointBegin& b, Output&) {
 
 void IngestSession::check_current(std::uint64_t run, std::uint32_t point, const char* frame) const {
   if (!current_) {
-    throw Violation{ErrorCode::unknown_point, std::string(frame) + " for " + point_name(run, point) +
-                                                  " without a point begin"};
+    throw Violation{ErrorCode::unknown_point,
+                    std::string(frame) + " for " + point_name(run, point) + " without a point begin"};
   }
   const auto& b = current_->point.begin;
   if (b.run_id != run || b.point != point) {
-    throw Violation{ErrorCode::unknown_point, std::string(frame) + " for " + point_name(run, point) +
-                                                  " while " + point_name(b.run_id, b.point) + " is open"};
+    throw Violation{ErrorCode::unknown_point, std::string(frame) + " for " + point_name(run, point) + " while " +
+                                                  point_name(b.run_id, b.point) + " is open"};
   }
 }
 
@@ -126,8 +126,8 @@ void IngestSession::on_block(SampleBlock&& b) {
   c.samples += b.count();
   samples_ += b.count();
   if (c.samples > max_point_samples) {
-    throw Violation{ErrorCode::too_long, point_name(b.run_id, b.point) + " has more than " +
-                                             std::to_string(max_point_samples) + " samples"};
+    throw Violation{ErrorCode::too_long,
+                    point_name(b.run_id, b.point) + " has more than " + std::to_string(max_point_samples) + " samples"};
   }
   if (!c.already_stored) c.point.blocks.push_back(std::move(b));
 }
@@ -145,12 +145,11 @@ void IngestSession::on_end(const PointEnd& e, Output& out) {
   auto& c = *current_;
   if (e.blocks != c.next_block || e.samples != c.samples ||
       (!c.already_stored && e.tunnel_records != c.point.tunnel.size())) {
-    throw Violation{ErrorCode::malformed,
-                    "point end of " + point_name(e.run_id, e.point) + " counts " + std::to_string(e.blocks) +
-                        " blocks, " + std::to_string(e.samples) + " samples and " +
-                        std::to_string(e.tunnel_records) + " tunnel records; " + std::to_string(c.next_block) +
-                        ", " + std::to_string(c.samples) + " and " + std::to_string(c.point.tunnel.size()) +
-                        " arrived"};
+    throw Violation{ErrorCode::malformed, "point end of " + point_name(e.run_id, e.point) + " counts " +
+                                              std::to_string(e.blocks) + " blocks, " + std::to_string(e.samples) +
+                                              " samples and " + std::to_string(e.tunnel_records) + " tunnel records; " +
+                                              std::to_string(c.next_block) + ", " + std::to_string(c.samples) +
+                                              " and " + std::to_string(c.point.tunnel.size()) + " arrived"};
   }
   Ack ack;
   if (c.already_stored) {

@@ -22,7 +22,8 @@ json::object curves_json(const analysis::SpinCurves& c) {
                     {"cm_inertial", numbers(f.cm_inertial)}});
   }
   for (const auto& f : c.fig3) {
-    fig3.push_back({{"beta_deg", f.beta_deg}, {"alpha_deg", numbers(f.alpha_deg)}, {"omega_b_2v", numbers(f.omega_b_2v)}});
+    fig3.push_back(
+        {{"beta_deg", f.beta_deg}, {"alpha_deg", numbers(f.alpha_deg)}, {"omega_b_2v", numbers(f.omega_b_2v)}});
   }
   for (const auto& f : c.fig4) {
     fig4.push_back({{"alpha_deg", f.alpha_deg},
@@ -38,7 +39,8 @@ json::object curves_json(const analysis::SpinCurves& c) {
                   {"cn_inertial", e.cn_inertial}});
   }
   // Figs. 5, 6 and 7 are the equilibria read along α: β_eq, Ω̄_eq, and Cn both ways.
-  return {{"fig2", std::move(fig2)}, {"fig3", std::move(fig3)}, {"fig4", std::move(fig4)}, {"equilibria", std::move(eq)}};
+  return {
+      {"fig2", std::move(fig2)}, {"fig3", std::move(fig3)}, {"fig4", std::move(fig4)}, {"equilibria", std::move(eq)}};
 }
 
 }  // namespace

@@ -23,8 +23,7 @@ std::optional<analysis::SpinPredictionInputs> prediction_inputs(store::Connectio
   return in;
 }
 
-PredictionService::PredictionService(store::Store& store, events::EventHub& events,
-                                     std::shared_ptr<spdlog::logger> log)
+PredictionService::PredictionService(store::Store& store, events::EventHub& events, std::shared_ptr<spdlog::logger> log)
     : store_(store), events_(events), log_(std::move(log)) {}
 
 PredictionService::~PredictionService() { stop(); }
@@ -86,11 +85,10 @@ void PredictionService::compute(store::Id dataset_id) {
   for (const auto& r : results) {
     boost::json::array modes;
     for (const auto& m : r.prediction.modes) modes.push_back(to_json(m));
-    events_.publish("prediction", json::to_json_text(boost::json::object{
-                                      {"dataset_id", dataset_id},
-                                      {"mass_case_id", r.mass_case_id},
-                                      {"points_used", r.prediction.points_used},
-                                      {"modes", std::move(modes)}}));
+    events_.publish("prediction", json::to_json_text(boost::json::object{{"dataset_id", dataset_id},
+                                                                         {"mass_case_id", r.mass_case_id},
+                                                                         {"points_used", r.prediction.points_used},
+                                                                         {"modes", std::move(modes)}}));
   }
   std::lock_guard lock(mutex_);
   ++computed_;

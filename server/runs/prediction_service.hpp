@@ -20,7 +20,7 @@ class logger;
 namespace rotary::store {
 class Store;
 class Connection;
-}
+}  // namespace rotary::store
 
 namespace rotary::runs {
 

@@ -94,9 +94,10 @@ RunContext load_run_context(store::Connection& c, store::Id run_id) {
   if (!cfg || !aircraft) throw std::runtime_error("the configuration of run " + std::to_string(run_id) + " is gone");
   ctx.model = model_geometry_of(cfg->model_json, aircraft->reference);
   const acquisition::RigCharacteristics simulated;  // a new rig starts with the simulated balance's calibration
-  const auto rig = store::find_rig(c, run->rig).value_or(
-      store::RigRecord{run->rig, boost::json::serialize(acquisition::to_json(simulated.balance)),
-                       simulated.saturation_mv_v, ""});
+  const auto rig =
+      store::find_rig(c, run->rig)
+          .value_or(store::RigRecord{run->rig, boost::json::serialize(acquisition::to_json(simulated.balance)),
+                                     simulated.saturation_mv_v, ""});
   ctx.calibration = acquisition::calibration_from_json(boost::json::parse(rig.calibration_json));
   ctx.saturation_mv_v = rig.saturation_mv_v;
   if (const auto zero = store::find_run_point(c, run_id, 0); zero && zero->kind == "zero") {
@@ -118,7 +119,8 @@ StoredOutcome reduce_and_store(store::Connection& c, const RunContext& ctx, cons
     for (const auto& b : p.blocks) store::insert_raw_block(c, rp.id, {b.block, b.t0_s, b.samples});
     std::vector<double> tunnel;
     tunnel.reserve(p.tunnel.size() * 5);
-    for (const auto& t : p.tunnel) tunnel.insert(tunnel.end(), {t.t_s, t.q_pa, t.velocity_m_s, t.density_kg_m3, t.temperature_k});
+    for (const auto& t : p.tunnel)
+      tunnel.insert(tunnel.end(), {t.t_s, t.q_pa, t.velocity_m_s, t.density_kg_m3, t.temperature_k});
     store::insert_raw_tunnel(c, rp.id, tunnel);
   }
   if (out.point && ctx.run.dataset_id) {
@@ -139,7 +141,9 @@ RereductionSummary rereduce_run(store::Connection& c, store::Id run_id) {
     CompletedPoint p;
     p.begin.run_id = static_cast<std::uint64_t>(run_id);
     p.begin.point = static_cast<std::uint32_t>(stored.seq);
-    p.begin.kind = stored.kind == "zero" ? PointKind::zero : stored.kind == "tare" ? PointKind::tare : PointKind::wind_on;
+    p.begin.kind = stored.kind == "zero"   ? PointKind::zero
+                   : stored.kind == "tare" ? PointKind::tare
+                                           : PointKind::wind_on;
     p.begin.alpha_deg = stored.alpha_deg;
     p.begin.beta_deg = stored.beta_deg;
     p.begin.omega_b_2v = stored.omega_b_2v;
@@ -165,13 +169,15 @@ RereductionSummary rereduce_run(store::Connection& c, store::Id run_id) {
     }
     const auto tunnel = store::raw_tunnel(c, stored.id);
     for (std::size_t i = 0; i + 5 <= tunnel.size(); i += 5) {
-      p.tunnel.push_back({p.begin.run_id, p.begin.point, tunnel[i], tunnel[i + 1], tunnel[i + 2], tunnel[i + 3], tunnel[i + 4]});
+      p.tunnel.push_back(
+          {p.begin.run_id, p.begin.point, tunnel[i], tunnel[i + 1], tunnel[i + 2], tunnel[i + 3], tunnel[i + 4]});
     }
     const StoredOutcome again = reduce(ctx, p);
     if (again.zero) ctx.zero = again.zero;
     store::update_run_point(c, stored.id, again.run_point.flags, again.run_point.loads,
                             again.run_point.load_uncertainty);
-    if (again.point && stored.test_point_id) store::update_point(c, *stored.test_point_id, *again.point, again.run_point.flags);
+    if (again.point && stored.test_point_id)
+      store::update_point(c, *stored.test_point_id, *again.point, again.run_point.flags);
     ++summary.reduced;
     if (again.run_point.flags != 0) ++summary.flagged;
   }

@@ -18,8 +18,8 @@ struct RunContext {
   acquisition::ModelGeometry model;
   acquisition::BalanceCalibration calibration;
   double saturation_mv_v = 0.0;
-  std::optional<acquisition::Vector6> zero;     // the run's zero point, once stored
-  std::vector<acquisition::TareRecord> tares;   // of the configuration, for wind-on runs
+  std::optional<acquisition::Vector6> zero;    // the run's zero point, once stored
+  std::vector<acquisition::TareRecord> tares;  // of the configuration, for wind-on runs
   acquisition::ReductionLimits limits;
 };
 
@@ -36,7 +36,7 @@ struct CompletedPoint {
 struct StoredOutcome {
   store::RunPointRecord run_point;
   std::optional<analysis::TestPoint> point;  // wind-on points
-  std::optional<acquisition::Vector6> zero;   // the zero point's bridges
+  std::optional<acquisition::Vector6> zero;  // the zero point's bridges
 };
 
 StoredOutcome reduce_and_store(store::Connection& c, const RunContext& ctx, const CompletedPoint& p, bool keep_raw);

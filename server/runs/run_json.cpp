@@ -41,20 +41,20 @@ boost::json::array flag_list(std::uint32_t flags) {
 boost::json::array six(const store::Six& v) { return {v[0], v[1], v[2], v[3], v[4], v[5]}; }
 
 boost::json::object to_json(const store::RunRecord& r) {
-  boost::json::object o{{"id", r.id},
-                        {"configuration_id", r.configuration_id},
-                        {"aircraft_id", r.aircraft_id},
-                        {"kind", r.kind},
-                        {"state", r.state},
-                        {"source", r.source},
-                        {"rig", r.rig},
-                        {"controls",
-                         {{"de_deg", r.controls.de_deg}, {"da_deg", r.controls.da_deg}, {"dr_deg", r.controls.dr_deg}}},
-                        {"points_total", r.points_total},
-                        {"points_done", r.points_done},
-                        {"next_point", r.points_done < r.points_total ? boost::json::value(r.points_done) : nullptr},
-                        {"message", r.message},
-                        {"created_at", r.created_at}};
+  boost::json::object o{
+      {"id", r.id},
+      {"configuration_id", r.configuration_id},
+      {"aircraft_id", r.aircraft_id},
+      {"kind", r.kind},
+      {"state", r.state},
+      {"source", r.source},
+      {"rig", r.rig},
+      {"controls", {{"de_deg", r.controls.de_deg}, {"da_deg", r.controls.da_deg}, {"dr_deg", r.controls.dr_deg}}},
+      {"points_total", r.points_total},
+      {"points_done", r.points_done},
+      {"next_point", r.points_done < r.points_total ? boost::json::value(r.points_done) : nullptr},
+      {"message", r.message},
+      {"created_at", r.created_at}};
   o["dataset_id"] = r.dataset_id ? boost::json::value(*r.dataset_id) : nullptr;
   o["started_by_token_id"] = r.token_id ? boost::json::value(*r.token_id) : nullptr;
   o["started_at"] = r.started_at ? boost::json::value(*r.started_at) : nullptr;

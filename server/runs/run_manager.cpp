@@ -23,9 +23,9 @@ using Clock = std::chrono::steady_clock;
 
 struct RunManager::ActiveRun {
   explicit ActiveRun(RunContext c) : ctx(std::move(c)), points_done(ctx.run.points_done) {}
-  RunContext ctx;                 // the zero is filled in under point_mutex
-  std::mutex point_mutex;         // one point of the run stored at a time
-  std::mutex m;                   // guards what follows
+  RunContext ctx;          // the zero is filled in under point_mutex
+  std::mutex point_mutex;  // one point of the run stored at a time
+  std::mutex m;            // guards what follows
   std::condition_variable cv;
   bool abort = false;
   bool stop = false;
@@ -237,8 +237,8 @@ void RunManager::finish(ActiveRun& active, const std::string& state, const std::
 
 void RunManager::stream_simulated(ActiveRun& active) {
   const auto& spec = active.ctx.spec;
-  const auto cfg = store_.read(
-      [&](store::Connection& c) { return store::find_configuration(c, active.ctx.run.configuration_id); });
+  const auto cfg =
+      store_.read([&](store::Connection& c) { return store::find_configuration(c, active.ctx.run.configuration_id); });
   const auto truth = acquisition::truth_for(spec, cfg ? cfg->components : std::vector<std::string>{}, [&] {
     const auto stored = store_.read([&](store::Connection& c) { return store::list_points(c, spec.truth.dataset_id); });
     std::vector<analysis::TestPoint> points;
@@ -327,11 +327,13 @@ PointSink::Admission RunManager::admit(const std::string& rig_id, const PointBeg
   }
   const auto& run = a->ctx.run;
   if (expected_rig_id(run) != rig_id) {
-    return {K::refuse, ErrorCode::unknown_run, name + " is for rig '" + expected_rig_id(run) + "', not '" + rig_id + "'"};
+    return {K::refuse, ErrorCode::unknown_run,
+            name + " is for rig '" + expected_rig_id(run) + "', not '" + rig_id + "'"};
   }
   if (b.point >= run.points_total) {
-    return {K::refuse, ErrorCode::unknown_point,
-            name + " has " + std::to_string(run.points_total) + " points; there is no point " + std::to_string(b.point)};
+    return {
+        K::refuse, ErrorCode::unknown_point,
+        name + " has " + std::to_string(run.points_total) + " points; there is no point " + std::to_string(b.point)};
   }
   // The set-point must be the one the run asked for.
   const auto& spec = a->ctx.spec;
@@ -475,10 +477,11 @@ RereductionSummary RunManager::reduce_again(store::Id run_id, const store::Audit
     return std::pair{s, *store::find_run(c, run_id)};
   });
   if (rec.dataset_id && options_.dataset_changed) options_.dataset_changed(*rec.dataset_id);
-  events_.publish("reduced", json::to_json_text(boost::json::object{{"run_id", run_id},
-                                                                         {"dataset_id", rec.dataset_id ? boost::json::value(*rec.dataset_id) : nullptr},
-                                                                         {"points_reduced", summary.reduced},
-                                                                         {"points_without_raw", summary.without_raw}}));
+  events_.publish("reduced", json::to_json_text(boost::json::object{
+                                 {"run_id", run_id},
+                                 {"dataset_id", rec.dataset_id ? boost::json::value(*rec.dataset_id) : nullptr},
+                                 {"points_reduced", summary.reduced},
+                                 {"points_without_raw", summary.without_raw}}));
   return summary;
 }
 

@@ -70,8 +70,8 @@ std::vector<std::string> split_components(const std::string& text) {
 constexpr const char* configuration_columns = "id, aircraft_id, name, components, created_at, model_json";
 
 ConfigurationRecord read_configuration(const Statement& st) {
-  return {st.get_int64(0), st.get_int64(1), st.get_text(2), split_components(st.get_text(3)), st.get_text(4),
-          st.get_optional_text(5)};
+  return {st.get_int64(0), st.get_int64(1),        st.get_text(2), split_components(st.get_text(3)),
+          st.get_text(4),  st.get_optional_text(5)};
 }
 
 }  // namespace

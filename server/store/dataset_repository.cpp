@@ -48,8 +48,8 @@ Id insert_import(Connection& c, Id aircraft_id, const std::string& label, std::i
 }
 
 std::vector<ImportRecord> list_imports(Connection& c, Id aircraft_id) {
-  auto& st = c.cached(
-      "SELECT id, aircraft_id, label, rows, created_at FROM import_batch WHERE aircraft_id = ? ORDER BY id");
+  auto& st =
+      c.cached("SELECT id, aircraft_id, label, rows, created_at FROM import_batch WHERE aircraft_id = ? ORDER BY id");
   st.bind(1, aircraft_id);
   std::vector<ImportRecord> out;
   while (st.step()) out.push_back({st.get_int64(0), st.get_int64(1), st.get_text(2), st.get_int64(3), st.get_text(4)});
@@ -109,7 +109,10 @@ std::vector<Id> insert_points(Connection& c, Id dataset_id, std::span<const NewP
         st.bind_null(17 + i);
       }
     }
-    st.bind(23, np.source).bind(24, static_cast<std::int64_t>(np.flags)).bind(25, np.import_id).bind(26, np.run_point_id);
+    st.bind(23, np.source)
+        .bind(24, static_cast<std::int64_t>(np.flags))
+        .bind(25, np.import_id)
+        .bind(26, np.run_point_id);
     st.run();
     ids.push_back(c.last_insert_rowid());
   }

@@ -38,7 +38,8 @@ struct ImportRecord {
   std::int64_t rows = 0;
   std::string created_at;
 };
-Id insert_import(Connection& c, Id aircraft_id, const std::string& label, std::int64_t rows, std::optional<Id> token_id);
+Id insert_import(Connection& c, Id aircraft_id, const std::string& label, std::int64_t rows,
+                 std::optional<Id> token_id);
 std::vector<ImportRecord> list_imports(Connection& c, Id aircraft_id);
 
 // Visits the points of a dataset in sequence order without holding them all.

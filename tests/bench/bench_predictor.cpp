@@ -16,8 +16,8 @@ void BM_PredictGtmNeutral(benchmark::State& state) {
   SpinPredictionInputs in;
   for (const auto& r : table.rows) in.points.push_back(r.point);
   in.reference = {2.08751424, 0.5482951614720001, 0.27898344, 0.25};
-  in.mass_case = {"full fuel, gear up", 26.1949593675, 1.65545371695, 6.311332557250001, 7.57495488665,
-                  0.37149411830000006, 0.2199, 1219.2};
+  in.mass_case = {"full fuel, gear up", 26.1949593675,       1.65545371695, 6.311332557250001,
+                  7.57495488665,        0.37149411830000006, 0.2199,        1219.2};
   std::size_t modes = 0;
   for (auto _ : state) {
     const auto p = predict_spins(in);

@@ -1,8 +1,8 @@
 // kill -9 while imports stream in: after a restart every import that was answered
 // 201 is present and intact, and no import is there in part.
 #include <atomic>
-#include <map>
 #include <csignal>
+#include <map>
 #include <set>
 #include <thread>
 
@@ -62,7 +62,8 @@ TEST_F(DaemonTest, KillNineDuringImportsLosesNothingAcknowledged) {
   for (const auto& i : aircraft.at("imports").as_array()) {
     import_of_label[std::string(i.at("label").as_string())] = i.at("id").as_int64();
   }
-  for (const auto& label : acknowledged) EXPECT_TRUE(import_of_label.contains(label)) << "lost acknowledged import " << label;
+  for (const auto& label : acknowledged)
+    EXPECT_TRUE(import_of_label.contains(label)) << "lost acknowledged import " << label;
   // … whole (all or nothing: no import is there in part, acknowledged or not) …
   const auto datasets = json_of(eng.get("/api/v1/datasets?aircraft=" + id)).at("datasets").as_array();
   ASSERT_EQ(datasets.size(), 1u) << "every import joins the one dataset of (complete, its controls)";

@@ -160,7 +160,8 @@ TEST_F(RunsTest, LifecycleFollowedOnTheEventStream) {
   std::this_thread::sleep_for(200ms);  // the subscription is in place
   // Real-time pacing: one static point (spin-up, settling, a 2 s window) and the zero.
   const auto t0 = std::chrono::steady_clock::now();
-  const auto paced = start(ops, run_body(config, R"("matrix":{"alpha_deg":[20],"beta_deg":[0],"omega_b_2v":[0]},"revolutions":4)"));
+  const auto paced =
+      start(ops, run_body(config, R"("matrix":{"alpha_deg":[20],"beta_deg":[0],"omega_b_2v":[0]},"revolutions":4)"));
   wait_state(ops, paced, "completed");
   const double took_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   // The zero point's 1 s window; the static point's spin-up, settling and 2 s window.
@@ -188,8 +189,8 @@ TEST_F(RunsTest, LifecycleFollowedOnTheEventStream) {
     return e.type == "point" && e.data.at("run_id").as_int64() == id && e.data.at("kind") == "wind_on";
   });
   ASSERT_NE(last, ev.rend());
-  const auto stored = json_of(ops.get("/api/v1/datasets/" + std::to_string(run(ops, id).at("dataset_id").as_int64()) +
-                                      "/points"));
+  const auto stored =
+      json_of(ops.get("/api/v1/datasets/" + std::to_string(run(ops, id).at("dataset_id").as_int64()) + "/points"));
   EXPECT_EQ(stored.at("points").as_array().back().at("Cm"), last->data.at("Cm"));
   expect_healthy();
 }
@@ -307,10 +308,15 @@ TEST_F(RunsTest, BadRigStreamsEndOnlyTheirOwnConnection) {
       {with_hello(std::vector<std::uint8_t>(good.begin(), good.begin() + 9)), std::nullopt, "truncated frame"},
   };
   // A real run streams over its own connection meanwhile.
-  const auto id = start(ops, run_body(config, R"("matrix":{"alpha_deg":[10,30,50],"beta_deg":[0],"omega_b_2v":[0,0.2]},"revolutions":6,"pace":"fast","source":"external","rig":"good-rig")"));
+  const auto id = start(
+      ops,
+      run_body(
+          config,
+          R"("matrix":{"alpha_deg":[10,30,50],"beta_deg":[0],"omega_b_2v":[0,0.2]},"revolutions":6,"pace":"fast","source":"external","rig":"good-rig")"));
   wait_state(ops, id, "running");
   const std::string cmd = std::string(ROTARY_RIG_SIM_PATH) + " --data-dir " + data_.string() + " --run " +
-                          std::to_string(id) + " --pace realtime > " + (dir_->path() / "rig-sim.out").string() + " 2>&1 &";
+                          std::to_string(id) + " --pace realtime > " + (dir_->path() / "rig-sim.out").string() +
+                          " 2>&1 &";
   ASSERT_EQ(std::system(cmd.c_str()), 0);
   for (const auto& c : cases) {
     const auto answer = raw_exchange(port, c.bytes, 3000ms, false);

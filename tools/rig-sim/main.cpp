@@ -90,8 +90,8 @@ json::object running_run(ctl::Session& s, std::int64_t id) {
     auto& run = v.as_object();
     const auto state = std::string(run.at("state").as_string());
     if (run.at("source").as_string() != "external") {
-      throw ctl::CliError(ctl::exit_api, "run " + std::to_string(id) + " is " + std::string(run.at("source").as_string()) +
-                                             "; rotaryd streams it itself");
+      throw ctl::CliError(ctl::exit_api, "run " + std::to_string(id) + " is " +
+                                             std::string(run.at("source").as_string()) + "; rotaryd streams it itself");
     }
     if (state == "running") return run;
     if (state != "queued") throw ctl::CliError(ctl::exit_api, "run " + std::to_string(id) + " is " + state);
@@ -116,8 +116,9 @@ double blob_baseline(const std::string& path, const std::vector<std::vector<acqu
   store::Connection c(path, store::Connection::Mode::read_write_create);
   c.exec("PRAGMA journal_mode = WAL");
   c.exec("PRAGMA synchronous = FULL");  // as rotaryd's store
-  c.exec("CREATE TABLE raw_block (run_point_id INTEGER NOT NULL, block INTEGER NOT NULL, t0_s REAL NOT NULL, "
-         "samples INTEGER NOT NULL, data BLOB NOT NULL, PRIMARY KEY (run_point_id, block)) WITHOUT ROWID");
+  c.exec(
+      "CREATE TABLE raw_block (run_point_id INTEGER NOT NULL, block INTEGER NOT NULL, t0_s REAL NOT NULL, "
+      "samples INTEGER NOT NULL, data BLOB NOT NULL, PRIMARY KEY (run_point_id, block)) WITHOUT ROWID");
   std::uint64_t samples = 0;
   const auto t0 = Clock::now();
   std::int64_t point_id = 0;
@@ -165,7 +166,8 @@ int run(ctl::GlobalOptions g, ctl::Args args) {
   std::vector<std::string> components;
   for (const auto& c : cfg.at("components").as_array()) components.emplace_back(c.as_string());
   const auto model = acquisition::model_geometry_from_json(cfg.at("model"));
-  const auto truth = acquisition::truth_for(spec, components, [&] { return dataset_points(http, spec.truth.dataset_id); });
+  const auto truth =
+      acquisition::truth_for(spec, components, [&] { return dataset_points(http, spec.truth.dataset_id); });
   const acquisition::RigSimulator sim(acquisition::rig_for(spec), acquisition::plan_for(run_id, spec, model, truth));
 
   // Each point's bytes, made when needed or all at once before connecting.
@@ -198,10 +200,12 @@ int run(ctl::GlobalOptions g, ctl::Args args) {
   if (preload) {
     preloaded.resize(sim.point_count());
     for (std::size_t i = first; i < sim.point_count(); ++i) {
-      make_point(i, [](double) { return true; }, [&](std::vector<std::uint8_t>& b, bool) {
-        preloaded[i].insert(preloaded[i].end(), b.begin(), b.end());
-        b.clear();
-      });
+      make_point(
+          i, [](double) { return true; },
+          [&](std::vector<std::uint8_t>& b, bool) {
+            preloaded[i].insert(preloaded[i].end(), b.begin(), b.end());
+            b.clear();
+          });
     }
   }
 
@@ -229,7 +233,9 @@ int run(ctl::GlobalOptions g, ctl::Args args) {
           make_point(
               i,
               [&](double t_s) {
-                if (!spec.fast) std::this_thread::sleep_until(t0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(t_s)));
+                if (!spec.fast)
+                  std::this_thread::sleep_until(
+                      t0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(t_s)));
                 return true;
               },
               [&](std::vector<std::uint8_t>& b, bool end) {
@@ -263,14 +269,10 @@ int run(ctl::GlobalOptions g, ctl::Args args) {
   const auto points = http.call("GET", "/api/v1/runs/" + std::to_string(run_id) + "/points");
   for (const auto& p : points.at("points").as_array()) fig.samples += p.at("samples").to_number<std::uint64_t>();
   if (report) {
-    json::object o{{"run_id", run_id},
-                   {"points", fig.points},
-                   {"samples", fig.samples},
-                   {"bytes", fig.bytes},
-                   {"seconds", fig.seconds},
-                   {"samples_per_s", static_cast<double>(fig.samples) / fig.seconds},
-                   {"start_unix_s", unix_start},
-                   {"end_unix_s", unix_end}};
+    json::object o{{"run_id", run_id},           {"points", fig.points},
+                   {"samples", fig.samples},     {"bytes", fig.bytes},
+                   {"seconds", fig.seconds},     {"samples_per_s", static_cast<double>(fig.samples) / fig.seconds},
+                   {"start_unix_s", unix_start}, {"end_unix_s", unix_end}};
     if (baseline_file) o["baseline_samples_per_s"] = blob_baseline(*baseline_file, blocks_for_baseline);
     std::cout << json::serialize(o) << std::endl;
   }

@@ -72,8 +72,8 @@ int aircraft_show(Session& s, Args& a) {
 
 std::string import_table(Session& s, const std::string& aircraft_id, const std::string& file,
                          const std::optional<std::string>& config) {
-  std::string target =
-      "/api/v1/aircraft/" + aircraft_id + "/import?label=" + url_encode(std::filesystem::path(file).filename().string());
+  std::string target = "/api/v1/aircraft/" + aircraft_id +
+                       "/import?label=" + url_encode(std::filesystem::path(file).filename().string());
   if (config) target += "&config=" + url_encode(*config);
   const auto v = s.call("POST", target, read_file(file), "text/csv");
   if (s.options().json) {

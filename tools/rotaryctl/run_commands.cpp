@@ -21,7 +21,9 @@ std::string text(const json::value& v) { return v.is_string() ? std::string(v.ge
 // "0,10,20" or "0:60:5" (first:last:step, both ends included).
 json::array number_list(const std::string& flag, const std::string& spec) {
   json::array out;
-  const auto fail = [&] { return CliError(exit_usage, flag + ": '" + spec + "' is neither 0,10,20 nor first:last:step"); };
+  const auto fail = [&] {
+    return CliError(exit_usage, flag + ": '" + spec + "' is neither 0,10,20 nor first:last:step");
+  };
   if (spec.find(':') != std::string::npos) {
     double a = 0, b = 0, step = 0;
     char c1 = 0, c2 = 0;
@@ -54,15 +56,18 @@ const std::set<std::string> terminal_states{"completed", "aborted", "interrupted
 std::string bar(std::int64_t done, std::int64_t total) {
   constexpr int width = 24;
   const int filled = total > 0 ? static_cast<int>(width * done / total) : 0;
-  return "[" + std::string(static_cast<std::size_t>(filled), '#') + std::string(static_cast<std::size_t>(width - filled), '.') + "]";
+  return "[" + std::string(static_cast<std::size_t>(filled), '#') +
+         std::string(static_cast<std::size_t>(width - filled), '.') + "]";
 }
 
 void print_point(const json::object& p) {
   std::ostringstream line;
-  line << "run " << num(p.at("run_id")) << " " << bar(p.at("points_done").to_number<std::int64_t>(), p.at("points_total").to_number<std::int64_t>())
-       << " " << num(p.at("points_done")) << "/" << num(p.at("points_total")) << "  " << text(p.at("kind"));
+  line << "run " << num(p.at("run_id")) << " "
+       << bar(p.at("points_done").to_number<std::int64_t>(), p.at("points_total").to_number<std::int64_t>()) << " "
+       << num(p.at("points_done")) << "/" << num(p.at("points_total")) << "  " << text(p.at("kind"));
   if (p.at("kind") != "zero") {
-    line << "  α " << num(p.at("alpha_deg"), 3) << "  β " << num(p.at("beta_deg"), 3) << "  Ω̄ " << num(p.at("omega_b_2v"), 3);
+    line << "  α " << num(p.at("alpha_deg"), 3) << "  β " << num(p.at("beta_deg"), 3) << "  Ω̄ "
+         << num(p.at("omega_b_2v"), 3);
   }
   if (p.contains("CL")) {
     line << "  CL " << num(p.at("CL"), 4) << "  CD " << num(p.at("CD"), 4) << "  Cm " << num(p.at("Cm"), 4) << "  Cn "
@@ -101,13 +106,16 @@ int watch(Session& s, const std::string& id) {
       }
       if (modes.empty()) modes = "  none";
       if (modes != last_modes) {
-        std::cout << "run " << id << " predicted spins (" << num(o.at("points_used")) << " points):" << modes << std::endl;
+        std::cout << "run " << id << " predicted spins (" << num(o.at("points_used")) << " points):" << modes
+                  << std::endl;
         last_modes = modes;
       }
     }
     if (type == "run" && num(o.at("id")) == id) {
       const std::string st(o.at("state").as_string());
-      if (st != state) std::cout << "run " << id << ": " << st << (o.at("message") != "" ? " — " + text(o.at("message")) : "") << std::endl;
+      if (st != state)
+        std::cout << "run " << id << ": " << st << (o.at("message") != "" ? " — " + text(o.at("message")) : "")
+                  << std::endl;
       state = st;
       if (terminal_states.contains(st)) {
         result = st;
@@ -187,13 +195,15 @@ int runs_list(Session& s, Args& a) {
   a.finish();
   const auto v = s.call("GET", "/api/v1/runs" + (state ? "?state=" + url_encode(*state) : std::string()));
   if (s.options().json) return print_json(v), 0;
-  std::vector<std::vector<std::string>> rows{{"ID", "CONFIG", "KIND", "STATE", "POINTS", "SOURCE", "RIG", "DATASET", "CONTROLS", "MESSAGE"}};
+  std::vector<std::vector<std::string>> rows{
+      {"ID", "CONFIG", "KIND", "STATE", "POINTS", "SOURCE", "RIG", "DATASET", "CONTROLS", "MESSAGE"}};
   for (const auto& r : v.at("runs").as_array()) {
     const auto& c = r.at("controls");
     rows.push_back({num(r.at("id")), num(r.at("configuration_id")), text(r.at("kind")), text(r.at("state")),
                     num(r.at("points_done")) + "/" + num(r.at("points_total")), text(r.at("source")), text(r.at("rig")),
                     r.at("dataset_id").is_null() ? "-" : num(r.at("dataset_id")),
-                    num(c.at("de_deg")) + "/" + num(c.at("da_deg")) + "/" + num(c.at("dr_deg")), text(r.at("message"))});
+                    num(c.at("de_deg")) + "/" + num(c.at("da_deg")) + "/" + num(c.at("dr_deg")),
+                    text(r.at("message"))});
   }
   print_table(rows);
   return 0;
@@ -204,7 +214,8 @@ int runs_points(Session& s, Args& a) {
   a.finish();
   const auto v = s.call("GET", "/api/v1/runs/" + id + "/points");
   if (s.options().json) return print_json(v), 0;
-  std::vector<std::vector<std::string>> rows{{"SEQ", "KIND", "ALPHA", "BETA", "RATE", "SLICES", "SAMPLES", "Q_PA", "FLAGS", "TEST_POINT"}};
+  std::vector<std::vector<std::string>> rows{
+      {"SEQ", "KIND", "ALPHA", "BETA", "RATE", "SLICES", "SAMPLES", "Q_PA", "FLAGS", "TEST_POINT"}};
   for (const auto& p : v.at("points").as_array()) {
     std::string flags;
     for (const auto& f : p.at("flags").as_array()) flags += (flags.empty() ? "" : ",") + std::string(f.as_string());
@@ -232,8 +243,8 @@ int runs_cmd(const GlobalOptions& options, Args& a, const std::string& sub) {
     if (s.options().json) return print_json(v), 0;
     if (sub == "reduce") {
       std::cout << "run " << id << ": " << num(v.at("points_reduced")) << " points reduced again, "
-                << num(v.at("points_without_raw")) << " kept as they were (no raw blocks), " << num(v.at("points_flagged"))
-                << " flagged\n";
+                << num(v.at("points_without_raw")) << " kept as they were (no raw blocks), "
+                << num(v.at("points_flagged")) << " flagged\n";
       return 0;
     }
     std::cout << "run " << id << ": " << text(v.at("state")) << " at point " << num(v.at("points_done")) << "/"
@@ -261,7 +272,8 @@ int configuration_cmd(const GlobalOptions& options, Args& a, const std::string& 
   if (sub == "add") {
     Session s(options, "operator");
     const auto aircraft = a.take_flag("--aircraft");
-    if (!aircraft) throw CliError(exit_usage, "configuration add --aircraft ID NAME [--components B,W,H,V] [--model FILE]");
+    if (!aircraft)
+      throw CliError(exit_usage, "configuration add --aircraft ID NAME [--components B,W,H,V] [--model FILE]");
     const auto components = a.take_flag("--components");
     const auto model = a.take_flag("--model");
     const std::string name = a.take_positional("configuration name");
@@ -274,7 +286,8 @@ int configuration_cmd(const GlobalOptions& options, Args& a, const std::string& 
       body["components"] = c;
     }
     if (model) body["model"] = json::parse(read_file(*model));
-    const auto v = s.call("POST", "/api/v1/aircraft/" + *aircraft + "/configurations", json::serialize(body), "application/json");
+    const auto v =
+        s.call("POST", "/api/v1/aircraft/" + *aircraft + "/configurations", json::serialize(body), "application/json");
     if (s.options().json) return print_json(v), 0;
     std::cout << "configuration " << num(v.at("id")) << " created: " << name << "\n";
     return 0;
@@ -305,7 +318,8 @@ int rigs_cmd(const GlobalOptions& options, Args& a, const std::string& sub) {
   const auto v = s.call("GET", "/api/v1/rigs");
   if (s.options().json || sub == "show") return print_json(v), 0;
   std::vector<std::vector<std::string>> rows{{"RIG", "SATURATION_MV_V", "UPDATED"}};
-  for (const auto& r : v.at("rigs").as_array()) rows.push_back({text(r.at("id")), num(r.at("saturation_mv_v")), text(r.at("updated_at"))});
+  for (const auto& r : v.at("rigs").as_array())
+    rows.push_back({text(r.at("id")), num(r.at("saturation_mv_v")), text(r.at("updated_at"))});
   print_table(rows);
   return 0;
 }
@@ -331,7 +345,8 @@ void print_modes(const boost::json::value& v) {
   }
   print_table(rows);
   std::cout << "(" << num(v.at("points_used")) << " points";
-  if (const auto* at = v.as_object().if_contains("computed_at")) std::cout << ", computed " << std::string(at->as_string());
+  if (const auto* at = v.as_object().if_contains("computed_at"))
+    std::cout << ", computed " << std::string(at->as_string());
   std::cout << ")\n";
 }
 

@@ -205,7 +205,8 @@ TEST(RigSimulator, TheSameSeedGivesTheSameBytes) {
     p.seed = seed;
     RigSimulator sim({}, p);
     std::vector<std::uint8_t> out;
-    sim.stream_point(point, [&](const Frame& f) { encode(f, out); }, [](double) { return true; });
+    sim.stream_point(
+        point, [&](const Frame& f) { encode(f, out); }, [](double) { return true; });
     return out;
   };
   EXPECT_EQ(bytes(5, 2), bytes(5, 2));

@@ -68,9 +68,9 @@ TEST(GridTable, OutsideTheGridTheEdgeValueIsHeld) {
 
 TEST(GridTable, CsvMustFillTheGrid) {
   EXPECT_NO_THROW(parse_grid_csv("a,b,v\n0,0,1\n0,1,2\n1,0,3\n1,1,4\n", 2, "t"));
-  EXPECT_THROW(parse_grid_csv("a,b,v\n0,0,1\n0,1,2\n1,0,3\n", 2, "t"), GridError);            // a hole
-  EXPECT_THROW(parse_grid_csv("a,b,v\n0,0,1\n0,0,2\n1,0,3\n1,1,4\n", 2, "t"), GridError);     // a repeat
-  EXPECT_THROW(parse_grid_csv("a,b,v\n0,0,1\n0,x,2\n", 2, "t"), GridError);                   // not a number
+  EXPECT_THROW(parse_grid_csv("a,b,v\n0,0,1\n0,1,2\n1,0,3\n", 2, "t"), GridError);         // a hole
+  EXPECT_THROW(parse_grid_csv("a,b,v\n0,0,1\n0,0,2\n1,0,3\n1,1,4\n", 2, "t"), GridError);  // a repeat
+  EXPECT_THROW(parse_grid_csv("a,b,v\n0,0,1\n0,x,2\n", 2, "t"), GridError);                // not a number
 }
 
 // The build-up model evaluated at the points of the composed tables gives the

@@ -18,8 +18,8 @@ namespace {
 
 const ReferenceGeometry gtm_reference{2.08751424, 0.5482951614720001, 0.27898344, 0.25};
 MassCase gtm_mass() {
-  return {"full fuel, gear up", 26.1949593675, 1.65545371695, 6.311332557250001, 7.57495488665, 0.37149411830000006,
-          0.2199, 1219.2};
+  return {"full fuel, gear up", 26.1949593675,       1.65545371695, 6.311332557250001,
+          7.57495488665,        0.37149411830000006, 0.2199,        1219.2};
 }
 
 std::vector<TestPoint> gtm_table(const std::string& name) {
@@ -59,7 +59,9 @@ TEST(SpinPrediction, AManufacturedDatasetGivesItsKnownEquilibrium) {
   const double kl = 4.0 / (rho * ref.area_m2 * ref.span_m * ref.span_m * ref.span_m);
   const double c_lift = 0.8;
   const double c_drag = 1.2;
-  const auto sigma = [&](double w) { return std::atan(rho * ref.area_m2 * ref.span_m * c_lift / (4.0 * mc.mass_kg * w)); };
+  const auto sigma = [&](double w) {
+    return std::atan(rho * ref.area_m2 * ref.span_m * c_lift / (4.0 * mc.mass_kg * w));
+  };
   const double d = M_PI / 180.0;
   std::vector<TestPoint> points;
   for (double a : {25.0, 30.0, 35.0, 40.0, 45.0, 50.0}) {
@@ -70,9 +72,13 @@ TEST(SpinPrediction, AManufacturedDatasetGivesItsKnownEquilibrium) {
         p.beta_deg = b;
         p.omega_b_2v = w;
         const double sb = w == 0.0 ? 0.0 : sigma(w) + b * d;
-        const double cm_i = w == 0.0 ? 0.0 : km * w * w * (mc.ixx_kg_m2 - mc.izz_kg_m2) * std::sin(2 * a * d) * std::cos(sb) * std::cos(sb);
-        const double cl_i = w == 0.0 ? 0.0 : kl * w * w * (mc.izz_kg_m2 - mc.iyy_kg_m2) * std::sin(a * d) * std::sin(2 * sb);
-        const double cn_i = w == 0.0 ? 0.0 : kl * w * w * (mc.iyy_kg_m2 - mc.ixx_kg_m2) * std::cos(a * d) * std::sin(2 * sb);
+        const double cm_i =
+            w == 0.0 ? 0.0
+                     : km * w * w * (mc.ixx_kg_m2 - mc.izz_kg_m2) * std::sin(2 * a * d) * std::cos(sb) * std::cos(sb);
+        const double cl_i =
+            w == 0.0 ? 0.0 : kl * w * w * (mc.izz_kg_m2 - mc.iyy_kg_m2) * std::sin(a * d) * std::sin(2 * sb);
+        const double cn_i =
+            w == 0.0 ? 0.0 : kl * w * w * (mc.iyy_kg_m2 - mc.ixx_kg_m2) * std::cos(a * d) * std::sin(2 * sb);
         p.coefficients.cm = cm_i + 0.5 * (w - 0.2);
         p.coefficients.cl = cl_i + 0.002 * (b + 5.0);
         p.coefficients.cn = cn_i - 0.001 * (a - 37.0);

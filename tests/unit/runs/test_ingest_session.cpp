@@ -87,8 +87,8 @@ const Frame hello = Hello{"r1", "test"};
 TEST(IngestSession, AWholePointReachesTheSinkAndIsAcknowledged) {
   FakeSink sink;
   IngestSession s(sink, "test", "rotaryd test");
-  const auto out = s.feed(bytes({hello, begin(1), block(1, 0), block(1, 1), Tunnel{7, 1, 0.1, 380, 25, 1.2, 288},
-                                 PointEnd{7, 1, 2, 8, 1}}));
+  const auto out = s.feed(bytes(
+      {hello, begin(1), block(1, 0), block(1, 1), Tunnel{7, 1, 0.1, 380, 25, 1.2, 288}, PointEnd{7, 1, 2, 8, 1}}));
   EXPECT_FALSE(out.close) << out.reason;
   const auto frames = replies(out);
   ASSERT_EQ(frames.size(), 2u);
@@ -128,8 +128,8 @@ TEST(IngestSession, ResentBlocksAndStoredPointsAreIdempotent) {
   EXPECT_EQ(std::get<Ack>(frames[1]).status, AckStatus::already_stored);
   EXPECT_TRUE(sink.completed.empty());
   // A block sent twice is taken once; a point begun again starts over.
-  out = s.feed(bytes({begin(1), block(1, 0), block(1, 0), begin(1), block(1, 0), block(1, 1), block(1, 1),
-                      PointEnd{7, 1, 2, 8, 0}}));
+  out = s.feed(bytes(
+      {begin(1), block(1, 0), block(1, 0), begin(1), block(1, 0), block(1, 1), block(1, 1), PointEnd{7, 1, 2, 8, 0}}));
   EXPECT_FALSE(out.close) << out.reason;
   ASSERT_EQ(sink.completed.size(), 1u);
   EXPECT_EQ(sink.completed[0].blocks.size(), 2u);
@@ -194,7 +194,8 @@ TEST(IngestSession, UnknownRunsPointsAndOrderViolationsAreRefused) {
   }
   {
     IngestSession s(sink, "test", "rotaryd test");
-    EXPECT_EQ(error_code(s.feed(bytes({Hello{"r2", "test"}, begin(1)}))), ErrorCode::unknown_run) << "another rig's run";
+    EXPECT_EQ(error_code(s.feed(bytes({Hello{"r2", "test"}, begin(1)}))), ErrorCode::unknown_run)
+        << "another rig's run";
   }
   {
     IngestSession s(sink, "test", "rotaryd test");

@@ -39,8 +39,9 @@ class RunManagerTest : public ::testing::Test {
   ~RunManagerTest() override { manager_.stop(); }
 
   store::Id add_configuration(const std::string& name) {
-    return store_.write(
-        [&](store::Connection& c) { return store::insert_configuration(c, aircraft_, name, {"B", "W", "H", "V"}); });
+    return store_.write([&](store::Connection& c) {
+      return store::insert_configuration(c, aircraft_, name, {"B", "W", "H", "V"});
+    });
   }
 
   static acquisition::RunSpec spec(store::Id config, acquisition::PointKind kind = acquisition::PointKind::wind_on) {
@@ -308,7 +309,8 @@ TEST_F(RunManagerTest, RawBlocksPastTheRetentionAreDroppedAndThePointsKept) {
   };
   ASSERT_TRUE(has_raw());
   // A cutoff before the run finished keeps everything.
-  EXPECT_EQ(store_.write([](store::Connection& c) { return store::prune_raw_blocks(c, "2000-01-01T00:00:00.000Z"); }), 0);
+  EXPECT_EQ(store_.write([](store::Connection& c) { return store::prune_raw_blocks(c, "2000-01-01T00:00:00.000Z"); }),
+            0);
   EXPECT_TRUE(has_raw());
   const auto dropped =
       store_.write([](store::Connection& c) { return store::prune_raw_blocks(c, "2999-01-01T00:00:00.000Z"); });

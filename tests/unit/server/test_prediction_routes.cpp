@@ -61,8 +61,9 @@ TEST_F(PredictionRoutes, AnInlineMassCaseMovesTheModes) {
   const auto* was = stable_right(base);
   ASSERT_TRUE(moved && was);
   EXPECT_GT(std::abs(moved->at("alpha_deg").as_double() - was->at("alpha_deg").as_double()), 0.1);
-  const auto bad = post_json(target, R"({"name":"x","mass_kg":-1,"ixx_kg_m2":1,"iyy_kg_m2":1,"izz_kg_m2":1,)"
-                                     R"("ixz_kg_m2":0,"cg_x_frac_chord":0.25,"altitude_m":0})",
+  const auto bad = post_json(target,
+                             R"({"name":"x","mass_kg":-1,"ixx_kg_m2":1,"iyy_kg_m2":1,"izz_kg_m2":1,)"
+                             R"("ixz_kg_m2":0,"cg_x_frac_chord":0.25,"altitude_m":0})",
                              store::Role::engineer);
   expect_problem(bad, 422);
   EXPECT_EQ(json_of(bad).at("field").as_string(), "mass_kg");
@@ -115,7 +116,8 @@ TEST_F(PredictionRoutes, SensitivityToTheCgSweepsTheModes) {
   EXPECT_EQ(results[1].at("modes"), live.at("modes"));
   EXPECT_NE(alphas[0], alphas[1]);
   EXPECT_NE(alphas[2], alphas[1]);
-  const auto bad = post_json(target, R"({"mass_case":1,"parameter":"mass_kg","values":[20,-5]})", store::Role::engineer);
+  const auto bad =
+      post_json(target, R"({"mass_case":1,"parameter":"mass_kg","values":[20,-5]})", store::Role::engineer);
   expect_problem(bad, 422);
   EXPECT_EQ(json_of(bad).at("field").as_string(), "values[1]");
   expect_problem(post_json(target, R"({"mass_case":1,"parameter":"wingspan","values":[1]})"), 422);
@@ -129,10 +131,12 @@ TEST_F(PredictionRoutes, SensitivityToTheCgSweepsTheModes) {
 TEST_F(PredictionRoutes, TheGtmRightSpinIsRecoverable) {
   const auto aircraft = create_gtm();
   for (const char* t : {"rb_neutral.csv", "rb_prospin_right.csv", "rb_recovery_right.csv"}) {
-    const auto r = post_csv("/api/v1/aircraft/" + std::to_string(aircraft) + "/import", test::read_text(test::gtm_dir() / t));
+    const auto r =
+        post_csv("/api/v1/aircraft/" + std::to_string(aircraft) + "/import", test::read_text(test::gtm_dir() / t));
     ASSERT_EQ(r.status, 201) << r.body;
   }
-  const auto config = json_of(get("/api/v1/aircraft/" + std::to_string(aircraft))).at("configurations").at(0).at("id").as_int64();
+  const auto config =
+      json_of(get("/api/v1/aircraft/" + std::to_string(aircraft))).at("configurations").at(0).at("id").as_int64();
   const auto r = get("/api/v1/configurations/" + std::to_string(config) + "/recovery", store::Role::engineer);
   ASSERT_EQ(r.status, 200) << r.body;
   const auto v = json_of(r);

@@ -93,12 +93,14 @@ TEST_F(RunRoutes, BadRunRequestsNameTheField) {
   const auto post = [&](const std::string& body) { return post_json("/api/v1/runs", body, store::Role::operator_); };
   expect_field(post(R"({"configuration_id":999,"matrix":{"alpha_deg":[0],"beta_deg":[0],"omega_b_2v":[0]}})"),
                "configuration_id");
-  expect_field(post(R"({"configuration_id":)" + c + R"(,"matrix":{"alpha_deg":[0,95],"beta_deg":[0],"omega_b_2v":[0]}})"),
-               "matrix.alpha_deg[1]");
+  expect_field(
+      post(R"({"configuration_id":)" + c + R"(,"matrix":{"alpha_deg":[0,95],"beta_deg":[0],"omega_b_2v":[0]}})"),
+      "matrix.alpha_deg[1]");
   expect_field(post(R"({"configuration_id":)" + c + R"(,"matrix":{"alpha_deg":[0],"beta_deg":[],"omega_b_2v":[0]}})"),
                "matrix.beta_deg");
-  expect_field(post(R"({"configuration_id":)" + c + R"(,"matrix":{"alpha_deg":[0],"beta_deg":[0],"omega_b_2v":["x"]}})"),
-               "matrix.omega_b_2v[0]");
+  expect_field(
+      post(R"({"configuration_id":)" + c + R"(,"matrix":{"alpha_deg":[0],"beta_deg":[0],"omega_b_2v":["x"]}})"),
+      "matrix.omega_b_2v[0]");
   expect_field(post(run_body(config, R"(,"kind":"static")")), "kind");
   expect_field(post(run_body(config, R"(,"revolutions":0)")), "revolutions");
   expect_field(post(run_body(config, R"(,"sample_rate_hz":1e6)")), "sample_rate_hz");
@@ -114,7 +116,8 @@ TEST_F(RunRoutes, BadRunRequestsNameTheField) {
 
 TEST_F(RunRoutes, AQueuedExternalRunCanBeAbortedAndResumed) {
   const auto config = configuration();
-  auto r = post_json("/api/v1/runs", run_body(config, R"(,"source":"external","rig":"tunnel-a")"), store::Role::operator_);
+  auto r =
+      post_json("/api/v1/runs", run_body(config, R"(,"source":"external","rig":"tunnel-a")"), store::Role::operator_);
   ASSERT_EQ(r.status, 202) << r.body;
   const auto id = json_of(r).at("id").as_int64();
   wait_run(id, "running");  // waiting for its rig to connect
@@ -127,7 +130,8 @@ TEST_F(RunRoutes, AQueuedExternalRunCanBeAbortedAndResumed) {
   EXPECT_EQ(post_json("/api/v1/runs/" + std::to_string(id) + "/abort", "", store::Role::operator_).status, 200);
   const auto audit = json_of(get("/api/v1/audit"));
   int run_actions = 0;
-  for (const auto& e : audit.at("entries").as_array()) run_actions += e.at("action").as_string().starts_with("run.") ? 1 : 0;
+  for (const auto& e : audit.at("entries").as_array())
+    run_actions += e.at("action").as_string().starts_with("run.") ? 1 : 0;
   EXPECT_EQ(run_actions, 4) << "start, abort, resume, abort";
 }
 

@@ -1,9 +1,9 @@
 #include <gtest/gtest.h>
 
 #include "server/api/json_input.hpp"
-#include "server/json/json_text.hpp"
 #include "server/api/problem.hpp"
 #include "server/api/url.hpp"
+#include "server/json/json_text.hpp"
 
 using namespace rotary::api;
 
