@@ -137,22 +137,12 @@ Response start_run(Services& s, const RouteContext& ctx) {
       throw invalid_field("configuration_id",
                           "configuration " + std::to_string(spec.configuration_id) + " does not exist");
     }
-    store::NewRun nr;
-    nr.configuration_id = spec.configuration_id;
-    nr.kind = spec.kind == acq::PointKind::tare ? "tare" : "wind_on";
-    nr.source = spec.external ? "external" : "simulated";
-    nr.rig = spec.rig;
-    nr.controls = spec.controls;
-    nr.spec_json = boost::json::serialize(acq::to_json(spec));
-    nr.points_total = static_cast<std::int64_t>(acq::run_point_count(spec));
-    if (spec.kind == acq::PointKind::wind_on) {
-      nr.dataset_id = store::find_or_create_dataset(c, spec.configuration_id, spec.controls, "run");
-    }
-    if (ctx.principal) nr.token_id = ctx.principal->token_id;
-    const Id id = store::insert_run(c, nr);
-    store::append_audit(
-        c, audit_entry(ctx, "run.start", "runs/" + std::to_string(id),
-                       {{"configuration_id", spec.configuration_id}, {"kind", nr.kind}, {"rig", spec.rig}}));
+    const Id id =
+        runs::insert_queued_run(c, spec, ctx.principal ? std::optional(ctx.principal->token_id) : std::nullopt);
+    store::append_audit(c, audit_entry(ctx, "run.start", "runs/" + std::to_string(id),
+                                       {{"configuration_id", spec.configuration_id},
+                                        {"kind", spec.kind == acq::PointKind::tare ? "tare" : "wind_on"},
+                                        {"rig", spec.rig}}));
     return *store::find_run(c, id);
   });
   manager.publish_run(record);

@@ -2,6 +2,8 @@
 
 #include <spdlog/spdlog.h>
 
+#include "server/net/asio_support.hpp"
+
 #include <boost/asio/as_tuple.hpp>
 #include <boost/asio/co_spawn.hpp>
 #include <boost/asio/ip/tcp.hpp>
@@ -44,23 +46,6 @@ struct AcquisitionServer::Impl : std::enable_shared_from_this<AcquisitionServer:
   std::mutex mutex;
   std::unordered_map<beast::tcp_stream*, std::weak_ptr<beast::tcp_stream>> connections;
 };
-
-namespace {
-
-auto log_failure(std::shared_ptr<spdlog::logger> log, const char* what) {
-  return [log = std::move(log), what](const std::exception_ptr& e) {
-    if (!e) return;
-    try {
-      std::rethrow_exception(e);
-    } catch (const std::exception& ex) {
-      log->error("{} ended with: {}", what, ex.what());
-    } catch (...) {
-      log->error("{} ended with an unknown exception", what);
-    }
-  };
-}
-
-}  // namespace
 
 asio::awaitable<void> AcquisitionServer::Impl::serve(std::shared_ptr<beast::tcp_stream> stream, std::string peer) {
   auto self = shared_from_this();
@@ -158,12 +143,7 @@ AcquisitionServer::~AcquisitionServer() {
 
 std::uint16_t AcquisitionServer::start() {
   auto& a = impl_->acceptor;
-  const tcp::endpoint ep(asio::ip::make_address(impl_->options.address), impl_->options.port);
-  a.open(ep.protocol());
-  a.set_option(asio::socket_base::reuse_address(true));
-  a.bind(ep);
-  a.listen(asio::socket_base::max_listen_connections);
-  const auto port = a.local_endpoint().port();
+  const auto port = listen_on(a, impl_->options.address, impl_->options.port);
   asio::co_spawn(a.get_executor(), impl_->accept_loop(), log_failure(impl_->log, "acquisition listener"));
   return port;
 }

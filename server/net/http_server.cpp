@@ -4,6 +4,8 @@
 
 #include <spdlog/spdlog.h>
 
+#include "server/net/asio_support.hpp"
+
 #include <boost/asio/as_tuple.hpp>
 #include <boost/asio/co_spawn.hpp>
 #include <boost/asio/detached.hpp>
@@ -51,21 +53,6 @@ bool acceptable_request_id(std::string_view id) {
     if (!ok) return false;
   }
   return true;
-}
-
-// The completion of a coroutine that nobody awaits: what it threw is logged, never
-// rethrown into the io_context (which would end the thread running it).
-auto log_failure(std::shared_ptr<spdlog::logger> log, const char* what) {
-  return [log = std::move(log), what](const std::exception_ptr& e) {
-    if (!e) return;
-    try {
-      std::rethrow_exception(e);
-    } catch (const std::exception& ex) {
-      log->error("{} ended with: {}", what, ex.what());
-    } catch (...) {
-      log->error("{} ended with an unknown exception", what);
-    }
-  };
 }
 
 std::string lower(std::string_view s) {
@@ -485,12 +472,7 @@ HttpServer::~HttpServer() {
 
 std::uint16_t HttpServer::start() {
   auto& a = impl_->acceptor;
-  const tcp::endpoint ep(asio::ip::make_address(impl_->options.address), impl_->options.port);
-  a.open(ep.protocol());
-  a.set_option(asio::socket_base::reuse_address(true));
-  a.bind(ep);
-  a.listen(asio::socket_base::max_listen_connections);
-  const auto port = a.local_endpoint().port();
+  const auto port = listen_on(a, impl_->options.address, impl_->options.port);
   asio::co_spawn(a.get_executor(), impl_->accept_loop(), log_failure(impl_->log, "http listener"));
   return port;
 }

@@ -62,6 +62,22 @@ bool same(double a, double b) { return std::abs(a - b) <= 1e-9 * std::max(1.0, s
 
 }  // namespace
 
+store::Id insert_queued_run(store::Connection& c, const acquisition::RunSpec& spec, std::optional<store::Id> token_id) {
+  store::NewRun nr;
+  nr.configuration_id = spec.configuration_id;
+  nr.kind = spec.kind == PointKind::tare ? "tare" : "wind_on";
+  nr.source = spec.external ? "external" : "simulated";
+  nr.rig = spec.rig;
+  nr.controls = spec.controls;
+  nr.spec_json = json::to_json_text(acquisition::to_json(spec));
+  nr.points_total = static_cast<std::int64_t>(acquisition::run_point_count(spec));
+  if (spec.kind == PointKind::wind_on) {
+    nr.dataset_id = store::find_or_create_dataset(c, spec.configuration_id, spec.controls, "run");
+  }
+  nr.token_id = token_id;
+  return store::insert_run(c, nr);
+}
+
 RunManager::RunManager(store::Store& store, events::EventHub& events, std::shared_ptr<spdlog::logger> log,
                        RunManagerOptions options)
     : store_(store), events_(events), log_(std::move(log)), options_(options) {}

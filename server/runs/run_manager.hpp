@@ -14,6 +14,7 @@
 #include <string>
 #include <thread>
 
+#include "acquisition/run_spec.hpp"
 #include "server/events/event_hub.hpp"
 #include "server/runs/ingest_session.hpp"
 #include "server/store/records.hpp"
@@ -35,6 +36,10 @@ struct RunManagerOptions {
   // Called after points of a dataset were stored or reduced again (live prediction).
   std::function<void(store::Id dataset_id)> dataset_changed;
 };
+
+// Stores a queued run for the spec (the API has validated it), with the dataset of
+// its configuration and controls for a wind-on run; the caller then calls queued().
+store::Id insert_queued_run(store::Connection& c, const acquisition::RunSpec& spec, std::optional<store::Id> token_id);
 
 // A request that the run's state does not allow (the API answers 409).
 class RunStateError : public std::runtime_error {

@@ -59,20 +59,7 @@ class RunManagerTest : public ::testing::Test {
   }
 
   store::Id queue(const acquisition::RunSpec& s) {
-    const auto id = store_.write([&](store::Connection& c) {
-      store::NewRun r;
-      r.configuration_id = s.configuration_id;
-      r.kind = s.kind == acquisition::PointKind::tare ? "tare" : "wind_on";
-      r.source = s.external ? "external" : "simulated";
-      r.rig = s.rig;
-      r.controls = s.controls;
-      r.spec_json = boost::json::serialize(acquisition::to_json(s));
-      r.points_total = static_cast<std::int64_t>(acquisition::run_point_count(s));
-      if (s.kind == acquisition::PointKind::wind_on) {
-        r.dataset_id = store::find_or_create_dataset(c, s.configuration_id, s.controls, "run");
-      }
-      return store::insert_run(c, r);
-    });
+    const auto id = store_.write([&](store::Connection& c) { return runs::insert_queued_run(c, s, std::nullopt); });
     manager_.queued(s.rig);
     return id;
   }
@@ -206,14 +193,9 @@ TEST_F(RunManagerTest, RunsOfOneRigQueueAndOtherRigsRunAtTheSameTime) {
 
 TEST_F(RunManagerTest, ARunLeftRunningByACrashIsInterruptedAtStart) {
   const auto id = store_.write([&](store::Connection& c) {
-    store::NewRun r;
-    r.configuration_id = config_;
-    r.kind = "wind_on";
-    r.source = "simulated";
-    r.rig = "sim-9";
-    r.spec_json = boost::json::serialize(acquisition::to_json(spec(config_)));
-    r.points_total = 9;
-    const auto run_id = store::insert_run(c, r);
+    auto s = spec(config_);
+    s.rig = "sim-9";
+    const auto run_id = runs::insert_queued_run(c, s, std::nullopt);
     store::set_run_state(c, run_id, "running", "", true, false);
     return run_id;
   });
