@@ -86,10 +86,14 @@ TEST_F(PredictionRoutes, StoredPointsAreFollowedByAnAnnouncedPrediction) {
   }
   EXPECT_TRUE(announced);
   predictions_.stop();
-  // Many changes at once are one computation, not a queue of them.
-  const auto before = predictions_.computed();
-  for (int i = 0; i < 100; ++i) predictions_.dataset_changed(dataset);
-  EXPECT_EQ(predictions_.computed(), before) << "stopped: nothing runs";
+  // A hundred changes before the worker gets to them are one computation, not a
+  // queue of a hundred.
+  runs::PredictionService later(store_, hub_, log_);
+  for (int i = 0; i < 100; ++i) later.dataset_changed(dataset);
+  later.start();
+  for (int i = 0; i < 2000 && later.computed() == 0; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  EXPECT_EQ(later.computed(), 1u);
 }
 
 // A sweep of the cg: the value of the stored mass case gives exactly the live
