@@ -2,6 +2,7 @@
 add_library(rotary_analysis
   analytic_aircraft.cpp
   atmosphere.cpp
+  buildup.cpp
   buildup_model.cpp
   coefficients.cpp
   coefficient_table.cpp

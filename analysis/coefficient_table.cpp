@@ -266,20 +266,24 @@ void append_table_header(std::string& out, bool with_uncertainty) {
   out += '\n';
 }
 
-void append_table_row(std::string& out, std::string_view config, const TestPoint& p, bool with_uncertainty) {
+void append_csv_field(std::string& out, std::string_view text) {
   // Quote whatever the reader would not give back as it is (it trims unquoted fields).
-  const bool quote = config.find_first_of(",\"\n\r#") != std::string_view::npos || config.empty() ||
-                     config.front() == ' ' || config.front() == '\t' || config.back() == ' ' || config.back() == '\t';
-  if (quote) {
-    out += '"';
-    for (char ch : config) {
-      if (ch == '"') out += '"';
-      out += ch;
-    }
-    out += '"';
-  } else {
-    out += config;
+  const bool quote = text.find_first_of(",\"\n\r#") != std::string_view::npos || text.empty() || text.front() == ' ' ||
+                     text.front() == '\t' || text.back() == ' ' || text.back() == '\t';
+  if (!quote) {
+    out += text;
+    return;
   }
+  out += '"';
+  for (char ch : text) {
+    if (ch == '"') out += '"';
+    out += ch;
+  }
+  out += '"';
+}
+
+void append_table_row(std::string& out, std::string_view config, const TestPoint& p, bool with_uncertainty) {
+  append_csv_field(out, config);
   const auto& c = p.coefficients;
   for (double v : {p.alpha_deg, p.beta_deg, p.omega_b_2v, p.controls.de_deg, p.controls.da_deg, p.controls.dr_deg, c.cx,
                    c.cy, c.cz, c.cl, c.cm, c.cn, p.lift_drag.c_lift, p.lift_drag.c_drag}) {

@@ -48,6 +48,8 @@ CoefficientTable parse_coefficient_table(std::string_view csv);
 
 // Writing: a header line, then one line per point, with every column the parser
 // reads (shortest round-trip numbers, so reading the output gives the same doubles).
+// One field, quoted when the reader would not give it back as it is.
+void append_csv_field(std::string& out, std::string_view text);
 void append_table_header(std::string& out, bool with_uncertainty);
 void append_table_row(std::string& out, std::string_view config, const TestPoint& p, bool with_uncertainty);
 

@@ -3,6 +3,7 @@ include(GoogleTest)
 
 # Numerics and formats: no I/O beyond reading the committed data files.
 add_executable(rotary_analysis_tests
+  unit/analysis/test_buildup.cpp
   unit/analysis/test_coefficient_table.cpp
   unit/analysis/test_coefficients.cpp
   unit/analysis/test_csv_reader.cpp
@@ -17,6 +18,7 @@ gtest_discover_tests(rotary_analysis_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABEL
 # Storage, request handling through the router (no sockets), options.
 add_executable(rotary_server_tests
   unit/server/test_auth.cpp
+  unit/server/test_buildup_export.cpp
   unit/server/test_handlers.cpp
   unit/server/test_options.cpp
   unit/server/test_prediction_routes.cpp

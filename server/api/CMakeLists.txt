@@ -9,10 +9,12 @@ rotary_embed_files(rotary_api_assets
 add_library(rotary_api
   assets.cpp
   auth.cpp
+  buildup_export.cpp
   handlers_admin.cpp
   handlers_aircraft.cpp
   handlers_datasets.cpp
   handlers_events.cpp
+  handlers_exports.cpp
   handlers_import.cpp
   handlers_predictions.cpp
   handlers_runs.cpp

@@ -52,5 +52,6 @@ void add_admin_routes(std::vector<Route>& routes);
 void add_run_routes(std::vector<Route>& routes);
 void add_event_routes(std::vector<Route>& routes);
 void add_prediction_routes(std::vector<Route>& routes);
+void add_export_routes(std::vector<Route>& routes);
 
 }  // namespace rotary::api

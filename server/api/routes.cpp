@@ -12,6 +12,7 @@ std::vector<Route> api_routes() {
   add_run_routes(routes);
   add_event_routes(routes);
   add_prediction_routes(routes);
+  add_export_routes(routes);
   return routes;
 }
 

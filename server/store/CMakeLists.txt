@@ -2,6 +2,7 @@
 # the repositories. Nothing here knows about HTTP.
 add_library(rotary_store
   aircraft_repository.cpp
+  buildup_cursor.cpp
   dataset_repository.cpp
   migrations.cpp
   run_repository.cpp

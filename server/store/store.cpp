@@ -60,6 +60,11 @@ std::unique_ptr<Connection> Store::open_connection(bool writer) const {
   return conn;
 }
 
+std::unique_ptr<Connection> Store::open_reader() const {
+  if (stopping_.load()) throw StoreStopped();
+  return open_connection(false);
+}
+
 void Store::submit(std::unique_ptr<Job> job) {
   {
     std::lock_guard lock(queue_mutex_);

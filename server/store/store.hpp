@@ -51,6 +51,11 @@ class Store {
   template <class F>
   auto read(F&& fn) -> std::invoke_result_t<F&, Connection&>;
 
+  // A read-only connection of the caller's own, for a read that outlives one call
+  // (an export streamed while the client takes it). Its snapshot holds back WAL
+  // checkpoints while a statement is open, so keep it no longer than the read.
+  [[nodiscard]] std::unique_ptr<Connection> open_reader() const;
+
   [[nodiscard]] int schema_version() const { return schema_version_; }
   [[nodiscard]] int schema_version_at_open() const { return schema_version_before_; }
   [[nodiscard]] const std::string& path() const { return options_.path; }

@@ -176,7 +176,8 @@ HttpResponse HttpClient::request(std::string_view method, std::string_view targe
   }
 }
 
-int HttpClient::stream(std::string_view target, const std::function<bool(std::string_view)>& on_data) {
+int HttpClient::stream(std::string_view target, const std::function<bool(std::string_view)>& on_data,
+                       const std::function<void(int)>& on_status) {
   beast::tcp_stream s(impl_->io);
   impl_->connect(s);
   auto req = impl_->make_request("GET", target, {}, {}, {{"accept", "text/event-stream"}});
@@ -187,6 +188,7 @@ int HttpClient::stream(std::string_view target, const std::function<bool(std::st
   parser.body_limit(boost::none);
   http::read_header(s, buf, parser);
   const int status = static_cast<int>(parser.get().result_int());
+  if (on_status) on_status(status);
   std::vector<char> chunk(64 * 1024);
   while (!parser.is_done()) {
     parser.get().body().data = chunk.data();

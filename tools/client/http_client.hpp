@@ -54,8 +54,10 @@ class HttpClient {
   }
 
   // Reads a response body piece by piece as it arrives (server-sent events, big
-  // exports); on_data returns false to stop. Uses a connection of its own.
-  int stream(std::string_view target, const std::function<bool(std::string_view)>& on_data);
+  // exports); on_data returns false to stop. on_status, when given, hears the status
+  // before the first piece. Uses a connection of its own.
+  int stream(std::string_view target, const std::function<bool(std::string_view)>& on_data,
+             const std::function<void(int)>& on_status = {});
 
  private:
   struct Impl;

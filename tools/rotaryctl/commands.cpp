@@ -153,23 +153,6 @@ int datasets_cmd(Session& s, Args& a) {
   return 0;
 }
 
-int export_cmd(Session& s, Args& a) {
-  const auto dataset = a.take_flag("--dataset");
-  if (!dataset) throw CliError(exit_usage, "export needs --dataset ID");
-  const std::string format = a.take_flag("--format").value_or("csv");
-  const auto out = a.take_flag("-o");
-  a.finish();
-  const auto r = s.raw("GET", "/api/v1/datasets/" + *dataset + "/points?format=" + format);
-  if (r.status != 200) throw api_error(r);
-  if (out) {
-    write_file(*out, r.body);
-    std::cerr << "wrote " << r.body.size() << " bytes to " << *out << "\n";
-  } else {
-    std::cout << r.body;
-  }
-  return 0;
-}
-
 int mass_case_cmd(Session& s, Args& a, const std::string& sub) {
   if (sub == "add") {
     const auto aircraft = a.take_flag("--aircraft");

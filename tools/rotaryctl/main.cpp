@@ -24,8 +24,12 @@ Commands:
   import --aircraft ID [--config NAME] TABLE.csv...
                                           import coefficient tables (all or nothing per file)
   datasets [--aircraft ID]                list datasets
-  export --dataset ID [--format csv|json] [-o FILE]
-                                          a dataset's points
+  export [dataset] --dataset ID [--format csv|json] [-o FILE]
+                                          a dataset's points (coefficient-table CSV or JSON)
+  export buildup --aircraft ID [--format csv|json] [--de X] [--da X] [--dr X]
+                 [--configurations ID,ID] [-o FILE]
+                                          component build-up: each configuration and what its
+                                          components add (W = BW - B ...) at common conditions
   mass-case add --aircraft ID FILE | show ID | delete ID
   tokens [list] | create ROLE [--name N] | revoke ID
   configuration add --aircraft ID NAME [--components B,W,H,V] [--model FILE] | show ID

@@ -56,6 +56,7 @@ const std::map<std::string, std::set<Role>>& expected_policy() {
       {"POST /api/v1/datasets/{id}/predict", all},
       {"POST /api/v1/datasets/{id}/sensitivity", all},
       {"GET /api/v1/configurations/{id}/recovery", all},
+      {"GET /api/v1/aircraft/{id}/buildup", all},
   };
   return policy;
 }
