@@ -10,6 +10,7 @@ add_library(rotary_analysis
   grid_table.cpp
   gtm_t2_model.cpp
   number_text.cpp
+  spin_grid.cpp
   spin_prediction.cpp
   validation.cpp)
 add_library(rotary::analysis ALIAS rotary_analysis)
