@@ -3,7 +3,8 @@
 # rotaryd on a SQLite file under ./var, loads the GTM T2 aircraft and its four
 # rotary-balance tables through the public API, runs a test campaign on the
 # simulated rig (tare, then neutral, pro-spin-right and recovery-right controls),
-# and keeps serving until Ctrl-C.
+# a component build-up test of the analytic trainer (B, BW, BWH, BWHV) exported as
+# CSV, and keeps serving until Ctrl-C.
 #
 #   ROTARY_HTTP=127.0.0.1:8080          where rotaryd listens (port 0: any free port)
 #   ROTARY_ACQUISITION=127.0.0.1:9090   where rigs connect (port 0: any free port)
@@ -87,6 +88,39 @@ for run in 2 3 4; do
   echo "rotary: predicted steady spins, run $run (dataset $dataset)"
   "${ctl[@]}" predictions --dataset "$dataset"
 done
+
+# A component build-up test: the trainer (rotaryd's analytic model, data/trainer/) as
+# configurations B, BW, BWH and BWHV, a tare run and a wind-on run each, then the
+# build-up exported: each configuration and what its added component brings.
+trainer_id=$("${ctl[@]}" load data/trainer/aircraft.json | sed -n 's/^aircraft \([0-9]*\) .*/\1/p')
+buildup_matrix=(--alpha 0,10,20,30,40,50 --beta 0,5 --rate=-0.3,0,0.3 --revolutions 8 --pace "$pace")
+existing=$("${ctl[@]}" --json get "/api/v1/aircraft/$trainer_id")
+seed=200
+for cfg in B BW BWH BWHV; do
+  cfg_id=$(echo "$existing" | python3 -c "
+import json, sys
+print(next((c['id'] for c in json.load(sys.stdin)['configurations'] if c['name'] == '$cfg'), ''))")
+  if [ -n "$cfg_id" ]; then
+    echo "rotary: trainer configuration $cfg exists ($cfg_id); build-up runs were made before"
+    continue
+  fi
+  cfg_id=$("${ctl[@]}" --json configuration add --aircraft "$trainer_id" --components "$(echo "$cfg" | sed 's/./&,/g; s/,$//')" "$cfg" |
+    python3 -c 'import json,sys; print(json.load(sys.stdin)["id"])')
+  echo "rotary: build-up, trainer configuration $cfg ($cfg_id): tare and wind-on runs"
+  "${ctl[@]}" runs start --configuration "$cfg_id" --kind tare "${buildup_matrix[@]}" --seed $((seed++)) --watch >/dev/null
+  "${ctl[@]}" runs start --configuration "$cfg_id" --truth trainer "${buildup_matrix[@]}" --seed $((seed++)) --watch |
+    tail -n 1
+done
+"${ctl[@]}" export buildup --aircraft "$trainer_id" -o "$data_dir/buildup-trainer.csv"
+echo "rotary: what the vertical tail adds at beta 5 deg, spinning right (from $data_dir/buildup-trainer.csv):"
+python3 - "$data_dir/buildup-trainer.csv" <<'PY'
+import csv, sys
+rows = [r for r in csv.DictReader(l for l in open(sys.argv[1]) if not l.startswith('#'))]
+print(f"  {'alpha':>6} {'dCY':>8} {'dCn':>8} {'u_dCn':>8}")
+for r in rows:
+    if r['adds'] == 'V' and r['beta_deg'] == '5' and r['omega_b_2v'] == '0.3':
+        print(f"  {float(r['alpha_deg']):6.1f} {float(r['dCY']):8.4f} {float(r['dCn']):8.4f} {float(r['u_dCn']):8.4f}")
+PY
 
 cat <<MSG
 

@@ -164,6 +164,17 @@ asio::awaitable<void> Session::run(std::shared_ptr<Session> self) {
       if (!more) break;
     }
     co_await linger();
+  } catch (const boost::system::system_error& e) {
+    // A client that goes away mid-response (a watcher closing its event stream, a
+    // download cancelled) is ordinary; anything else is worth a warning.
+    const auto ec = e.code();
+    const bool client_left =
+        ec == asio::error::broken_pipe || ec == asio::error::connection_reset || ec == asio::error::eof;
+    if (client_left) {
+      server_->log->debug("http session {}: {}", remote_, e.what());
+    } else {
+      server_->log->warn("http session {}: {}", remote_, e.what());
+    }
   } catch (const std::exception& e) {
     server_->log->warn("http session {}: {}", remote_, e.what());
   } catch (...) {
