@@ -5,5 +5,6 @@ rotary_embed_files(rotary_schema
   FILES
     0001_init.sql
     0002_acquisition.sql
-    0003_prediction.sql)
+    0003_prediction.sql
+    0004_dataset_revision.sql)
 add_library(rotary::schema ALIAS rotary_schema)

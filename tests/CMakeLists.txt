@@ -72,6 +72,7 @@ gtest_discover_tests(rotary_acquisition_tests DISCOVERY_TIMEOUT 60 PROPERTIES LA
 add_executable(rotary_runs_tests
   unit/runs/test_event_hub.cpp
   unit/runs/test_ingest_session.cpp
+  unit/runs/test_point_cache.cpp
   unit/runs/test_run_manager.cpp)
 target_link_libraries(rotary_runs_tests PRIVATE rotary::runs GTest::gtest_main)
 rotary_configure_test_target(rotary_runs_tests)

@@ -410,19 +410,25 @@ asio::awaitable<void> Session::write_events(const api::Response& resp, const std
   if (head_) co_return;
   auto timer = std::make_shared<asio::steady_timer>(stream_.get_executor());
   event_timer_ = timer;
-  // The waker runs on the publisher's thread: it only posts a cancel to our strand.
-  // Between next() and the wait nothing yields, so a wake is never lost.
-  resp.events->on_ready([weak = std::weak_ptr(timer), exec = stream_.get_executor()] {
-    asio::post(exec, [weak] {
+  // The waker runs on the publisher's thread: it only posts to our strand, where it
+  // notes that events are ready and ends the wait. Events published while a write
+  // is under way find no wait to end, so the note sends the loop round again instead
+  // of leaving them for the next event (or the next keep-alive) to bring.
+  auto ready = std::make_shared<bool>(false);
+  resp.events->on_ready([weak = std::weak_ptr(timer), ready, exec = stream_.get_executor()] {
+    asio::post(exec, [weak, ready] {
+      *ready = true;
       if (auto t = weak.lock()) t->cancel();
     });
   });
   std::string chunk;
   for (;;) {
+    *ready = false;
     chunk.clear();
     const bool live = resp.events->next(chunk);
     if (!chunk.empty()) co_await write_piece(chunk, chunked);
     if (!live || closing_ || server_->stopping.load()) break;
+    if (*ready) continue;
     timer->expires_after(std::chrono::seconds(15));
     auto [ec] = co_await timer->async_wait(use_tuple);
     if (!ec) co_await write_piece(": keep-alive\n\n", chunked);

@@ -3,6 +3,7 @@
 # recovery). No sockets here: the TCP front end is in server/net.
 add_library(rotary_runs
   ingest_session.cpp
+  point_cache.cpp
   prediction_json.cpp
   prediction_service.cpp
   reduction_stage.cpp

@@ -32,6 +32,7 @@ void PredictionService::start() {
   std::lock_guard lock(mutex_);
   if (worker_.joinable() || stopping_) return;
   worker_ = std::thread([this] { loop(); });
+  keeper_ = std::thread([this] { keep_loop(); });
 }
 
 void PredictionService::stop() {
@@ -41,6 +42,13 @@ void PredictionService::stop() {
   }
   cv_.notify_all();
   if (worker_.joinable()) worker_.join();
+  // Then the keeper, which stores what the worker left it before it ends.
+  {
+    std::lock_guard lock(mutex_);
+    keeper_stopping_ = true;
+  }
+  cv_.notify_all();
+  if (keeper_.joinable()) keeper_.join();
 }
 
 void PredictionService::dataset_changed(store::Id dataset_id) {
@@ -56,40 +64,66 @@ std::uint64_t PredictionService::computed() const {
   return computed_;
 }
 
-void PredictionService::compute(store::Id dataset_id) {
-  struct Result {
-    store::Id mass_case_id;
-    analysis::SpinPrediction prediction;
-  };
-  std::vector<Result> results;
+PredictionService::Computation PredictionService::predict(store::Id dataset_id) {
+  Computation out;
+  out.dataset_id = dataset_id;
+  std::lock_guard lock(cache_mutex_);
   store_.read([&](store::Connection& c) {
     const auto d = store::find_dataset(c, dataset_id);
     if (!d) return;
-    for (const auto& mc : store::list_mass_cases(c, d->aircraft_id)) {
-      if (auto in = prediction_inputs(c, dataset_id, mc.mass_case)) {
-        results.push_back({mc.id, analysis::predict_spins(*in)});
-      }
+    const auto mass_cases = store::list_mass_cases(c, d->aircraft_id);
+    const auto aircraft = store::find_aircraft(c, d->aircraft_id);
+    if (mass_cases.empty() || !aircraft) return;
+    const auto* points = cache_.points(c, dataset_id);
+    if (points == nullptr) return;
+    analysis::SpinPredictionInputs in;
+    in.reference = aircraft->reference;
+    in.points = *points;
+    out.point_count = in.points.size();
+    for (const auto& mc : mass_cases) {
+      in.mass_case = mc.mass_case;
+      out.results.push_back({mc.id, analysis::predict_spins(in)});
     }
   });
-  if (results.empty()) return;
-  std::vector<std::string> texts;
-  for (const auto& r : results) texts.push_back(json::to_json_text(to_json(r.prediction)));
-  store_.write([&](store::Connection& c) {
-    for (std::size_t i = 0; i < results.size(); ++i) {
-      // The mass case may have been deleted meanwhile: then there is nothing to keep.
-      if (!store::find_mass_case(c, results[i].mass_case_id)) continue;
-      store::upsert_prediction(c, dataset_id, results[i].mass_case_id,
-                               static_cast<std::int64_t>(results[i].prediction.points_used), texts[i]);
-    }
-  });
-  for (const auto& r : results) {
+  out.generation = ++generation_;  // under cache_mutex_: in the order computed
+  return out;
+}
+
+void PredictionService::publish(const Computation& comp) {
+  for (const auto& r : comp.results) {
     boost::json::array modes;
     for (const auto& m : r.prediction.modes) modes.push_back(to_json(m));
-    events_.publish("prediction", json::to_json_text(boost::json::object{{"dataset_id", dataset_id},
+    events_.publish("prediction", json::to_json_text(boost::json::object{{"dataset_id", comp.dataset_id},
                                                                          {"mass_case_id", r.mass_case_id},
                                                                          {"points_used", r.prediction.points_used},
+                                                                         {"point_count", comp.point_count},
                                                                          {"modes", std::move(modes)}}));
   }
+}
+
+void PredictionService::keep(const Computation& comp) {
+  std::lock_guard lock(keep_mutex_);
+  // A computation kept late must not overwrite a newer one kept before it.
+  auto& last = kept_generation_[comp.dataset_id];
+  if (comp.generation <= last) return;
+  last = comp.generation;
+  std::vector<std::string> texts;
+  for (const auto& r : comp.results) texts.push_back(json::to_json_text(to_json(r.prediction)));
+  store_.write([&](store::Connection& c) {
+    for (std::size_t i = 0; i < comp.results.size(); ++i) {
+      // The mass case may have been deleted meanwhile: then there is nothing to keep.
+      if (!store::find_mass_case(c, comp.results[i].mass_case_id)) continue;
+      store::upsert_prediction(c, comp.dataset_id, comp.results[i].mass_case_id,
+                               static_cast<std::int64_t>(comp.results[i].prediction.points_used), texts[i]);
+    }
+  });
+}
+
+void PredictionService::compute(store::Id dataset_id) {
+  const Computation comp = predict(dataset_id);
+  if (comp.results.empty()) return;
+  publish(comp);
+  keep(comp);
   std::lock_guard lock(mutex_);
   ++computed_;
 }
@@ -105,11 +139,43 @@ void PredictionService::loop() {
     }
     for (const auto id : batch) {
       try {
-        compute(id);
+        Computation comp = predict(id);
+        if (comp.results.empty()) continue;
+        // Announced first: what it is computed from is committed already, and an
+        // engineer watching the tunnel should not wait for the prediction's own
+        // commit (an fsync queued behind the run's points). The keeper stores it.
+        publish(comp);
+        {
+          std::lock_guard lock(mutex_);
+          to_keep_[id] = std::move(comp);  // the latest per dataset: never a growing queue
+          ++computed_;
+        }
+        cv_.notify_all();
       } catch (const std::exception& e) {
         log_->error("prediction of dataset {}: {}", id, e.what());
       }
     }
+  }
+}
+
+void PredictionService::keep_loop() {
+  for (;;) {
+    std::map<store::Id, Computation> batch;
+    bool last = false;
+    {
+      std::unique_lock lock(mutex_);
+      cv_.wait(lock, [&] { return keeper_stopping_ || !to_keep_.empty(); });
+      batch.swap(to_keep_);
+      last = keeper_stopping_;
+    }
+    for (const auto& [id, comp] : batch) {
+      try {
+        keep(comp);
+      } catch (const std::exception& e) {
+        log_->error("storing the prediction of dataset {}: {}", id, e.what());
+      }
+    }
+    if (last) return;  // the worker has stopped: nothing comes after this batch
   }
 }
 

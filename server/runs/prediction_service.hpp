@@ -1,10 +1,12 @@
 #pragma once
 // Live steady-spin prediction: after points of a dataset are stored (a run point,
 // an import, a re-reduction), the dataset's prediction is computed again for every
-// mass case of its aircraft, stored, and announced on the event hub. Changes that
-// come faster than predictions are computed are coalesced: a dataset is queued at
-// most once, whatever the rate of points.
+// mass case of its aircraft, announced on the event hub, then stored by a second
+// thread (so that the announcement does not wait for a commit). Changes that come
+// faster than predictions are computed are coalesced: a dataset is queued at most
+// once, and waits to be stored at most once, whatever the rate of points.
 #include <condition_variable>
+#include <map>
 #include <memory>
 #include <mutex>
 #include <set>
@@ -12,6 +14,7 @@
 
 #include "analysis/spin_prediction.hpp"
 #include "server/events/event_hub.hpp"
+#include "server/runs/point_cache.hpp"
 #include "server/store/records.hpp"
 
 namespace spdlog {
@@ -45,17 +48,43 @@ class PredictionService {
   [[nodiscard]] std::uint64_t computed() const;
 
  private:
+  struct Result {
+    store::Id mass_case_id = 0;
+    analysis::SpinPrediction prediction;
+  };
+  struct Computation {
+    store::Id dataset_id = 0;
+    std::size_t point_count = 0;  // the stored points it was computed from
+    std::uint64_t generation = 0;
+    std::vector<Result> results;  // one per mass case; none: nothing to predict
+  };
+  Computation predict(store::Id dataset_id);
+  void publish(const Computation& comp);
+  void keep(const Computation& comp);  // stores it unless a newer one is stored
   void loop();
+  void keep_loop();
 
   store::Store& store_;
   events::EventHub& events_;
   std::shared_ptr<spdlog::logger> log_;
+
   mutable std::mutex mutex_;
   std::condition_variable cv_;
   std::set<store::Id> dirty_;
+  std::map<store::Id, Computation> to_keep_;  // computed, announced, not yet stored
   bool stopping_ = false;
+  bool keeper_stopping_ = false;
   std::uint64_t computed_ = 0;
-  std::thread worker_;
+
+  std::mutex cache_mutex_;  // the cache and the generation count
+  DatasetPointCache cache_;
+  std::uint64_t generation_ = 0;
+
+  std::mutex keep_mutex_;
+  std::map<store::Id, std::uint64_t> kept_generation_;
+
+  std::thread worker_;  // computes and announces
+  std::thread keeper_;  // stores, off the path from a point to its announcement
 };
 
 }  // namespace rotary::runs

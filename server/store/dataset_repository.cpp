@@ -1,5 +1,7 @@
 #include "server/store/dataset_repository.hpp"
 
+#include <limits>
+
 namespace rotary::store {
 namespace {
 
@@ -137,14 +139,34 @@ void update_point(Connection& c, Id test_point_id, const analysis::TestPoint& p,
     }
   }
   st.bind(15, static_cast<std::int64_t>(flags)).bind(16, test_point_id).run();
+  auto& rev = c.cached(
+      "UPDATE dataset SET revision = revision + 1 WHERE id = (SELECT dataset_id FROM test_point WHERE id = ?)");
+  rev.bind(1, test_point_id).run();
+}
+
+std::optional<DatasetVersion> dataset_version(Connection& c, Id dataset_id) {
+  auto& st = c.cached("SELECT revision, point_count FROM dataset WHERE id = ?");
+  st.bind(1, dataset_id);
+  if (!st.step()) {
+    st.reset();
+    return std::nullopt;
+  }
+  DatasetVersion v{st.get_int64(0), st.get_int64(1)};
+  st.reset();
+  return v;
 }
 
 void for_each_point(Connection& c, Id dataset_id, const std::function<void(const StoredPoint&)>& fn) {
+  for_each_point_after(c, dataset_id, std::numeric_limits<std::int64_t>::min(), fn);
+}
+
+void for_each_point_after(Connection& c, Id dataset_id, std::int64_t after_seq,
+                          const std::function<void(const StoredPoint&)>& fn) {
   auto& st = c.cached(
       "SELECT id, seq, alpha_deg, beta_deg, omega_b_2v, de_deg, da_deg, dr_deg, cx, cy, cz, c_roll, c_pitch, "
       "c_yaw, c_lift, c_drag, u_cx, u_cy, u_cz, u_c_roll, u_c_pitch, u_c_yaw, source, measured_at, flags "
-      "FROM test_point WHERE dataset_id = ? ORDER BY seq");
-  st.bind(1, dataset_id);
+      "FROM test_point WHERE dataset_id = ? AND seq > ? ORDER BY seq");
+  st.bind(1, dataset_id).bind(2, after_seq);
   StoredPoint sp;
   while (st.step()) {
     sp.id = st.get_int64(0);

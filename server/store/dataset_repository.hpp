@@ -44,6 +44,17 @@ std::vector<ImportRecord> list_imports(Connection& c, Id aircraft_id);
 
 // Visits the points of a dataset in sequence order without holding them all.
 void for_each_point(Connection& c, Id dataset_id, const std::function<void(const StoredPoint&)>& fn);
+// Only those after sequence number `after_seq`: the points added since a reader last looked.
+void for_each_point_after(Connection& c, Id dataset_id, std::int64_t after_seq,
+                          const std::function<void(const StoredPoint&)>& fn);
+
+// What tells a reader holding a dataset's points whether they are still its points:
+// the revision goes up when a stored point changes, the count when points are added.
+struct DatasetVersion {
+  std::int64_t revision = 0;
+  std::int64_t point_count = 0;
+};
+std::optional<DatasetVersion> dataset_version(Connection& c, Id dataset_id);
 std::vector<StoredPoint> list_points(Connection& c, Id dataset_id);
 bool dataset_has_uncertainty(Connection& c, Id dataset_id);
 

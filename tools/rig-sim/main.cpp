@@ -37,6 +37,8 @@ Streams an external run of rotaryd from a simulated rig, as rotaryd's own rig wo
   --ready-file F --go-file G  (with --preload) create F once loaded, then wait for G to exist:
                             several rigs start streaming at the same moment
   --report                  print the figures as one JSON line
+  --points-per-s N          start a point every 1/N s (fast generation, even pacing: latency benchmarks)
+  --ack-log FILE            one line per acknowledgement: point index, steady-clock ns (CLOCK_MONOTONIC)
 
 Exit status: 0 the run's points are all acknowledged, 1 refused, 2 usage, 3 no connection.
 )";
@@ -155,13 +157,17 @@ int run(ctl::GlobalOptions g, ctl::Args args) {
   const bool report = args.take_switch("--report");
   const auto ready_file = args.take_flag("--ready-file");
   const auto go_file = args.take_flag("--go-file");
+  const double points_per_s = std::atof(args.take_flag("--points-per-s").value_or("0").c_str());
+  const auto ack_log = args.take_flag("--ack-log");
   args.finish();
+  if (points_per_s < 0.0) throw ctl::CliError(ctl::exit_usage, "--points-per-s must be positive");
   if (pace && *pace != "realtime" && *pace != "fast") throw ctl::CliError(ctl::exit_usage, "--pace realtime|fast");
 
   ctl::Session http(std::move(g), "engineer");
   json::object run = running_run(http, run_id);
   acquisition::RunSpec spec = acquisition::run_spec_from_json(run.at("spec"));
   if (pace) spec.fast = *pace == "fast";
+  if (points_per_s > 0.0) spec.fast = true;  // the points' own timing gives way to the even pacing
   const auto cfg = http.call("GET", "/api/v1/configurations/" + std::to_string(spec.configuration_id));
   std::vector<std::string> components;
   for (const auto& c : cfg.at("components").as_array()) components.emplace_back(c.as_string());
@@ -224,7 +230,13 @@ int run(ctl::GlobalOptions g, ctl::Args args) {
     try {
       rigsim::RigLink link(target.host, target.port, spec.rig, window);
       retry_until = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(retry_s));
+      const auto paced_from = Clock::now();
       for (std::size_t i = first; i < sim.point_count(); ++i) {
+        if (points_per_s > 0.0) {
+          std::this_thread::sleep_until(
+              paced_from + std::chrono::duration_cast<Clock::duration>(
+                               std::chrono::duration<double>(static_cast<double>(i - first) / points_per_s)));
+        }
         if (preload) {
           link.send(preloaded[i], true);
           fig.bytes += preloaded[i].size();
@@ -248,6 +260,11 @@ int run(ctl::GlobalOptions g, ctl::Args args) {
                      sim.point_count());
       }
       fig.points = link.drain();
+      if (ack_log) {
+        std::ofstream log(*ack_log, std::ios::app);
+        for (const auto& a : link.ack_times()) log << a.point << ' ' << a.steady_ns << '\n';
+        if (!log) throw ctl::CliError(ctl::exit_usage, "cannot write " + *ack_log);
+      }
       std::fprintf(stderr, "\rrotary-rig-sim: run %lld: %u points stored, %u acknowledged in all (%s)\n",
                    static_cast<long long>(run_id), fig.points, link.acknowledged(), link.server().c_str());
       break;

@@ -1,5 +1,7 @@
 #include "tools/rig-sim/rig_link.hpp"
 
+#include <chrono>
+
 #include <boost/asio/connect.hpp>
 #include <boost/asio/io_context.hpp>
 #include <boost/asio/ip/tcp.hpp>
@@ -70,10 +72,12 @@ void RigLink::read_loop() {
         cv_.notify_all();
         return;
       }
+      const auto arrived = std::chrono::steady_clock::now().time_since_epoch();
       d.feed(std::span(buf.data(), n));
       while (auto f = d.next()) {
         std::lock_guard lock(mutex_);
         if (const auto* a = std::get_if<Ack>(&*f)) {
+          ack_times_.push_back({a->point, std::chrono::duration_cast<std::chrono::nanoseconds>(arrived).count()});
           if (a->status == AckStatus::rejected) {
             refused_ = "point " + std::to_string(a->point) + " rejected: " + a->message;
           } else {
@@ -121,6 +125,11 @@ std::uint32_t RigLink::drain() {
   cv_.wait(lock, [&] { return outstanding_ == 0 || !refused_.empty() || !lost_.empty(); });
   check();
   return stored_;
+}
+
+std::vector<RigLink::AckTime> RigLink::ack_times() const {
+  std::lock_guard lock(mutex_);
+  return ack_times_;
 }
 
 std::uint32_t RigLink::acknowledged() const {

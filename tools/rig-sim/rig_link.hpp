@@ -42,6 +42,13 @@ class RigLink {
   // Waits for every acknowledgement; returns how many points were stored new.
   std::uint32_t drain();
   [[nodiscard]] std::uint32_t acknowledged() const;
+  // When each point's acknowledgement arrived (steady clock, ns since its epoch:
+  // CLOCK_MONOTONIC, which other processes on the machine share), in arrival order.
+  struct AckTime {
+    std::uint32_t point = 0;
+    std::int64_t steady_ns = 0;
+  };
+  [[nodiscard]] std::vector<AckTime> ack_times() const;
 
  private:
   void read_loop();
@@ -57,6 +64,7 @@ class RigLink {
   std::size_t outstanding_ = 0;
   std::uint32_t acknowledged_ = 0;
   std::uint32_t stored_ = 0;
+  std::vector<AckTime> ack_times_;
   std::string refused_;
   std::string lost_;
   bool closing_ = false;
