@@ -6,10 +6,12 @@
 #include <boost/json.hpp>
 #include <charconv>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <set>
 
 #include "tools/rotaryctl/cli.hpp"
 
@@ -18,11 +20,12 @@ namespace json = boost::json;
 namespace rotary::ctl {
 namespace {
 
-// Counts the stored points the export has covered so far, from the `repeats` of
-// each row (CSV column or JSON member), for a progress line against the total.
+// Counts the stored points the export has covered so far, for a progress line
+// against the total: a build-up row stands for its `repeats` points (CSV column or
+// JSON member), a dataset row for one (CSV line or JSON "seq" member).
 class PointCounter {
  public:
-  explicit PointCounter(bool csv) : csv_(csv) {}
+  PointCounter(bool csv, bool buildup) : csv_(csv), key_(buildup ? "\"repeats\":" : "\"seq\":"), weighted_(buildup) {}
   void feed(std::string_view piece) {
     pending_.append(piece);
     if (csv_) {
@@ -33,14 +36,13 @@ class PointCounter {
       pending_.erase(0, start);
       return;
     }
-    static constexpr std::string_view key = "\"repeats\":";
     std::size_t pos = 0;
-    for (std::size_t at; (at = pending_.find(key, pos)) != std::string::npos;) {
-      const char* first = pending_.data() + at + key.size();
+    for (std::size_t at; (at = pending_.find(key_, pos)) != std::string::npos;) {
+      const char* first = pending_.data() + at + key_.size();
       std::int64_t n = 0;
       const auto res = std::from_chars(first, pending_.data() + pending_.size(), n);
       if (res.ptr == pending_.data() + pending_.size()) break;  // the number goes on in the next piece
-      points_ += n;
+      points_ += weighted_ ? n : 1;
       pos = static_cast<std::size_t>(res.ptr - pending_.data());
     }
     // Everything before `pos` is counted; of the rest keep what may hold a key cut in
@@ -60,10 +62,15 @@ class PointCounter {
       if (comma == std::string_view::npos) break;
       start = comma + 1;
     }
-    if (column_ < 0) {
+    if (!header_seen_) {
+      header_seen_ = true;
       for (std::size_t i = 0; i < fields.size(); ++i) {
         if (fields[i] == "repeats") column_ = static_cast<int>(i);
       }
+      return;
+    }
+    if (!weighted_ || column_ < 0) {
+      ++points_;
       return;
     }
     if (static_cast<std::size_t>(column_) >= fields.size()) return;
@@ -74,7 +81,10 @@ class PointCounter {
   }
 
   bool csv_;
+  std::string key_;
+  bool weighted_;
   std::string pending_;
+  bool header_seen_ = false;
   int column_ = -1;
   std::int64_t points_ = 0;
 };
@@ -86,6 +96,7 @@ struct Download {
   std::int64_t total_points = 0;  // for the progress line; 0: unknown
   std::string what;
   std::string end_marker;  // what the last bytes of a whole export hold ("": not checked)
+  bool buildup = false;
 };
 
 void show_progress(const Download& d, const PointCounter& c, std::size_t bytes, bool final) {
@@ -108,7 +119,7 @@ int download(Session& s, const Download& d) {
     if (!file) throw CliError(exit_usage, "cannot write " + part.string());
   }
   std::ostream& out = d.out ? static_cast<std::ostream&>(file) : std::cout;
-  PointCounter counter(d.csv);
+  PointCounter counter(d.csv, d.buildup);
   std::size_t bytes = 0;
   std::string error_body;  // a problem instead of the export
   std::string tail;        // the last bytes, to see that the export ended as it should
@@ -157,10 +168,35 @@ int download(Session& s, const Download& d) {
   return 0;
 }
 
-std::int64_t points_of_aircraft(Session& s, const std::string& aircraft) {
+struct BuildupSelection {
+  std::optional<std::string> de, da, dr, configurations;
+};
+
+// The stored points the build-up export will read: those of the datasets it selects.
+std::int64_t points_selected(Session& s, const std::string& aircraft, const BuildupSelection& sel) {
+  std::set<std::int64_t> configs;
+  if (sel.configurations) {
+    std::string_view rest = *sel.configurations;
+    while (!rest.empty()) {
+      const auto comma = rest.find(',');
+      configs.insert(std::atoll(std::string(rest.substr(0, comma)).c_str()));
+      if (comma == std::string_view::npos) break;
+      rest.remove_prefix(comma + 1);
+    }
+  }
+  const auto matches = [](const json::value& v, const std::optional<std::string>& want) {
+    return !want || std::abs(v.to_number<double>() - std::atof(want->c_str())) < 1e-9;
+  };
   std::int64_t total = 0;
   const auto v = s.call("GET", "/api/v1/datasets?aircraft=" + url_encode(aircraft));
-  for (const auto& d : v.at("datasets").as_array()) total += d.at("points").to_number<std::int64_t>();
+  for (const auto& d : v.at("datasets").as_array()) {
+    const auto& c = d.at("controls");
+    if (!configs.empty() && configs.count(d.at("configuration_id").to_number<std::int64_t>()) == 0) continue;
+    if (!matches(c.at("de_deg"), sel.de) || !matches(c.at("da_deg"), sel.da) || !matches(c.at("dr_deg"), sel.dr)) {
+      continue;
+    }
+    total += d.at("points").to_number<std::int64_t>();
+  }
   return total;
 }
 
@@ -175,12 +211,16 @@ int export_cmd(Session& s, Args& a) {
   d.out = a.take_flag("-o");
   const auto dataset = a.take_flag("--dataset");
   const auto aircraft = a.take_flag("--aircraft");
+  BuildupSelection sel;
+  sel.de = a.take_flag("--de");
+  sel.da = a.take_flag("--da");
+  sel.dr = a.take_flag("--dr");
+  sel.configurations = a.take_flag("--configurations");
   std::string filter;
-  for (const char* flag : {"de", "da", "dr"}) {
-    if (const auto v = a.take_flag(std::string("--") + flag))
-      filter += std::string("&") + flag + "_deg=" + url_encode(*v);
-  }
-  if (const auto v = a.take_flag("--configurations")) filter += "&configurations=" + url_encode(*v);
+  if (sel.de) filter += "&de_deg=" + url_encode(*sel.de);
+  if (sel.da) filter += "&da_deg=" + url_encode(*sel.da);
+  if (sel.dr) filter += "&dr_deg=" + url_encode(*sel.dr);
+  if (sel.configurations) filter += "&configurations=" + url_encode(*sel.configurations);
   const std::string what = a.take_optional_positional().value_or("dataset");
   a.finish();
   if (what == "dataset") {
@@ -190,6 +230,7 @@ int export_cmd(Session& s, Args& a) {
     d.target = "/api/v1/datasets/" + url_encode(*dataset) + "/points?format=" + format;
     d.what = "dataset " + *dataset;
     d.end_marker = d.csv ? "" : "]}";
+    d.total_points = s.call("GET", "/api/v1/datasets/" + url_encode(*dataset)).at("points").to_number<std::int64_t>();
     return download(s, d);
   }
   if (what != "buildup") throw CliError(exit_usage, "export dataset --dataset ID | export buildup --aircraft ID");
@@ -197,7 +238,8 @@ int export_cmd(Session& s, Args& a) {
   d.target = "/api/v1/aircraft/" + url_encode(*aircraft) + "/buildup?format=" + format + filter;
   d.what = "build-up of aircraft " + *aircraft;
   d.end_marker = d.csv ? " conditions exported; " : "\"conditions_left_out\":";
-  d.total_points = points_of_aircraft(s, *aircraft);
+  d.buildup = true;
+  d.total_points = points_selected(s, *aircraft, sel);
   return download(s, d);
 }
 
