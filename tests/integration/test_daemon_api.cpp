@@ -7,6 +7,7 @@
 
 #include <csignal>
 #include <regex>
+#include <sstream>
 #include <thread>
 
 #include "analysis/coefficient_table.hpp"
@@ -235,4 +236,63 @@ TEST_F(DaemonTest, HeadAnswersWithHeadersOnlyAndKeepsTheConnection) {
   EXPECT_EQ(test::status_of(head_part), 200);
   EXPECT_EQ(head_part.find("\"status\""), std::string::npos) << "a HEAD answer has no body";
   EXPECT_NE(answer.find("\"status\":\"ok\"", second), std::string::npos) << "the GET after it is intact";
+}
+
+// The build-up export is streamed (chunked) by the real server; the client gets the
+// whole table, footer included, and the same table as HTTP/1.0 (no chunking: the
+// body ends with the connection).
+TEST_F(DaemonTest, TheBuildUpExportStreamsWholeOverHttp) {
+  auto ops = client("operator");
+  const auto id = create_gtm(ops);
+  const std::string table = test::read_text(test::gtm_dir() / "rb_neutral.csv");
+  for (const std::string config : {"B", "BW"}) {
+    // The table's own config column names it "complete": rename it per import.
+    const std::string renamed =
+        std::regex_replace(table, std::regex("^complete,", std::regex::multiline), config + ",");
+    const auto r = ops.request("POST", "/api/v1/aircraft/" + std::to_string(id) + "/import", renamed, "text/csv");
+    ASSERT_EQ(r.status, 201) << r.body;
+  }
+  auto eng = client("engineer");
+  const std::string target = "/api/v1/aircraft/" + std::to_string(id) + "/buildup?format=csv";
+  const auto r = eng.get(target);
+  ASSERT_EQ(r.status, 200) << r.body;
+  EXPECT_EQ(r.header("transfer-encoding").value_or(""), "chunked");
+  // Two rows per condition (B and BW), 4347 conditions, each BW row adding nothing: the same table twice.
+  std::size_t rows = 0;
+  std::size_t zero_increments = 0;
+  std::istringstream in(r.body);
+  std::string line;
+  std::string last;
+  while (std::getline(in, line)) {
+    if (line.empty() || line.front() == '#') {
+      if (!line.empty()) last = line;
+      continue;
+    }
+    ++rows;
+    if (line.find(",W,B,0,0,0,0,0,0,0,0,") != std::string::npos) ++zero_increments;
+  }
+  EXPECT_EQ(rows, 1u + 2u * 4347u);  // header + rows
+  EXPECT_EQ(zero_increments, 4347u);
+  EXPECT_EQ(last,
+            "# 4347 conditions exported; 0 left out, not measured on every configuration compared at their "
+            "control setting");
+
+  // HTTP/1.0 by hand: the same bytes, ended by the close.
+  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+  ASSERT_GE(fd, 0);
+  sockaddr_in addr{};
+  addr.sin_family = AF_INET;
+  addr.sin_port = htons(static_cast<std::uint16_t>(daemon_->port()));
+  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  ASSERT_EQ(::connect(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr), 0);
+  const std::string req =
+      "GET " + target + " HTTP/1.0\r\nAuthorization: Bearer " + daemon_->token("engineer") + "\r\n\r\n";
+  ASSERT_EQ(::write(fd, req.data(), req.size()), static_cast<ssize_t>(req.size()));
+  std::string got;
+  char buf[65536];
+  for (ssize_t n; (n = ::read(fd, buf, sizeof buf)) > 0;) got.append(buf, static_cast<std::size_t>(n));
+  ::close(fd);
+  const auto body_at = got.find("\r\n\r\n");
+  ASSERT_NE(body_at, std::string::npos);
+  EXPECT_EQ(got.substr(body_at + 4), r.body);
 }
