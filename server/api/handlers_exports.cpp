@@ -5,11 +5,14 @@
 #include <cmath>
 #include <memory>
 
+#include "analysis/coefficient_table.hpp"
 #include "analysis/number_text.hpp"
 #include "server/api/buildup_export.hpp"
 #include "server/api/handler_support.hpp"
 #include "server/api/services.hpp"
+#include "server/json/json_text.hpp"
 #include "server/store/aircraft_repository.hpp"
+#include "server/store/dataset_repository.hpp"
 #include "server/store/store.hpp"
 
 namespace rotary::api {
@@ -94,9 +97,75 @@ Response get_buildup(Services& s, const RouteContext& ctx) {
   return r;
 }
 
+// A dataset whole, as the coefficient-table CSV or as JSON, a piece at a time.
+class DatasetExport {
+ public:
+  DatasetExport(store::DatasetRecord dataset, bool csv, bool with_uncertainty,
+                std::unique_ptr<store::PointCursor> cursor)
+      : dataset_(std::move(dataset)), csv_(csv), with_u_(with_uncertainty), cursor_(std::move(cursor)) {}
+
+  bool next(std::string& out) {
+    if (!begun_) {
+      begun_ = true;
+      if (csv_) {
+        out += "# dataset " + std::to_string(dataset_.id) + ", configuration " + dataset_.configuration_name +
+               ", exported by rotaryd; body axes about the MRC\n";
+        analysis::append_table_header(out, with_u_);
+      } else {
+        out += "{\"dataset\":" + to_json_text(to_json(dataset_)) + ",\"points\":[";
+      }
+    }
+    const std::size_t limit = out.size() + 64 * 1024;
+    while (out.size() < limit) {
+      if (!cursor_->next(point_)) {
+        if (!csv_) out += "]}";
+        return false;
+      }
+      if (csv_) {
+        analysis::append_table_row(out, dataset_.configuration_name, point_.point, with_u_);
+      } else {
+        if (written_ > 0) out += ',';
+        out += to_json_text(to_json(point_));
+      }
+      ++written_;
+    }
+    return true;
+  }
+
+ private:
+  store::DatasetRecord dataset_;
+  bool csv_;
+  bool with_u_;
+  std::unique_ptr<store::PointCursor> cursor_;
+  store::StoredPoint point_;
+  bool begun_ = false;
+  std::int64_t written_ = 0;
+};
+
+Response get_points(Services& s, const RouteContext& ctx) {
+  const Id id = ctx.id("id");
+  const std::string format(ctx.query("format").value_or("json"));
+  if (format != "json" && format != "csv") throw invalid_field("format", "must be json or csv");
+  auto conn = s.store.open_reader();
+  conn->exec("BEGIN");  // the header and every point from one snapshot
+  const auto d = store::find_dataset(*conn, id);
+  if (!d) throw not_found("dataset " + std::to_string(id) + " does not exist");
+  const bool csv = format == "csv";
+  const bool with_u = csv && store::dataset_has_uncertainty(*conn, id);
+  auto exporter =
+      std::make_shared<DatasetExport>(*d, csv, with_u, std::make_unique<store::PointCursor>(std::move(conn), id));
+  Response r;
+  r.content_type = csv ? "text/csv; charset=utf-8" : "application/json";
+  r.stream = [exporter](std::string& out) { return exporter->next(out); };
+  if (csv) r.with_header("content-disposition", "attachment; filename=\"dataset-" + std::to_string(id) + ".csv\"");
+  return r;
+}
+
 }  // namespace
 
 void add_export_routes(std::vector<Route>& routes) {
+  routes.push_back({Method::get, "/api/v1/datasets/{id}/points", Permission::any_role(), 0,
+                    "A dataset's points (?format=json|csv), streamed", get_points});
   routes.push_back({Method::get, "/api/v1/aircraft/{id}/buildup", Permission::any_role(), 0,
                     "Component build-up export (?format=csv|json, ?de_deg= ?da_deg= ?dr_deg=, ?configurations=1,2)",
                     get_buildup});

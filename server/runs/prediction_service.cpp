@@ -47,7 +47,7 @@ void PredictionService::stop() {
     std::lock_guard lock(mutex_);
     keeper_stopping_ = true;
   }
-  cv_.notify_all();
+  keep_cv_.notify_all();
   if (keeper_.joinable()) keeper_.join();
 }
 
@@ -150,7 +150,7 @@ void PredictionService::loop() {
           to_keep_[id] = std::move(comp);  // the latest per dataset: never a growing queue
           ++computed_;
         }
-        cv_.notify_all();
+        keep_cv_.notify_one();
       } catch (const std::exception& e) {
         log_->error("prediction of dataset {}: {}", id, e.what());
       }
@@ -164,7 +164,7 @@ void PredictionService::keep_loop() {
     bool last = false;
     {
       std::unique_lock lock(mutex_);
-      cv_.wait(lock, [&] { return keeper_stopping_ || !to_keep_.empty(); });
+      keep_cv_.wait(lock, [&] { return keeper_stopping_ || !to_keep_.empty(); });
       batch.swap(to_keep_);
       last = keeper_stopping_;
     }

@@ -69,7 +69,8 @@ class PredictionService {
   std::shared_ptr<spdlog::logger> log_;
 
   mutable std::mutex mutex_;
-  std::condition_variable cv_;
+  std::condition_variable cv_;       // the worker's: datasets changed, or stop
+  std::condition_variable keep_cv_;  // the keeper's: something to store, or stop
   std::set<store::Id> dirty_;
   std::map<store::Id, Computation> to_keep_;  // computed, announced, not yet stored
   bool stopping_ = false;

@@ -5,6 +5,34 @@
 namespace rotary::store {
 namespace {
 
+constexpr const char* point_select =
+    "SELECT id, seq, alpha_deg, beta_deg, omega_b_2v, de_deg, da_deg, dr_deg, cx, cy, cz, c_roll, c_pitch, "
+    "c_yaw, c_lift, c_drag, u_cx, u_cy, u_cz, u_c_roll, u_c_pitch, u_c_yaw, source, measured_at, flags "
+    "FROM test_point ";
+
+void read_stored_point(const Statement& st, StoredPoint& sp) {
+  sp.id = st.get_int64(0);
+  sp.seq = st.get_int64(1);
+  auto& p = sp.point;
+  p.alpha_deg = st.get_double(2);
+  p.beta_deg = st.get_double(3);
+  p.omega_b_2v = st.get_double(4);
+  p.controls = {st.get_double(5), st.get_double(6), st.get_double(7)};
+  p.coefficients = {st.get_double(8),  st.get_double(9),  st.get_double(10),
+                    st.get_double(11), st.get_double(12), st.get_double(13)};
+  p.lift_drag = {st.get_double(14), st.get_double(15)};
+  if (st.is_null(16)) {
+    p.uncertainty.reset();
+  } else {
+    std::array<double, analysis::coefficient_count> u{};
+    for (int i = 0; i < 6; ++i) u[static_cast<std::size_t>(i)] = st.get_double(16 + i);
+    p.uncertainty = u;
+  }
+  sp.source = st.get_text(22);
+  sp.measured_at = st.get_text(23);
+  sp.flags = static_cast<std::uint32_t>(st.get_int64(24));
+}
+
 constexpr const char* dataset_select =
     "SELECT d.id, d.configuration_id, c.aircraft_id, c.name, d.de_deg, d.da_deg, d.dr_deg, d.source, d.label, "
     "d.created_at, d.point_count "
@@ -162,35 +190,26 @@ void for_each_point(Connection& c, Id dataset_id, const std::function<void(const
 
 void for_each_point_after(Connection& c, Id dataset_id, std::int64_t after_seq,
                           const std::function<void(const StoredPoint&)>& fn) {
-  auto& st = c.cached(
-      "SELECT id, seq, alpha_deg, beta_deg, omega_b_2v, de_deg, da_deg, dr_deg, cx, cy, cz, c_roll, c_pitch, "
-      "c_yaw, c_lift, c_drag, u_cx, u_cy, u_cz, u_c_roll, u_c_pitch, u_c_yaw, source, measured_at, flags "
-      "FROM test_point WHERE dataset_id = ? AND seq > ? ORDER BY seq");
+  auto& st = c.cached(std::string(point_select) + "WHERE dataset_id = ? AND seq > ? ORDER BY seq");
   st.bind(1, dataset_id).bind(2, after_seq);
   StoredPoint sp;
   while (st.step()) {
-    sp.id = st.get_int64(0);
-    sp.seq = st.get_int64(1);
-    auto& p = sp.point;
-    p.alpha_deg = st.get_double(2);
-    p.beta_deg = st.get_double(3);
-    p.omega_b_2v = st.get_double(4);
-    p.controls = {st.get_double(5), st.get_double(6), st.get_double(7)};
-    p.coefficients = {st.get_double(8),  st.get_double(9),  st.get_double(10),
-                      st.get_double(11), st.get_double(12), st.get_double(13)};
-    p.lift_drag = {st.get_double(14), st.get_double(15)};
-    if (st.is_null(16)) {
-      p.uncertainty.reset();
-    } else {
-      std::array<double, analysis::coefficient_count> u{};
-      for (int i = 0; i < 6; ++i) u[static_cast<std::size_t>(i)] = st.get_double(16 + i);
-      p.uncertainty = u;
-    }
-    sp.source = st.get_text(22);
-    sp.measured_at = st.get_text(23);
-    sp.flags = static_cast<std::uint32_t>(st.get_int64(24));
+    read_stored_point(st, sp);
     fn(sp);
   }
+}
+
+PointCursor::PointCursor(std::unique_ptr<Connection> conn, Id dataset_id) : conn_(std::move(conn)) {
+  st_ = Statement(*conn_, std::string(point_select) + "WHERE dataset_id = ? ORDER BY seq");
+  st_.bind(1, dataset_id);
+}
+
+PointCursor::~PointCursor() = default;
+
+bool PointCursor::next(StoredPoint& out) {
+  if (!st_.step()) return false;
+  read_stored_point(st_, out);
+  return true;
 }
 
 std::vector<StoredPoint> list_points(Connection& c, Id dataset_id) {

@@ -1,6 +1,7 @@
 #pragma once
 // Datasets (one configuration at one control setting) and their test points.
 #include <functional>
+#include <memory>
 #include <optional>
 #include <span>
 #include <string>
@@ -56,6 +57,22 @@ struct DatasetVersion {
 };
 std::optional<DatasetVersion> dataset_version(Connection& c, Id dataset_id);
 std::vector<StoredPoint> list_points(Connection& c, Id dataset_id);
+
+// The points of a dataset one at a time, in sequence order, from a connection of the
+// cursor's own (an export streamed while the client takes it): memory stays that of
+// one point, and a read transaction begun on the connection keeps one snapshot.
+class PointCursor {
+ public:
+  PointCursor(std::unique_ptr<Connection> conn, Id dataset_id);
+  PointCursor(const PointCursor&) = delete;
+  PointCursor& operator=(const PointCursor&) = delete;
+  ~PointCursor();
+  bool next(StoredPoint& out);
+
+ private:
+  std::unique_ptr<Connection> conn_;
+  Statement st_;
+};
 bool dataset_has_uncertainty(Connection& c, Id dataset_id);
 
 std::int64_t count_points(Connection& c);

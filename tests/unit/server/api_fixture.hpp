@@ -66,7 +66,16 @@ class ApiFixture : public ::testing::Test {
     return req;
   }
 
-  api::Response call(const Call& c) { return router_.handle(make_request(c)); }
+  // A streamed body is taken whole, as a client would read it.
+  api::Response call(const Call& c) {
+    api::Response r = router_.handle(make_request(c));
+    if (r.stream) {
+      while (r.stream(r.body)) {
+      }
+      r.stream = nullptr;
+    }
+    return r;
+  }
 
   api::Response get(const std::string& target, std::optional<store::Role> role = store::Role::admin) {
     return call({api::Method::get, target, role, "", "", false});

@@ -110,14 +110,9 @@ class BuildupExport : public ApiFixture {
     return aircraft;
   }
 
-  std::string drain(api::Response r) {
+  std::string drain(const api::Response& r) {
     EXPECT_EQ(r.status, 200) << r.body;
-    if (!r.stream) return r.body;
-    std::string body;
-    int pieces = 0;
-    while (r.stream(body)) ++pieces;
-    EXPECT_LT(pieces, 1000);
-    return body;
+    return r.body;
   }
 };
 
