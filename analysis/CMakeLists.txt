@@ -11,7 +11,9 @@ add_library(rotary_analysis
   gtm_t2_model.cpp
   number_text.cpp
   spin_grid.cpp
+  spin_metrics.cpp
   spin_prediction.cpp
+  spin_test_card.cpp
   validation.cpp)
 add_library(rotary::analysis ALIAS rotary_analysis)
 target_include_directories(rotary_analysis PUBLIC "${PROJECT_SOURCE_DIR}")

@@ -1,0 +1,83 @@
+#pragma once
+// What seed 001 measures of a spin, from any time history: its phases (entry and
+// incipient, developed, recovery) and, per phase, turns, seconds and height per
+// turn, α and β, the pitch and roll attitude oscillation, airspeed, and the turns
+// and height it took to recover; and whether the spin was steady, oscillatory or
+// no spin at all.
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace rotary::analysis {
+
+// The samples the metrics read, at any (uniform or not) output rate.
+struct SpinTrace {
+  std::vector<double> t_s;
+  std::vector<double> altitude_m;
+  std::vector<double> velocity_m_s;  // airspeed
+  std::vector<double> alpha_deg;
+  std::vector<double> beta_deg;
+  std::vector<double> phi_deg;    // roll attitude
+  std::vector<double> theta_deg;  // pitch attitude
+  std::vector<double> p_rad_s;    // body rates
+  std::vector<double> q_rad_s;
+  std::vector<double> r_rad_s;
+};
+
+struct SpinMetricsInputs {
+  SpinTrace trace;
+  std::optional<double> recovery_start_s;  // the first recovery input, if any
+  // A spin is developed while the turn period stays within this fraction of its
+  // mean for `developed_min_turns` turns in a row (seed 001: ±10 %, two turns).
+  double developed_tolerance = 0.10;
+  int developed_min_turns = 2;
+  // Recovered when the turn rate falls below this (deg/s) after the recovery input.
+  double recovered_below_deg_s = 5.0;
+  // Steady rather than oscillatory when α varies less than this about its mean.
+  double steady_alpha_amplitude_deg = 5.0;
+};
+
+struct Oscillation {
+  double mean = 0.0;
+  double min = 0.0;
+  double max = 0.0;
+  double amplitude = 0.0;          // half the range
+  std::optional<double> period_s;  // mean time between upward crossings of the mean
+};
+
+struct PhaseMetrics {
+  std::string name;  // "entry", "developed", "recovery"
+  double start_s = 0.0;
+  double end_s = 0.0;
+  double turns = 0.0;  // about the vertical, signed: > 0 to the right
+  std::optional<double> seconds_per_turn;
+  std::optional<double> height_loss_per_turn_m;
+  double height_loss_m = 0.0;
+  double mean_turn_rate_deg_s = 0.0;
+  Oscillation alpha_deg, beta_deg, theta_deg, phi_deg, velocity_m_s;
+};
+
+enum class SpinKind { none, steady, oscillatory };
+const char* spin_kind_name(SpinKind k);
+
+struct SpinMetrics {
+  SpinKind kind = SpinKind::none;
+  std::vector<PhaseMetrics> phases;  // in time order; only those that happened
+  std::optional<double> recovered_at_s;
+  std::optional<double> turns_to_recover;  // from the recovery input to the end of the turn rate
+  std::optional<double> height_to_recover_m;
+  std::optional<double> seconds_to_recover;
+
+  [[nodiscard]] const PhaseMetrics* phase(const std::string& name) const;
+};
+
+// Throws std::invalid_argument when the trace's columns differ in length, are too
+// short (two samples) or their times do not increase.
+SpinMetrics spin_metrics(const SpinMetricsInputs& in);
+
+// The turn rate about the earth vertical (rad/s, > 0 turning right seen from above):
+// the body rates' component along the local vertical, well defined at any attitude
+// (the heading ψ is not, pointing straight down).
+double vertical_turn_rate_rad_s(double phi_rad, double theta_rad, double p, double q, double r);
+
+}  // namespace rotary::analysis
