@@ -21,6 +21,7 @@ gtest_discover_tests(rotary_analysis_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABEL
 add_executable(rotary_server_tests
   unit/server/test_auth.cpp
   unit/server/test_buildup_export.cpp
+  unit/server/test_card_json.cpp
   unit/server/test_handlers.cpp
   unit/server/test_options.cpp
   unit/server/test_prediction_routes.cpp

@@ -10,6 +10,7 @@ add_library(rotary_api
   assets.cpp
   auth.cpp
   buildup_export.cpp
+  card_json.cpp
   handlers_admin.cpp
   handlers_aircraft.cpp
   handlers_datasets.cpp

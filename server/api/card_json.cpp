@@ -1,0 +1,136 @@
+#include "server/api/card_json.hpp"
+
+#include "server/api/json_input.hpp"
+#include "server/api/problem.hpp"
+
+namespace rotary::api {
+namespace {
+
+const boost::json::array& array_of(FieldReader& r, std::string_view key, bool required) {
+  static const boost::json::array empty;
+  const auto* v = r.optional_value(key);
+  if (v == nullptr) {
+    if (required) throw invalid_field(r.path_of(key), "is required");
+    return empty;
+  }
+  if (!v->is_array()) throw invalid_field(r.path_of(key), "must be an array");
+  return v->as_array();
+}
+
+analysis::CardCheck read_check(const boost::json::value& v, const std::string& path) {
+  FieldReader r(v, path);
+  analysis::CardCheck c;
+  c.quantity = r.string("quantity");
+  c.min = r.optional_number("min");
+  c.max = r.optional_number("max");
+  c.equals = r.optional_string("equals");
+  r.finish();
+  return c;
+}
+
+analysis::CardItem read_item(const boost::json::value& v, const std::string& path) {
+  FieldReader r(v, path);
+  analysis::CardItem item;
+  item.id = r.optional_string("id").value_or("");
+  item.test_item = r.string("test_item");
+  item.phase = r.string("phase");
+  item.control_input = r.optional_string("control_input").value_or("");
+  const auto& checks = array_of(r, "checks", true);
+  for (std::size_t j = 0; j < checks.size(); ++j) {
+    item.checks.push_back(read_check(checks[j], r.path_of("checks") + "[" + std::to_string(j) + "]"));
+  }
+  r.finish();
+  return item;
+}
+
+boost::json::value optional(const std::optional<double>& v) {
+  return v ? boost::json::value(*v) : boost::json::value(nullptr);
+}
+
+boost::json::object to_json(const analysis::Oscillation& o) {
+  return {
+      {"mean", o.mean}, {"min", o.min}, {"max", o.max}, {"amplitude", o.amplitude}, {"period_s", optional(o.period_s)}};
+}
+
+boost::json::object to_json(const analysis::PhaseMetrics& p) {
+  return {{"name", p.name},
+          {"start_s", p.start_s},
+          {"end_s", p.end_s},
+          {"turns", p.turns},
+          {"seconds_per_turn", optional(p.seconds_per_turn)},
+          {"height_loss_m", p.height_loss_m},
+          {"height_loss_per_turn_m", optional(p.height_loss_per_turn_m)},
+          {"turn_rate_deg_s", p.mean_turn_rate_deg_s},
+          {"alpha_deg", to_json(p.alpha_deg)},
+          {"beta_deg", to_json(p.beta_deg)},
+          {"theta_deg", to_json(p.theta_deg)},
+          {"phi_deg", to_json(p.phi_deg)},
+          {"velocity_m_s", to_json(p.velocity_m_s)}};
+}
+
+boost::json::value to_json(const analysis::Measured& m) {
+  if (const auto* d = std::get_if<double>(&m)) return *d;
+  if (const auto* s = std::get_if<std::string>(&m)) return boost::json::value(*s);
+  return nullptr;
+}
+
+}  // namespace
+
+analysis::TestCard read_test_card(const boost::json::value& v) {
+  FieldReader r(v, "");
+  analysis::TestCard card;
+  card.name = r.string("name");
+  card.notes = r.optional_string("notes").value_or("");
+  const auto& items = array_of(r, "items", true);
+  if (items.empty()) throw invalid_field("items", "a card needs at least one item");
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    card.items.push_back(read_item(items[i], "items[" + std::to_string(i) + "]"));
+  }
+  r.finish();
+  try {
+    analysis::validate_card(card);
+  } catch (const analysis::CardError& e) {
+    throw invalid_field(e.field(), std::string(e.what()).substr(e.field().size() + 2));
+  }
+  return card;
+}
+
+boost::json::object to_json(const analysis::SpinMetrics& m) {
+  boost::json::array phases;
+  for (const auto& p : m.phases) phases.push_back(to_json(p));
+  return {{"kind", analysis::spin_kind_name(m.kind)},
+          {"phases", std::move(phases)},
+          {"recovered_at_s", optional(m.recovered_at_s)},
+          {"turns_to_recover", optional(m.turns_to_recover)},
+          {"height_to_recover_m", optional(m.height_to_recover_m)},
+          {"seconds_to_recover", optional(m.seconds_to_recover)}};
+}
+
+boost::json::object to_json(const analysis::CardResult& r) {
+  boost::json::array items;
+  for (const auto& it : r.items) {
+    boost::json::array checks;
+    for (const auto& c : it.checks) {
+      boost::json::object o{{"quantity", c.check.quantity},
+                            {"min", optional(c.check.min)},
+                            {"max", optional(c.check.max)},
+                            {"measured", to_json(c.measured)},
+                            {"passed", c.passed}};
+      if (c.check.equals) o["equals"] = *c.check.equals;
+      if (!c.passed) o["why"] = c.why;
+      checks.push_back(std::move(o));
+    }
+    items.push_back({{"id", it.id},
+                     {"test_item", it.test_item},
+                     {"phase", it.phase},
+                     {"passed", it.passed},
+                     {"checks", std::move(checks)}});
+  }
+  return {{"name", r.name},
+          {"passed", r.passed},
+          {"checks_passed", r.checks_passed},
+          {"checks_failed", r.checks_failed},
+          {"items", std::move(items)}};
+}
+
+}  // namespace rotary::api
