@@ -10,6 +10,8 @@ add_library(rotary_analysis
   grid_table.cpp
   gtm_t2_model.cpp
   number_text.cpp
+  sixdof.cpp
+  sixdof_dynamics.cpp
   spin_grid.cpp
   spin_prediction.cpp
   validation.cpp)

@@ -1,8 +1,9 @@
 #include "analysis/gtm_t2_model.hpp"
 
 namespace rotary::analysis {
+namespace {
 
-std::shared_ptr<const BuildupModel> make_gtm_t2_model(const GtmT2Tables& t) {
+std::vector<BuildupTerm> gtm_t2_terms(const GtmT2Tables& t) {
   std::vector<BuildupTerm> terms;
   terms.push_back(parse_buildup_term(t.static_csv, 2, "static"));
   terms.push_back(parse_buildup_term(t.rotary_csv, 3, "rotary"));
@@ -11,6 +12,23 @@ std::shared_ptr<const BuildupModel> make_gtm_t2_model(const GtmT2Tables& t) {
   rudder.mirror_when_positive = FlowVariable::dr_deg;  // tabulated for δr ≤ 0 only
   terms.push_back(std::move(rudder));
   terms.push_back(parse_buildup_term(t.right_aileron_csv, 3, "right aileron"));
+  return terms;
+}
+
+}  // namespace
+
+std::shared_ptr<const BuildupModel> make_gtm_t2_model(const GtmT2Tables& t) {
+  return std::make_shared<const BuildupModel>(gtm_t2_terms(t));
+}
+
+std::shared_ptr<const BuildupModel> make_gtm_t2_simulation_model(const GtmT2Tables& t,
+                                                                 const GtmT2OscillationTables& osc) {
+  std::vector<BuildupTerm> terms = gtm_t2_terms(t);
+  // Each CSV names its axes (alpha_deg, p_hat | q_hat | r_hat), so the term reads
+  // the right FlowState field without being told here.
+  terms.push_back(parse_buildup_term(osc.roll_csv, 2, "roll rate (forced oscillation)"));
+  terms.push_back(parse_buildup_term(osc.pitch_csv, 2, "pitch rate (forced oscillation)"));
+  terms.push_back(parse_buildup_term(osc.yaw_csv, 2, "yaw rate (forced oscillation)"));
   return std::make_shared<const BuildupModel>(std::move(terms));
 }
 

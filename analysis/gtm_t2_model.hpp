@@ -17,6 +17,26 @@ struct GtmT2Tables {
   std::string_view right_aileron_csv;
 };
 
+// The forced-oscillation rate increments (README: osc_*_rate_increment.csv), each
+// over α and one non-dimensional oscillatory rate: p̂ = p_osc b/2V → dCY dCl dCn,
+// q̂ = q_osc c̄/2V → dCX dCZ dCm, r̂ = r_osc b/2V → dCY dCl dCn.
+struct GtmT2OscillationTables {
+  std::string_view roll_csv;
+  std::string_view pitch_csv;
+  std::string_view yaw_csv;
+};
+
+// What the rig and the steady-spin predictor see: no rate terms beyond Ω̄ (a rotary
+// balance turns steadily, so its oscillatory rates are zero by construction).
 std::shared_ptr<const BuildupModel> make_gtm_t2_model(const GtmT2Tables& tables);
+
+// What the 6-DOF flies (seed 000, Eqs. 14–16): the model above plus the forced-
+// oscillation increments, read through FlowState's p_hat, q_hat, r_hat. The
+// simulation gives those only the oscillatory rates, so the rotary data and the
+// dynamic derivatives do not count the steady rotation twice. Beyond a table's
+// grid (α above 50° for pitch, 60° for yaw; |q̂| above 0.0075, …) GridTable holds
+// the edge value: the increment stops growing, it is never extrapolated.
+std::shared_ptr<const BuildupModel> make_gtm_t2_simulation_model(const GtmT2Tables& tables,
+                                                                 const GtmT2OscillationTables& oscillation);
 
 }  // namespace rotary::analysis
