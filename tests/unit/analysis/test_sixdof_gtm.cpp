@@ -1,0 +1,109 @@
+// The GTM T2 flown by the 6-DOF: the simulation model's forced-oscillation terms,
+// and a 30 s developed spin started on the mode the steady-spin predictor finds for
+// pro-spin controls.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <iostream>
+#include <sstream>
+
+#include "analysis/coefficient_table.hpp"
+#include "analysis/sixdof.hpp"
+#include "analysis/spin_prediction.hpp"
+#include "tests/support/gtm_models.hpp"
+
+using namespace rotary;
+using namespace rotary::analysis;
+
+namespace {
+
+std::vector<TestPoint> gtm_table(const std::string& name) {
+  const auto t = parse_coefficient_table(test::read_text(test::gtm_dir() / name));
+  std::vector<TestPoint> out;
+  for (const auto& r : t.rows) out.push_back(r.point);
+  return out;
+}
+
+struct Stats {
+  double mean = 0.0, min = 1e300, max = -1e300;
+  void add(double x, std::size_t n) {
+    mean += x / static_cast<double>(n);
+    min = std::min(min, x);
+    max = std::max(max, x);
+  }
+};
+
+}  // namespace
+
+// With zero oscillatory rates the simulation model is the predictor's model; the
+// rates add only the forced-oscillation increments (pitch damping: dCm < 0 for q̂ > 0).
+TEST(GtmSimulationModel, AddsOnlyTheForcedOscillationIncrements) {
+  const auto model = test::gtm_simulation_model();
+  FlowState s;
+  s.alpha_deg = 40.0;
+  s.beta_deg = -5.0;
+  s.omega_b_2v = 0.15;
+  s.controls = {-20.0, 0.0, -30.0};
+  ASSERT_EQ(model->terms().size(), 8u);
+  const auto steady = model->coefficients(s);
+  s.q_hat = 0.005;
+  const auto pitching = model->coefficients(s);
+  EXPECT_LT(pitching.cm, steady.cm);
+  EXPECT_DOUBLE_EQ(pitching.cl, steady.cl);  // the pitch table has no lateral outputs
+  s.q_hat = 0.0;
+  s.r_hat = 0.02;
+  EXPECT_NE(model->coefficients(s).cn, steady.cn);
+}
+
+// Pro-spin controls held (δe −20°, δa 0, δr −30°), full fuel at 1219.2 m, started on
+// the predicted stable right mode of rb_prospin_right.csv. The 6-DOF uses the
+// component tables (rb_prospin_right.csv was composed from them) plus dynamic
+// derivatives and the full tensor with Ixz, which the steady method leaves out, so
+// it need not sit exactly on the mode; what must hold is that it stays a developed
+// right spin at a spin's angle of attack.
+TEST(SixDofGtm, ProSpinControlsKeepTheAircraftInTheDevelopedRightSpin) {
+  SpinPredictionInputs pin{gtm_table("rb_prospin_right.csv"), test::gtm_reference(), test::gtm_full_fuel()};
+  const SpinPrediction pred = predict_spins(pin);
+  const auto mode = std::find_if(pred.modes.begin(), pred.modes.end(),
+                                 [](const SpinMode& m) { return m.direction == SpinDirection::right && m.stable; });
+  ASSERT_NE(mode, pred.modes.end());
+
+  SimulationInputs in;
+  in.reference = test::gtm_reference();
+  in.mass_case = test::gtm_full_fuel();
+  in.aero = test::gtm_simulation_model();
+  in.initial = initial_state_on_mode(*mode, in.reference, in.mass_case.altitude_m);
+  in.controls = ControlSchedule::held({-20.0, 0.0, -30.0});
+  in.duration_s = 30.0;
+  in.output_interval_s = 0.05;
+  const TimeHistory h = simulate(in);
+  ASSERT_EQ(h.rows.size(), 601u);
+  const auto& end = h.rows.back();
+  EXPECT_GT(end.omega_b_2v, 0.05);
+  EXPECT_GT(end.alpha_deg, 20.0);
+  EXPECT_LT(end.alpha_deg, 80.0);
+
+  std::vector<const TimeHistoryRow*> last;
+  for (const auto& r : h.rows) {
+    if (r.t_s >= in.duration_s - 5.0 - 1e-9) last.push_back(&r);
+  }
+  Stats alpha, beta, v, w;
+  for (const auto* r : last) {
+    alpha.add(r->alpha_deg, last.size());
+    beta.add(r->beta_deg, last.size());
+    v.add(r->velocity_m_s, last.size());
+    w.add(r->omega_b_2v, last.size());
+  }
+  std::ostringstream out;
+  out << "predicted mode: alpha " << mode->alpha_deg << " beta " << mode->beta_deg << " V " << mode->velocity_m_s
+      << " omega_b_2v " << mode->omega_b_2v << "\n6-DOF last 5 s (mean [min, max]): alpha " << alpha.mean << " ["
+      << alpha.min << ", " << alpha.max << "], beta " << beta.mean << " [" << beta.min << ", " << beta.max << "], V "
+      << v.mean << " [" << v.min << ", " << v.max << "], omega_b_2v " << w.mean << " [" << w.min << ", " << w.max
+      << "]; height lost " << h.rows.front().altitude_m - end.altitude_m << " m\n";
+  std::cout << out.str();
+  RecordProperty("alpha_mean_deg", std::to_string(alpha.mean));
+  RecordProperty("beta_mean_deg", std::to_string(beta.mean));
+  RecordProperty("velocity_mean_m_s", std::to_string(v.mean));
+  RecordProperty("omega_b_2v_mean", std::to_string(w.mean));
+}
