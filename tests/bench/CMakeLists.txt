@@ -21,3 +21,8 @@ add_executable(rotary_bench_predictor bench_predictor.cpp)
 target_link_libraries(rotary_bench_predictor PRIVATE rotary::analysis benchmark::benchmark)
 target_compile_definitions(rotary_bench_predictor PRIVATE ROTARY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 rotary_configure_test_target(rotary_bench_predictor)
+
+add_executable(rotary_bench_sixdof bench_sixdof.cpp)
+target_link_libraries(rotary_bench_sixdof PRIVATE rotary::analysis benchmark::benchmark)
+target_compile_definitions(rotary_bench_sixdof PRIVATE ROTARY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+rotary_configure_test_target(rotary_bench_sixdof)

@@ -1,0 +1,57 @@
+// The 6-DOF with the GTM T2 simulation model (static, rotary, control and forced-
+// oscillation tables), RK4 at 120 Hz, a developed pro-spin right spin started on the
+// predicted mode. Reported: simulated seconds per wall-clock second (goal ≥ 3000).
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+
+#include "analysis/coefficient_table.hpp"
+#include "analysis/sixdof.hpp"
+#include "analysis/spin_prediction.hpp"
+#include "tests/support/gtm_models.hpp"
+
+using namespace rotary::analysis;
+
+namespace {
+
+SimulationInputs gtm_spin(double duration_s) {
+  const auto table = parse_coefficient_table(rotary::test::read_text(rotary::test::gtm_dir() / "rb_prospin_right.csv"));
+  SpinPredictionInputs pin;
+  for (const auto& r : table.rows) pin.points.push_back(r.point);
+  pin.reference = rotary::test::gtm_reference();
+  pin.mass_case = rotary::test::gtm_full_fuel();
+  const auto modes = predict_spins(pin).modes;
+  const auto mode = std::find_if(modes.begin(), modes.end(),
+                                 [](const SpinMode& m) { return m.direction == SpinDirection::right && m.stable; });
+  if (mode == modes.end()) throw std::runtime_error("no stable right mode");
+  SimulationInputs in;
+  in.reference = pin.reference;
+  in.mass_case = pin.mass_case;
+  in.aero = rotary::test::gtm_simulation_model();
+  in.initial = initial_state_on_mode(*mode, in.reference, in.mass_case.altitude_m);
+  in.controls = ControlSchedule::held({-20.0, 0.0, -30.0});
+  in.duration_s = duration_s;
+  in.output_interval_s = 0.05;
+  return in;
+}
+
+void BM_SixDofGtmRk4At120Hz(benchmark::State& state) {
+  const SimulationInputs in = gtm_spin(30.0);
+  double simulated_s = 0.0;
+  for (auto _ : state) {
+    const TimeHistory h = simulate(in);
+    benchmark::DoNotOptimize(h.rows.back().alpha_deg);
+    simulated_s += in.duration_s;
+  }
+  // Seconds of flight per second of the benchmark's (wall-clock) time.
+  state.counters["x_real_time"] = benchmark::Counter(simulated_s, benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_SixDofGtmRk4At120Hz)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Repetitions(5)
+    ->ReportAggregatesOnly(true);
+
+}  // namespace
+
+BENCHMARK_MAIN();
