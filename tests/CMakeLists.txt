@@ -10,6 +10,7 @@ add_executable(rotary_analysis_tests
   unit/analysis/test_grid_and_buildup.cpp
   unit/analysis/test_sixdof.cpp
   unit/analysis/test_sixdof_gtm.cpp
+  unit/analysis/test_sixdof_spin.cpp
   unit/analysis/test_spin_prediction.cpp
   unit/analysis/test_validation.cpp)
 target_link_libraries(rotary_analysis_tests PRIVATE rotary::analysis GTest::gtest_main)
