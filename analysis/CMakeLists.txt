@@ -7,6 +7,7 @@ add_library(rotary_analysis
   coefficients.cpp
   coefficient_table.cpp
   csv_reader.cpp
+  glide_trim.cpp
   grid_table.cpp
   gtm_t2_model.cpp
   number_text.cpp

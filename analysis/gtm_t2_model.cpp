@@ -1,5 +1,8 @@
 #include "analysis/gtm_t2_model.hpp"
 
+#include <array>
+#include <utility>
+
 namespace rotary::analysis {
 namespace {
 
@@ -15,6 +18,28 @@ std::vector<BuildupTerm> gtm_t2_terms(const GtmT2Tables& t) {
   return terms;
 }
 
+// A term over (α, rate) minus its value at rate 0 for the same α. Evaluating at the
+// grid nodes is exact, so the result has the same grid and is zero on the rate-0 line.
+BuildupTerm without_zero_rate_offset(BuildupTerm t) {
+  const std::vector<double>& alphas = t.table.axis(0);
+  const std::vector<double>& rates = t.table.axis(1);
+  const std::size_t n_out = t.table.outputs();
+  std::vector<double> values;
+  values.reserve(alphas.size() * rates.size() * n_out);
+  std::vector<double> at(n_out), at_zero(n_out);
+  for (const double a : alphas) {
+    const std::array<double, 2> zero{a, 0.0};
+    t.table.evaluate(zero, at_zero);
+    for (const double w : rates) {
+      const std::array<double, 2> x{a, w};
+      t.table.evaluate(x, at);
+      for (std::size_t k = 0; k < n_out; ++k) values.push_back(at[k] - at_zero[k]);
+    }
+  }
+  t.table = GridTable({alphas, rates}, n_out, std::move(values));
+  return t;
+}
+
 }  // namespace
 
 std::shared_ptr<const BuildupModel> make_gtm_t2_model(const GtmT2Tables& t) {
@@ -22,13 +47,21 @@ std::shared_ptr<const BuildupModel> make_gtm_t2_model(const GtmT2Tables& t) {
 }
 
 std::shared_ptr<const BuildupModel> make_gtm_t2_simulation_model(const GtmT2Tables& t,
-                                                                 const GtmT2OscillationTables& osc) {
+                                                                 const GtmT2OscillationTables& osc,
+                                                                 OscillationOffsets offsets) {
   std::vector<BuildupTerm> terms = gtm_t2_terms(t);
   // Each CSV names its axes (alpha_deg, p_hat | q_hat | r_hat), so the term reads
   // the right FlowState field without being told here.
-  terms.push_back(parse_buildup_term(osc.roll_csv, 2, "roll rate (forced oscillation)"));
-  terms.push_back(parse_buildup_term(osc.pitch_csv, 2, "pitch rate (forced oscillation)"));
-  terms.push_back(parse_buildup_term(osc.yaw_csv, 2, "yaw rate (forced oscillation)"));
+  const std::array<std::pair<std::string_view, const char*>, 3> tables = {{
+      {osc.roll_csv, "roll rate (forced oscillation)"},
+      {osc.pitch_csv, "pitch rate (forced oscillation)"},
+      {osc.yaw_csv, "yaw rate (forced oscillation)"},
+  }};
+  for (const auto& [csv, name] : tables) {
+    BuildupTerm term = parse_buildup_term(csv, 2, name);
+    if (offsets == OscillationOffsets::removed) term = without_zero_rate_offset(std::move(term));
+    terms.push_back(std::move(term));
+  }
   return std::make_shared<const BuildupModel>(std::move(terms));
 }
 

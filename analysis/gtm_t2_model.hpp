@@ -30,13 +30,22 @@ struct GtmT2OscillationTables {
 // balance turns steadily, so its oscillatory rates are zero by construction).
 std::shared_ptr<const BuildupModel> make_gtm_t2_model(const GtmT2Tables& tables);
 
+// The forced-oscillation tables are polynomial fits and are not zero at zero rate:
+// at high α the roll table gives dCY ≈ −0.01…−0.026 at p̂ = 0, the yaw table
+// dCY ≈ −0.02 at r̂ = 0, the pitch table dCm ≈ −0.01…−0.038 at q̂ = 0 (α 35–50°).
+// Seed 000 adds dynamic derivatives times the oscillatory rates only, so by default
+// each table's zero-rate value is taken off at every α (then in a steady rotation the
+// 6-DOF sees exactly the rotary-balance model the predictor sees).
+enum class OscillationOffsets { removed, as_tabulated };
+
 // What the 6-DOF flies (seed 000, Eqs. 14–16): the model above plus the forced-
 // oscillation increments, read through FlowState's p_hat, q_hat, r_hat. The
 // simulation gives those only the oscillatory rates, so the rotary data and the
 // dynamic derivatives do not count the steady rotation twice. Beyond a table's
 // grid (α above 50° for pitch, 60° for yaw; |q̂| above 0.0075, …) GridTable holds
 // the edge value: the increment stops growing, it is never extrapolated.
-std::shared_ptr<const BuildupModel> make_gtm_t2_simulation_model(const GtmT2Tables& tables,
-                                                                 const GtmT2OscillationTables& oscillation);
+std::shared_ptr<const BuildupModel> make_gtm_t2_simulation_model(
+    const GtmT2Tables& tables, const GtmT2OscillationTables& oscillation,
+    OscillationOffsets offsets = OscillationOffsets::removed);
 
 }  // namespace rotary::analysis

@@ -38,6 +38,15 @@ Mat3 to_mat(const std::array<double, 9>& a) {
 
 }  // namespace
 
+BodyCoefficients coefficients_about_cg(const AeroModel& aero, const FlowState& flow, const ReferenceGeometry& ref,
+                                       const MassCase& mass_case) {
+  BodyCoefficients k = aero.coefficients(flow);
+  const double delta = mass_case.cg_x_frac_chord - ref.mrc_x_frac_chord;
+  k.cm -= delta * k.cz;
+  k.cn += delta * (ref.chord_m / ref.span_m) * k.cy;
+  return k;
+}
+
 ControlSchedule::ControlSchedule(std::vector<ControlKnot> knots) : knots_(std::move(knots)) {
   for (std::size_t i = 1; i < knots_.size(); ++i) {
     if (!(knots_[i].t_s > knots_[i - 1].t_s)) throw std::invalid_argument("control schedule: times must increase");
@@ -106,11 +115,7 @@ FlightCondition SixDofSystem::condition(const SixDofState& x, double t_s) const 
   c.flow.p_hat = (omega.x() - omega_f * cb * ca) * ref.span_m / (2.0 * speed);
   c.flow.q_hat = (omega.y() - omega_f * sb) * ref.chord_m / (2.0 * speed);
   c.flow.r_hat = (omega.z() - omega_f * cb * sa) * ref.span_m / (2.0 * speed);
-  BodyCoefficients k = p_.aero->coefficients(c.flow);
-  // The tables are about the MRC; the body turns about its cg (DESIGN.md).
-  const double delta = p_.mass_case.cg_x_frac_chord - ref.mrc_x_frac_chord;
-  k.cm -= delta * k.cz;
-  k.cn += delta * (ref.chord_m / ref.span_m) * k.cy;
+  const BodyCoefficients k = coefficients_about_cg(*p_.aero, c.flow, ref, p_.mass_case);
   c.coefficients = k;
   const double qs = 0.5 * c.density_kg_m3 * speed * speed * ref.area_m2;
   c.aero_force_n = {qs * k.cx, qs * k.cy, qs * k.cz};

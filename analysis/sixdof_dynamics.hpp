@@ -81,6 +81,12 @@ struct FlightCondition {
   double load_factor = 0.0;  // −Z_aero / weight: what a z accelerometer at the cg reads, in g
 };
 
+// The model's coefficients (about the MRC) moved to the cg, as the steady-spin
+// predictor moves them (DESIGN.md): Cm_cg = Cm − Δ·CZ, Cn_cg = Cn + Δ·(c̄/b)·CY with
+// Δ = x_cg − x_mrc in chord fractions; a shift along x leaves Cl unchanged.
+BodyCoefficients coefficients_about_cg(const AeroModel& aero, const FlowState& flow, const ReferenceGeometry& reference,
+                                       const MassCase& mass_case);
+
 class SixDofSystem {
  public:
   explicit SixDofSystem(SixDofParameters p);  // throws std::invalid_argument on an unusable mass case

@@ -23,6 +23,17 @@ inline std::shared_ptr<const analysis::BuildupModel> gtm_simulation_model() {
   return model;
 }
 
+// The predictor-facing composition (no forced-oscillation terms), from the same files.
+inline std::shared_ptr<const analysis::BuildupModel> gtm_predictor_model() {
+  static const std::string s = read_text(gtm_dir() / "static.csv");
+  static const std::string r = read_text(gtm_dir() / "rotary_increment.csv");
+  static const std::string e = read_text(gtm_dir() / "elevator_increment.csv");
+  static const std::string u = read_text(gtm_dir() / "rudder_increment.csv");
+  static const std::string a = read_text(gtm_dir() / "right_aileron_increment.csv");
+  static const auto model = analysis::make_gtm_t2_model({s, r, e, u, a});
+  return model;
+}
+
 inline analysis::ReferenceGeometry gtm_reference() { return {2.08751424, 0.5482951614720001, 0.27898344, 0.25}; }
 
 inline analysis::MassCase gtm_full_fuel() {

@@ -8,7 +8,9 @@
 #include <iostream>
 #include <sstream>
 
+#include "analysis/atmosphere.hpp"
 #include "analysis/coefficient_table.hpp"
+#include "analysis/glide_trim.hpp"
 #include "analysis/sixdof.hpp"
 #include "analysis/spin_prediction.hpp"
 #include "tests/support/gtm_models.hpp"
@@ -36,10 +38,24 @@ struct Stats {
 
 }  // namespace
 
-// With zero oscillatory rates the simulation model is the predictor's model; the
-// rates add only the forced-oscillation increments (pitch damping: dCm < 0 for q̂ > 0).
+// With zero oscillatory rates the simulation model is the predictor's model (the
+// tables' zero-rate offsets removed); the rates add only the forced-oscillation
+// increments (pitch damping: dCm < 0 for q̂ > 0).
 TEST(GtmSimulationModel, AddsOnlyTheForcedOscillationIncrements) {
   const auto model = test::gtm_simulation_model();
+  const auto predictor = test::gtm_predictor_model();
+  for (double a : {6.0, 37.0, 45.0, 72.0}) {
+    for (double w : {0.0, 0.12, -0.3}) {
+      FlowState f;
+      f.alpha_deg = a;
+      f.beta_deg = 4.0;
+      f.omega_b_2v = w;
+      f.controls = {-20.0, 5.0, -30.0};
+      const auto x = model->coefficients(f).as_array();
+      const auto y = predictor->coefficients(f).as_array();
+      for (std::size_t k = 0; k < x.size(); ++k) EXPECT_NEAR(x[k], y[k], 1e-15) << a << " " << w << " " << k;
+    }
+  }
   FlowState s;
   s.alpha_deg = 40.0;
   s.beta_deg = -5.0;
@@ -106,4 +122,48 @@ TEST(SixDofGtm, ProSpinControlsKeepTheAircraftInTheDevelopedRightSpin) {
   RecordProperty("beta_mean_deg", std::to_string(beta.mean));
   RecordProperty("velocity_mean_m_s", std::to_string(v.mean));
   RecordProperty("omega_b_2v_mean", std::to_string(w.mean));
+}
+
+// The glide trim is an equilibrium of the 6-DOF: flown from it at a fixed density
+// (so that nothing changes with height) the state must not move beyond what the
+// trim's 1e-10 residuals can start. At 40 m/s the GTM is well above its ~26 m/s stall.
+TEST(SixDofGtm, AGlideTrimIsAnEquilibriumOfTheSixDof) {
+  GlideTrimInputs t;
+  t.reference = test::gtm_reference();
+  t.mass_case = test::gtm_full_fuel();
+  t.aero = test::gtm_simulation_model();
+  t.velocity_m_s = 40.0;
+  t.altitude_m = 1219.2;
+  t.fixed_density_kg_m3 = isa(1219.2).density_kg_m3;
+  const auto trim = trim_glide(t);
+  ASSERT_TRUE(trim);
+  EXPECT_GT(trim->alpha_deg, 0.0);
+  EXPECT_LT(trim->alpha_deg, 12.0);
+  EXPECT_LT(trim->gamma_deg, 0.0);
+  // The force balance: lift and drag resolve the weight along and across the path.
+  const double qs = 0.5 * *t.fixed_density_kg_m3 * 40.0 * 40.0 * t.reference.area_m2;
+  const double weight = t.mass_case.mass_kg * standard_gravity_m_s2;
+  EXPECT_NEAR(qs * trim->c_lift, weight * std::cos(trim->gamma_deg * M_PI / 180.0), 1e-8 * weight);
+  EXPECT_NEAR(qs * trim->c_drag, -weight * std::sin(trim->gamma_deg * M_PI / 180.0), 1e-8 * weight);
+
+  SimulationInputs in;
+  in.reference = t.reference;
+  in.mass_case = t.mass_case;
+  in.aero = t.aero;
+  in.initial = initial_state_from_trim(*trim, t);
+  in.controls = ControlSchedule::held({trim->de_deg, 0.0, 0.0});
+  in.fixed_density_kg_m3 = t.fixed_density_kg_m3;
+  in.duration_s = 10.0;
+  in.output_interval_s = 0.5;
+  const TimeHistory h = simulate(in);
+  for (const auto& r : h.rows) {
+    EXPECT_NEAR(r.alpha_deg, trim->alpha_deg, 1e-6) << r.t_s;
+    EXPECT_NEAR(r.velocity_m_s, 40.0, 1e-6) << r.t_s;
+    EXPECT_NEAR(r.theta_deg, trim->theta_deg, 1e-6) << r.t_s;
+    EXPECT_NEAR(r.phi_deg, 0.0, 1e-9) << r.t_s;
+  }
+  // −Z_aero/W = (L cosα + D sinα)/W = cos(α + γ) = cos θ in the glide.
+  EXPECT_NEAR(h.rows.back().load_factor, std::cos(trim->theta_deg * M_PI / 180.0), 1e-8);
+  std::cout << "GTM glide trim at 40 m/s: alpha " << trim->alpha_deg << " de " << trim->de_deg << " gamma "
+            << trim->gamma_deg << " (" << trim->iterations << " Newton steps)\n";
 }
