@@ -9,7 +9,6 @@
 #include <boost/numeric/odeint.hpp>
 #pragma GCC diagnostic pop
 #include <cmath>
-#include <functional>
 #include <stdexcept>
 
 namespace rotary::analysis {
@@ -62,6 +61,45 @@ TimeHistoryRow make_row(const SixDofSystem& sys, const SixDofState& x, double t_
   r.quaternion = {q.w(), q.x(), q.y(), q.z()};
   r.quaternion_norm_error = raw.norm() - 1.0;
   return r;
+}
+
+// Thrown by an observer to stop Odeint at the first non-finite state.
+struct NotFinite {
+  double t_s;
+};
+
+void require_finite(const SixDofState& x, double t_s) {
+  if (!std::all_of(x.begin(), x.end(), [](double v) { return std::isfinite(v); })) throw NotFinite{t_s};
+}
+
+// Odeint copies the system it is given; a lambda holding a reference keeps that
+// copy to one pointer (SixDofSystem itself holds the schedule and the model).
+auto rhs_of(const SixDofSystem& sys) {
+  return [&sys](const SixDofState& x, SixDofState& dxdt, double t) { sys(x, dxdt, t); };
+}
+
+std::size_t run_rk4(const SimulationInputs& in, const SixDofSystem& sys, SixDofState& x, TimeHistory& h) {
+  // Odeint observes every step; keep every n-th, n the output interval in steps.
+  const auto every = std::max<std::size_t>(1, static_cast<std::size_t>(std::lround(in.output_interval_s / in.step_s)));
+  std::size_t seen = 0;
+  const auto observe = [&](const SixDofState& s, double t) {
+    require_finite(s, t);
+    if (seen++ % every == 0) h.rows.push_back(make_row(sys, s, t));
+  };
+  return odeint::integrate_const(odeint::runge_kutta4<SixDofState>(), rhs_of(sys), x, 0.0, in.duration_s, in.step_s,
+                                 observe);
+}
+
+std::size_t run_dopri5(const SimulationInputs& in, const SixDofSystem& sys, SixDofState& x, TimeHistory& h) {
+  // Dense output: the stepper takes the steps its error control allows and the
+  // observer gets the state interpolated at each output time.
+  auto stepper =
+      odeint::make_dense_output(in.abs_tolerance, in.rel_tolerance, odeint::runge_kutta_dopri5<SixDofState>());
+  const auto observe = [&](const SixDofState& s, double t) {
+    require_finite(s, t);
+    h.rows.push_back(make_row(sys, s, t));
+  };
+  return odeint::integrate_const(stepper, rhs_of(sys), x, 0.0, in.duration_s, in.output_interval_s, observe);
 }
 
 void check(const SimulationInputs& in) {
@@ -126,27 +164,13 @@ TimeHistory simulate(const SimulationInputs& in) {
   check(in);
   const SixDofSystem sys(
       {in.reference, in.mass_case, in.aero, in.filter_time_constant_s, in.controls, in.fixed_density_kg_m3});
-  const auto rhs = [&sys](const SixDofState& x, SixDofState& dxdt, double t) { sys(x, dxdt, t); };
   SixDofState x = initial_vector(in.initial);
   TimeHistory h;
   h.rows.reserve(static_cast<std::size_t>(in.duration_s / in.output_interval_s) + 2);
-  if (in.stepper == Stepper::rk4) {
-    // Odeint observes every step; keep every n-th, n the output interval in steps.
-    const auto every =
-        std::max<std::size_t>(1, static_cast<std::size_t>(std::lround(in.output_interval_s / in.step_s)));
-    std::size_t seen = 0;
-    const auto observe = [&](const SixDofState& s, double t) {
-      if (seen++ % every == 0) h.rows.push_back(make_row(sys, s, t));
-    };
-    h.steps =
-        odeint::integrate_const(odeint::runge_kutta4<SixDofState>(), rhs, x, 0.0, in.duration_s, in.step_s, observe);
-  } else {
-    // Dense output: the stepper takes the steps its error control allows and the
-    // observer gets the state interpolated at each output time.
-    auto stepper =
-        odeint::make_dense_output(in.abs_tolerance, in.rel_tolerance, odeint::runge_kutta_dopri5<SixDofState>());
-    const auto observe = [&](const SixDofState& s, double t) { h.rows.push_back(make_row(sys, s, t)); };
-    h.steps = odeint::integrate_const(stepper, rhs, x, 0.0, in.duration_s, in.output_interval_s, observe);
+  try {
+    h.steps = in.stepper == Stepper::rk4 ? run_rk4(in, sys, x, h) : run_dopri5(in, sys, x, h);
+  } catch (const NotFinite& e) {
+    h.diverged_at_s = e.t_s;
   }
   return h;
 }

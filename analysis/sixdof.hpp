@@ -84,10 +84,14 @@ struct TimeHistoryRow {
 struct TimeHistory {
   std::vector<TimeHistoryRow> rows;
   std::size_t steps = 0;  // as Odeint's integrate_const counts them
+  // Set when the state stopped being finite (a model returning NaN, a divergence):
+  // the time of the first bad output; the rows end before it.
+  std::optional<double> diverged_at_s;
 };
 
 // Throws std::invalid_argument on inputs that cannot be integrated (non-positive
-// step, duration or output interval, unusable mass case, no aero model).
+// step, duration or output interval, unusable mass case, no aero model). The
+// ground is not modelled: the flat earth and ISA go on below altitude 0.
 TimeHistory simulate(const SimulationInputs& in);
 
 // The integrated state for an initial state (for tests and callers of SixDofSystem).

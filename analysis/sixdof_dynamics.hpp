@@ -68,6 +68,13 @@ struct SixDofParameters {
 };
 
 // Everything the derivative and the recorded history need, at one (state, t).
+// The flow state goes to the model unclipped; what happens beyond a table's grid
+// is the model's policy. GTM's tables (GridTable) hold each coordinate at the
+// nearest edge: α above 85° (static) or 90° (rotary) reads the last tested α, |β|
+// above 45° and |Ω̄| above 0.5 the edge values, oscillatory rates beyond the forced-
+// oscillation amplitudes the edge increments. Nothing is extrapolated, so a motion
+// far outside the tested envelope is flown on frozen aerodynamics: the history is
+// then qualitative at best.
 struct FlightCondition {
   double velocity_m_s = 0.0;
   double alpha_rad = 0.0;

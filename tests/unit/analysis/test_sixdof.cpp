@@ -169,3 +169,66 @@ TEST(SixDof, DragOnlyBodyFallsAtItsTerminalVelocity) {
   std::cout << "drag only: V " << end.velocity_m_s << " m/s, terminal " << terminal << " m/s, relative error "
             << (end.velocity_m_s - terminal) / terminal << " (predicted lag " << lag / terminal << ")\n";
 }
+
+// On a mode: V along NED down, ω along V with |ω| = 2VΩ̄/b, the filter at that Ω.
+TEST(SixDof, AnInitialStateOnAModeFallsStraightDownSpinningAboutItsVelocity) {
+  SpinMode m;
+  m.alpha_deg = 40.0;
+  m.beta_deg = -6.0;
+  m.omega_b_2v = 0.15;
+  m.velocity_m_s = 30.0;
+  const ReferenceGeometry ref{2.0, 0.5, 0.25, 0.25};
+  const InitialState s = initial_state_on_mode(m, ref, 1000.0, 70.0);
+  const SixDofState x = initial_vector(s);
+  const Eigen::Quaterniond q(x[sx::q0], x[sx::q1], x[sx::q2], x[sx::q3]);
+  const Eigen::Vector3d v_body(x[sx::u_m_s], x[sx::v_m_s], x[sx::w_m_s]);
+  const Eigen::Vector3d w_body(x[sx::p_rad_s], x[sx::q_rad_s], x[sx::r_rad_s]);
+  const Eigen::Vector3d v_ned = q.toRotationMatrix() * v_body;
+  EXPECT_NEAR(v_ned.x(), 0.0, 1e-12);
+  EXPECT_NEAR(v_ned.y(), 0.0, 1e-12);
+  EXPECT_NEAR(v_ned.z(), 30.0, 1e-12);
+  const double omega = 2.0 * 30.0 * 0.15 / 2.0;
+  EXPECT_NEAR((w_body - omega * v_body / 30.0).norm(), 0.0, 1e-12);
+  EXPECT_NEAR(x[sx::omega_filtered_rad_s], omega, 1e-12);
+  EXPECT_NEAR(std::atan2(v_body.z(), v_body.x()) / deg, 40.0, 1e-12);
+  EXPECT_NEAR(std::asin(v_body.y() / 30.0) / deg, -6.0, 1e-12);
+  EXPECT_NEAR(s.psi_deg, 70.0, 0.0);
+  EXPECT_NEAR(-x[sx::down_m], 1000.0, 0.0);
+}
+
+namespace {
+
+class NanAfter final : public AeroModel {
+ public:
+  [[nodiscard]] BodyCoefficients coefficients(const FlowState& s) const override {
+    return {s.alpha_deg > 45.0 ? std::nan("") : 0.0, 0, 0, 0, 0, 0};
+  }
+};
+
+}  // namespace
+
+TEST(SixDof, RejectsUnusableInputsAndStopsAtANonFiniteState) {
+  SimulationInputs in = torque_free(Stepper::rk4);
+  in.step_s = 0.0;
+  EXPECT_THROW(simulate(in), std::invalid_argument);
+  in = torque_free(Stepper::rk4);
+  in.mass_case.ixz_kg_m2 = 5.0;  // Ixz² > Ix·Iz: no body has that tensor
+  EXPECT_THROW(simulate(in), std::invalid_argument);
+  in = torque_free(Stepper::rk4);
+  in.aero = nullptr;
+  EXPECT_THROW(simulate(in), std::invalid_argument);
+
+  // Level, falling from 10 m/s forward flight: α passes 45° and the model fails.
+  in = torque_free(Stepper::rk4);
+  in.aero = std::make_shared<const NanAfter>();
+  in.initial = InitialState{};
+  in.initial.altitude_m = 1000.0;
+  in.initial.velocity_m_s = 10.0;
+  in.duration_s = 10.0;
+  const TimeHistory h = simulate(in);
+  ASSERT_TRUE(h.diverged_at_s);
+  // tan α = g t / 10 reaches 1 at about 1.02 s.
+  EXPECT_NEAR(*h.diverged_at_s, 10.0 / standard_gravity_m_s2, 0.02);
+  EXPECT_LT(h.rows.back().t_s, *h.diverged_at_s);
+  EXPECT_GT(h.rows.back().alpha_deg, 40.0);
+}
