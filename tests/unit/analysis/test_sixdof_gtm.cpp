@@ -111,12 +111,22 @@ TEST(SixDofGtm, ProSpinControlsKeepTheAircraftInTheDevelopedRightSpin) {
     v.add(r->velocity_m_s, last.size());
     w.add(r->omega_b_2v, last.size());
   }
+  // Turns from the unwrapped heading, as Table A2 counts them (seed 001).
+  double turned_deg = 0.0;
+  for (std::size_t i = 1; i < last.size(); ++i) {
+    turned_deg += std::remainder(last[i]->psi_deg - last[i - 1]->psi_deg, 360.0);
+  }
+  const double turns = turned_deg / 360.0;
+  const double window_s = last.back()->t_s - last.front()->t_s;
+  const double height_lost_m = last.front()->altitude_m - last.back()->altitude_m;
+  EXPECT_GT(turns, 1.0);  // a right spin turns clockwise seen from above: ψ grows
   std::ostringstream out;
   out << "predicted mode: alpha " << mode->alpha_deg << " beta " << mode->beta_deg << " V " << mode->velocity_m_s
       << " omega_b_2v " << mode->omega_b_2v << "\n6-DOF last 5 s (mean [min, max]): alpha " << alpha.mean << " ["
       << alpha.min << ", " << alpha.max << "], beta " << beta.mean << " [" << beta.min << ", " << beta.max << "], V "
       << v.mean << " [" << v.min << ", " << v.max << "], omega_b_2v " << w.mean << " [" << w.min << ", " << w.max
-      << "]; height lost " << h.rows.front().altitude_m - end.altitude_m << " m\n";
+      << "]; " << window_s / turns << " s/turn (mode " << mode->turn_period_s << "), " << height_lost_m / turns
+      << " m/turn (mode " << mode->height_loss_per_turn_m << ")\n";
   std::cout << out.str();
   RecordProperty("alpha_mean_deg", std::to_string(alpha.mean));
   RecordProperty("beta_mean_deg", std::to_string(beta.mean));

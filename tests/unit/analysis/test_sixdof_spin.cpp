@@ -139,3 +139,37 @@ TEST(SixDofSpin, StartedNearAKnownSteadySpinItConverges) {
               << " V " << r.velocity_m_s << "\n";
   }
 }
+
+// The manufactured model is smooth, so the fixed-step RK4 must show its order:
+// halving the step divides the global error by 2⁴ = 16 (asymptotically; 10–22 allows
+// for the next-order term at these steps). The reference is dopri5 at 1e-12.
+TEST(SixDofSpin, Rk4ConvergesAtFourthOrderOnASmoothModel) {
+  const SpinDesign d;
+  SimulationInputs in = spin_inputs(d);
+  SpinMode off;
+  off.alpha_deg = d.alpha0_deg + 5.0;
+  off.beta_deg = 3.0;
+  off.omega_b_2v = 0.85 * d.omega_b_2v0;
+  off.velocity_m_s = 0.9 * d.velocity0_m_s;
+  in.initial = initial_state_on_mode(off, d.reference, 1219.2);
+  in.duration_s = 5.0;
+  in.output_interval_s = 0.5;
+  in.stepper = Stepper::dopri5;
+  in.abs_tolerance = 1e-12;
+  in.rel_tolerance = 1e-12;
+  const TimeHistory ref = simulate(in);
+  const auto error_at = [&](double step_s) {
+    in.stepper = Stepper::rk4;
+    in.step_s = step_s;
+    const TimeHistory h = simulate(in);
+    const auto& a = h.rows.back();
+    const auto& b = ref.rows.back();
+    return std::abs(a.alpha_deg - b.alpha_deg) + std::abs(a.beta_deg - b.beta_deg) + std::abs(a.p_rad_s - b.p_rad_s) +
+           std::abs(a.q_rad_s - b.q_rad_s) + std::abs(a.r_rad_s - b.r_rad_s);
+  };
+  const double coarse = error_at(1.0 / 30.0);
+  const double fine = error_at(1.0 / 60.0);
+  EXPECT_GT(coarse / fine, 10.0) << coarse << " " << fine;
+  EXPECT_LT(coarse / fine, 22.0) << coarse << " " << fine;
+  std::cout << "rk4 error at 30 Hz " << coarse << ", at 60 Hz " << fine << ", ratio " << coarse / fine << "\n";
+}
