@@ -7,9 +7,12 @@ add_library(rotary_analysis
   coefficients.cpp
   coefficient_table.cpp
   csv_reader.cpp
+  glide_trim.cpp
   grid_table.cpp
   gtm_t2_model.cpp
   number_text.cpp
+  sixdof.cpp
+  sixdof_dynamics.cpp
   spin_grid.cpp
   spin_metrics.cpp
   spin_prediction.cpp

@@ -8,6 +8,9 @@ add_executable(rotary_analysis_tests
   unit/analysis/test_coefficients.cpp
   unit/analysis/test_csv_reader.cpp
   unit/analysis/test_grid_and_buildup.cpp
+  unit/analysis/test_sixdof.cpp
+  unit/analysis/test_sixdof_gtm.cpp
+  unit/analysis/test_sixdof_spin.cpp
   unit/analysis/test_spin_metrics.cpp
   unit/analysis/test_spin_prediction.cpp
   unit/analysis/test_spin_test_card.cpp
