@@ -19,6 +19,7 @@ add_library(rotary_api
   handlers_import.cpp
   handlers_predictions.cpp
   handlers_runs.cpp
+  handlers_simulations.cpp
   handlers_system.cpp
   http_types.cpp
   json_codec.cpp
@@ -27,10 +28,11 @@ add_library(rotary_api
   problem.cpp
   router.cpp
   routes.cpp
+  simulation_request.cpp
   url.cpp)
 add_library(rotary::api ALIAS rotary_api)
 target_include_directories(rotary_api PUBLIC "${PROJECT_SOURCE_DIR}")
 target_link_libraries(rotary_api
-  PUBLIC rotary::json_text rotary::store rotary::runs rotary::events rotary::analysis Boost::json spdlog::spdlog
+  PUBLIC rotary::json_text rotary::store rotary::runs rotary::simulations rotary::events rotary::analysis Boost::json spdlog::spdlog
   PRIVATE rotary_api_assets OpenSSL::Crypto)
 rotary_configure_target(rotary_api)

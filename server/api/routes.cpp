@@ -13,6 +13,7 @@ std::vector<Route> api_routes() {
   add_event_routes(routes);
   add_prediction_routes(routes);
   add_export_routes(routes);
+  add_simulation_routes(routes);
   return routes;
 }
 

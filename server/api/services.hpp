@@ -17,6 +17,9 @@ class PredictionService;
 namespace rotary::events {
 class EventHub;
 }
+namespace rotary::simulations {
+class SimulationService;
+}
 
 namespace rotary::api {
 
@@ -33,6 +36,7 @@ struct Services {
   runs::RunManager* runs = nullptr;
   events::EventHub* events = nullptr;
   runs::PredictionService* predictions = nullptr;
+  simulations::SimulationService* simulations = nullptr;
 };
 
 }  // namespace rotary::api

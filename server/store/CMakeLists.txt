@@ -6,6 +6,7 @@ add_library(rotary_store
   dataset_repository.cpp
   migrations.cpp
   run_repository.cpp
+  simulation_repository.cpp
   sqlite.cpp
   store.cpp
   token_repository.cpp)

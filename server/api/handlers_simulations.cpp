@@ -1,0 +1,147 @@
+// 6-DOF simulations: submit (queued for the worker pool), state and metrics, the
+// time history, and a spin test card evaluated against it.
+#include <boost/json/parse.hpp>
+
+#include "server/api/card_json.hpp"
+#include "server/api/handler_support.hpp"
+#include "server/api/json_input.hpp"
+#include "server/api/services.hpp"
+#include "server/api/simulation_request.hpp"
+#include "server/json/json_text.hpp"
+#include "server/simulations/history_codec.hpp"
+#include "server/store/simulation_repository.hpp"
+#include "server/store/store.hpp"
+
+namespace rotary::api {
+namespace {
+
+using store::Id;
+
+simulations::SimulationService& service(Services& s) {
+  if (s.simulations == nullptr) {
+    throw ApiError(503, "unavailable", "Service unavailable", "simulations are not available here");
+  }
+  return *s.simulations;
+}
+
+boost::json::object to_json(const store::SimulationRecord& r, bool with_request) {
+  boost::json::object o{{"id", r.id},
+                        {"aircraft_id", r.aircraft_id},
+                        {"state", r.state},
+                        {"rows", r.history_rows},
+                        {"created_at", r.created_at},
+                        {"started_at", r.started_at ? boost::json::value(*r.started_at) : nullptr},
+                        {"finished_at", r.finished_at ? boost::json::value(*r.finished_at) : nullptr},
+                        {"error", r.error ? boost::json::value(*r.error) : nullptr}};
+  o["metrics"] = r.metrics_json ? boost::json::parse(*r.metrics_json) : boost::json::value(nullptr);
+  if (with_request) o["request"] = boost::json::parse(r.request_json);
+  return o;
+}
+
+store::SimulationRecord require(store::Connection& c, Id id) {
+  auto r = store::find_simulation(c, id);
+  if (!r) throw not_found("simulation " + std::to_string(id) + " does not exist");
+  return *r;
+}
+
+Response submit(Services& s, const RouteContext& ctx) {
+  auto& sims = service(s);
+  const auto body = parse_json_body(ctx.http);
+  auto prepared = s.store.read([&](store::Connection& c) { return prepare_simulation(c, body); });
+  const std::string text = to_json_text(body);
+  Id id = 0;
+  try {
+    id = sims.submit(std::move(prepared), text,
+                     ctx.principal ? std::optional<Id>(ctx.principal->token_id) : std::nullopt);
+  } catch (const simulations::QueueFull& e) {
+    throw ApiError(503, "busy", "Too many simulations waiting", e.what()).with_header("retry-after", "5");
+  }
+  Response r = json_response(202, boost::json::object{{"id", id}, {"state", "queued"}});
+  r.with_header("location", "/api/v1/simulations/" + std::to_string(id));
+  return r;
+}
+
+Response list(Services& s, const RouteContext& ctx) {
+  std::int64_t limit = 50;
+  if (const auto q = ctx.query("limit")) {
+    try {
+      limit = std::stoll(std::string(*q));
+    } catch (const std::exception&) {
+      limit = 0;
+    }
+    if (limit < 1 || limit > 1000) throw invalid_field("limit", "must be from 1 to 1000");
+  }
+  return s.store.read([&](store::Connection& c) {
+    boost::json::array items;
+    for (const auto& r : store::list_simulations(c, limit)) items.push_back(to_json(r, false));
+    return json_response(200, boost::json::object{{"simulations", std::move(items)}});
+  });
+}
+
+Response show(Services& s, const RouteContext& ctx) {
+  const Id id = ctx.id("id");
+  return s.store.read([&](store::Connection& c) { return json_response(200, to_json(require(c, id), true)); });
+}
+
+// The completed simulation's rows; 409 while it is not.
+std::vector<simulations::HistoryRow> completed_rows(Services& s, Id id, store::SimulationRecord& rec) {
+  std::vector<std::uint8_t> bytes;
+  s.store.read([&](store::Connection& c) {
+    rec = require(c, id);
+    if (rec.state == "completed") bytes = store::simulation_history(c, id);
+  });
+  if (rec.state != "completed") {
+    throw conflict("simulation " + std::to_string(id) + " is " + rec.state + ", not completed",
+                   {{"state", rec.state}});
+  }
+  return simulations::unpack_history(bytes, rec.history_rows);
+}
+
+Response history(Services& s, const RouteContext& ctx) {
+  const Id id = ctx.id("id");
+  const std::string format(ctx.query("format").value_or("json"));
+  if (format != "json" && format != "csv") throw invalid_field("format", "must be json or csv");
+  store::SimulationRecord rec;
+  const auto rows = completed_rows(s, id, rec);
+  Response r;
+  if (format == "csv") {
+    r.content_type = "text/csv; charset=utf-8";
+    r.body = simulations::history_csv(rows);
+    r.with_header("content-disposition", "attachment; filename=\"simulation-" + std::to_string(id) + ".csv\"");
+  } else {
+    r.body = simulations::history_json(rows);
+  }
+  return r;
+}
+
+Response card(Services& s, const RouteContext& ctx) {
+  const Id id = ctx.id("id");
+  const auto body = parse_json_body(ctx.http);
+  const analysis::TestCard test_card = read_test_card(body);
+  store::SimulationRecord rec;
+  const auto rows = completed_rows(s, id, rec);
+  if (rows.size() < 2) throw conflict("simulation " + std::to_string(id) + " has too short a history to measure");
+  std::optional<double> recovery_at;
+  const auto request = boost::json::parse(rec.request_json);
+  if (const auto* t = request.as_object().if_contains("recovery_at_s")) recovery_at = t->to_number<double>();
+  const auto metrics = simulations::metrics_of(rows, recovery_at);
+  auto out = api::to_json(analysis::evaluate_card(test_card, metrics));
+  out["simulation_id"] = id;
+  return json_response(200, out);
+}
+
+}  // namespace
+
+void add_simulation_routes(std::vector<Route>& routes) {
+  const auto any = Permission::any_role();
+  const auto eng = Permission::only({role_engineer});
+  routes.push_back({Method::post, "/api/v1/simulations", eng, default_body_limit, "Queue a 6-DOF simulation", submit});
+  routes.push_back({Method::get, "/api/v1/simulations", any, 0, "Simulations, newest first (?limit=N)", list});
+  routes.push_back({Method::get, "/api/v1/simulations/{id}", any, 0, "A simulation: state, request, metrics", show});
+  routes.push_back({Method::get, "/api/v1/simulations/{id}/history", any, 0,
+                    "A completed simulation's time history (?format=json|csv)", history});
+  routes.push_back({Method::post, "/api/v1/simulations/{id}/card", any, default_body_limit,
+                    "Evaluate a spin test card against a completed simulation", card});
+}
+
+}  // namespace rotary::api

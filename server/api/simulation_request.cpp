@@ -1,0 +1,175 @@
+#include "server/api/simulation_request.hpp"
+
+#include <cmath>
+
+#include "analysis/glide_trim.hpp"
+#include "server/api/json_codec.hpp"
+#include "server/api/json_input.hpp"
+#include "server/api/problem.hpp"
+#include "server/runs/prediction_service.hpp"
+#include "server/store/aircraft_repository.hpp"
+#include "server/store/dataset_repository.hpp"
+
+namespace rotary::api {
+namespace {
+
+using store::Id;
+
+constexpr double max_duration_s = 600.0;
+constexpr double max_rows = 200'000;
+
+double bounded(FieldReader& r, std::string_view key, double fallback, double lo, double hi, const char* what) {
+  const double v = r.optional_number(key).value_or(fallback);
+  if (!(v >= lo && v <= hi)) throw invalid_field(r.path_of(key), std::string("must be ") + what);
+  return v;
+}
+
+analysis::MassCase mass_case_of(store::Connection& c, FieldReader& r, Id aircraft_id) {
+  if (const auto* inline_mc = r.optional_value("mass_case")) return read_mass_case(FieldReader(*inline_mc, "mass_case"));
+  const auto cases = store::list_mass_cases(c, aircraft_id);
+  if (const auto id = r.optional_integer("mass_case_id")) {
+    for (const auto& m : cases) {
+      if (m.id == *id) return m.mass_case;
+    }
+    throw invalid_field("mass_case_id", "aircraft " + std::to_string(aircraft_id) + " has no mass case " +
+                                            std::to_string(*id));
+  }
+  if (cases.size() == 1) return cases.front().mass_case;
+  throw invalid_field("mass_case_id", "aircraft " + std::to_string(aircraft_id) + " has " +
+                                          std::to_string(cases.size()) + " mass cases: say which");
+}
+
+analysis::AeroModelPtr aero_of(FieldReader& r) {
+  const auto* v = r.optional_value("aero");
+  if (v == nullptr) return simulations::gtm_t2_simulation_model();
+  FieldReader a(*v, "aero");
+  const std::string model = a.string("model");
+  a.finish();
+  if (model != "gtm-t2") throw invalid_field("aero.model", "must be gtm-t2 (the embedded GTM T2 database)");
+  return simulations::gtm_t2_simulation_model();
+}
+
+analysis::ControlSchedule controls_of(FieldReader& r, const analysis::ControlSetting& fallback) {
+  const auto* v = r.optional_value("controls");
+  if (v == nullptr) return analysis::ControlSchedule::held(fallback);
+  if (!v->is_array() || v->as_array().empty()) throw invalid_field("controls", "must be a non-empty array of knots");
+  std::vector<analysis::ControlKnot> knots;
+  const auto& arr = v->as_array();
+  for (std::size_t i = 0; i < arr.size(); ++i) {
+    FieldReader k(arr[i], "controls[" + std::to_string(i) + "]");
+    analysis::ControlKnot knot;
+    knot.t_s = k.number("t_s");
+    knot.controls = {bounded(k, "de_deg", 0.0, -90, 90, "within ±90"), bounded(k, "da_deg", 0.0, -90, 90, "within ±90"),
+                     bounded(k, "dr_deg", 0.0, -90, 90, "within ±90")};
+    k.finish();
+    if (!knots.empty() && !(knot.t_s > knots.back().t_s)) {
+      throw invalid_field(k.path_of("t_s"), "knots must be in increasing time");
+    }
+    knots.push_back(knot);
+  }
+  return analysis::ControlSchedule(std::move(knots));
+}
+
+analysis::InitialState initial_on_mode(store::Connection& c, FieldReader& i, const store::AircraftRecord& aircraft,
+                                       const analysis::MassCase& mc, analysis::ControlSetting& controls) {
+  const Id dataset = i.integer("dataset_id");
+  const std::string direction = i.optional_string("direction").value_or("right");
+  if (direction != "right" && direction != "left") throw invalid_field(i.path_of("direction"), "must be right or left");
+  const double altitude = bounded(i, "altitude_m", mc.altitude_m, -1000, 20000, "an altitude from -1000 to 20000 m");
+  const double psi = i.optional_number("psi_deg").value_or(0.0);
+  const auto d = store::find_dataset(c, dataset);
+  if (!d || d->aircraft_id != aircraft.id) {
+    throw invalid_field(i.path_of("dataset_id"), "aircraft " + std::to_string(aircraft.id) + " has no dataset " +
+                                                     std::to_string(dataset));
+  }
+  auto in = runs::prediction_inputs(c, dataset, mc);
+  if (!in) throw invalid_field(i.path_of("dataset_id"), "the dataset has no points");
+  in->mass_case.altitude_m = altitude;
+  const auto prediction = analysis::predict_spins(*in);
+  const auto want = direction == "right" ? analysis::SpinDirection::right : analysis::SpinDirection::left;
+  for (const auto& m : prediction.modes) {
+    if (m.direction != want || !m.stable) continue;
+    controls = d->controls;  // the dataset's controls, held, unless a schedule is given
+    return analysis::initial_state_on_mode(m, aircraft.reference, altitude, psi);
+  }
+  throw invalid_field(i.path_of("dataset_id"), "dataset " + std::to_string(dataset) + " has no stable " + direction +
+                                                   " spin with this mass case");
+}
+
+analysis::InitialState initial_trimmed(FieldReader& i, const store::AircraftRecord& aircraft,
+                                       const analysis::MassCase& mc, const analysis::AeroModelPtr& aero,
+                                       analysis::ControlSetting& controls) {
+  analysis::GlideTrimInputs t;
+  t.reference = aircraft.reference;
+  t.mass_case = mc;
+  t.aero = aero;
+  t.velocity_m_s = bounded(i, "velocity_m_s", 0.0, 1.0, 400.0, "an airspeed from 1 to 400 m/s");
+  t.altitude_m = bounded(i, "altitude_m", mc.altitude_m, -1000, 20000, "an altitude from -1000 to 20000 m");
+  const double psi = i.optional_number("psi_deg").value_or(0.0);
+  const auto trim = analysis::trim_glide(t);
+  if (!trim) throw invalid_field(i.path_of("velocity_m_s"), "no wings-level glide trims at this airspeed");
+  controls = {trim->de_deg, 0.0, 0.0};
+  return analysis::initial_state_from_trim(*trim, t, psi);
+}
+
+analysis::InitialState initial_state(FieldReader& i) {
+  analysis::InitialState s;
+  s.altitude_m = bounded(i, "altitude_m", 0.0, -1000, 20000, "an altitude from -1000 to 20000 m");
+  s.velocity_m_s = bounded(i, "velocity_m_s", 0.0, 1.0, 400.0, "an airspeed from 1 to 400 m/s");
+  s.alpha_deg = bounded(i, "alpha_deg", 0.0, -180, 180, "within ±180");
+  s.beta_deg = bounded(i, "beta_deg", 0.0, -90, 90, "within ±90");
+  s.phi_deg = i.optional_number("phi_deg").value_or(0.0);
+  s.theta_deg = bounded(i, "theta_deg", 0.0, -90, 90, "within ±90");
+  s.psi_deg = i.optional_number("psi_deg").value_or(0.0);
+  s.p_rad_s = i.optional_number("p_rad_s").value_or(0.0);
+  s.q_rad_s = i.optional_number("q_rad_s").value_or(0.0);
+  s.r_rad_s = i.optional_number("r_rad_s").value_or(0.0);
+  return s;
+}
+
+}  // namespace
+
+simulations::PreparedSimulation prepare_simulation(store::Connection& c, const boost::json::value& body) {
+  FieldReader r(body, "");
+  simulations::PreparedSimulation out;
+  out.aircraft_id = r.integer("aircraft_id");
+  const auto aircraft = store::find_aircraft(c, out.aircraft_id);
+  if (!aircraft) throw invalid_field("aircraft_id", "aircraft " + std::to_string(out.aircraft_id) + " does not exist");
+  auto& in = out.inputs;
+  in.reference = aircraft->reference;
+  in.mass_case = mass_case_of(c, r, aircraft->id);
+  in.aero = aero_of(r);
+  in.duration_s = bounded(r, "duration_s", 30.0, 0.01, max_duration_s, "from 0.01 to 600 s");
+  in.step_s = bounded(r, "step_s", 1.0 / 120.0, 1e-4, 0.1, "from 0.0001 to 0.1 s");
+  in.output_interval_s = bounded(r, "output_interval_s", 0.05, in.step_s, in.duration_s, "from step_s to duration_s");
+  if (in.duration_s / in.output_interval_s > max_rows) {
+    throw invalid_field("output_interval_s", "would give more than 200000 rows");
+  }
+  in.filter_time_constant_s = bounded(r, "filter_time_constant_s", 0.5, 0.0, 10.0, "from 0 to 10 s");
+  const std::string stepper = r.optional_string("stepper").value_or("rk4");
+  if (stepper != "rk4" && stepper != "dopri5") throw invalid_field("stepper", "must be rk4 or dopri5");
+  in.stepper = stepper == "rk4" ? analysis::Stepper::rk4 : analysis::Stepper::dopri5;
+  if (const auto t = r.optional_number("recovery_at_s")) {
+    if (!(*t >= 0.0 && *t <= in.duration_s)) throw invalid_field("recovery_at_s", "must be within the duration");
+    out.recovery_at_s = *t;
+  }
+
+  FieldReader i = r.object("initial");
+  const std::string kind = i.string("kind");
+  analysis::ControlSetting held{};
+  if (kind == "mode") {
+    in.initial = initial_on_mode(c, i, *aircraft, in.mass_case, held);
+  } else if (kind == "trim") {
+    in.initial = initial_trimmed(i, *aircraft, in.mass_case, in.aero, held);
+  } else if (kind == "state") {
+    in.initial = initial_state(i);
+  } else {
+    throw invalid_field("initial.kind", "must be mode, trim or state");
+  }
+  i.finish();
+  in.controls = controls_of(r, held);
+  r.finish();
+  return out;
+}
+
+}  // namespace rotary::api

@@ -1,0 +1,127 @@
+#include "server/simulations/history_codec.hpp"
+
+#include <bit>
+#include <cstring>
+#include <stdexcept>
+
+#include "analysis/number_text.hpp"
+
+namespace rotary::simulations {
+
+// Stored as the machine's doubles: the database is not meant to move between
+// machines of different byte order, and every machine Rotary runs on is little-endian.
+static_assert(std::endian::native == std::endian::little, "history blobs are little-endian doubles");
+
+HistoryRow row_of(const analysis::TimeHistoryRow& r) {
+  return {r.t_s,
+          r.north_m,
+          r.east_m,
+          r.altitude_m,
+          r.velocity_m_s,
+          r.alpha_deg,
+          r.beta_deg,
+          r.phi_deg,
+          r.theta_deg,
+          r.psi_deg,
+          r.p_rad_s,
+          r.q_rad_s,
+          r.r_rad_s,
+          r.omega_rad_s,
+          r.omega_filtered_rad_s,
+          r.omega_b_2v,
+          r.controls.de_deg,
+          r.controls.da_deg,
+          r.controls.dr_deg,
+          r.load_factor};
+}
+
+std::vector<HistoryRow> rows_of(const analysis::TimeHistory& h) {
+  std::vector<HistoryRow> out;
+  out.reserve(h.rows.size());
+  for (const auto& r : h.rows) out.push_back(row_of(r));
+  return out;
+}
+
+std::vector<std::uint8_t> pack_history(const std::vector<HistoryRow>& rows) {
+  std::vector<std::uint8_t> out(rows.size() * sizeof(HistoryRow));
+  if (!rows.empty()) std::memcpy(out.data(), rows.data(), out.size());
+  return out;
+}
+
+std::vector<HistoryRow> unpack_history(std::span<const std::uint8_t> bytes, std::int64_t rows) {
+  if (rows < 0 || bytes.size() != static_cast<std::size_t>(rows) * sizeof(HistoryRow)) {
+    throw std::invalid_argument("a stored history of " + std::to_string(bytes.size()) + " bytes is not " +
+                                std::to_string(rows) + " rows");
+  }
+  std::vector<HistoryRow> out(static_cast<std::size_t>(rows));
+  if (!out.empty()) std::memcpy(out.data(), bytes.data(), bytes.size());
+  return out;
+}
+
+std::string history_csv(const std::vector<HistoryRow>& rows) {
+  std::string out;
+  out.reserve(rows.size() * 240 + 256);
+  for (std::size_t k = 0; k < history_columns.size(); ++k) {
+    if (k > 0) out += ',';
+    out += history_columns[k];
+  }
+  out += '\n';
+  for (const auto& r : rows) {
+    for (std::size_t k = 0; k < r.size(); ++k) {
+      if (k > 0) out += ',';
+      analysis::append_shortest(out, r[k]);
+    }
+    out += '\n';
+  }
+  return out;
+}
+
+std::string history_json(const std::vector<HistoryRow>& rows) {
+  std::string out = "{\"columns\":[";
+  for (std::size_t k = 0; k < history_columns.size(); ++k) {
+    if (k > 0) out += ',';
+    out += '"';
+    out += history_columns[k];
+    out += '"';
+  }
+  out += "],\"rows\":[";
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    if (i > 0) out += ',';
+    out += '[';
+    for (std::size_t k = 0; k < rows[i].size(); ++k) {
+      if (k > 0) out += ',';
+      analysis::append_shortest(out, rows[i][k]);
+    }
+    out += ']';
+  }
+  out += "]}";
+  return out;
+}
+
+analysis::SpinTrace spin_trace_of(const std::vector<HistoryRow>& rows) {
+  const auto col = [](std::string_view name) {
+    for (std::size_t k = 0; k < history_columns.size(); ++k) {
+      if (history_columns[k] == name) return k;
+    }
+    throw std::logic_error("no history column " + std::string(name));
+  };
+  const auto take = [&](std::vector<double>& out, std::string_view name) {
+    const std::size_t k = col(name);
+    out.reserve(rows.size());
+    for (const auto& r : rows) out.push_back(r[k]);
+  };
+  analysis::SpinTrace tr;
+  take(tr.t_s, "t_s");
+  take(tr.altitude_m, "altitude_m");
+  take(tr.velocity_m_s, "velocity_m_s");
+  take(tr.alpha_deg, "alpha_deg");
+  take(tr.beta_deg, "beta_deg");
+  take(tr.phi_deg, "phi_deg");
+  take(tr.theta_deg, "theta_deg");
+  take(tr.p_rad_s, "p_rad_s");
+  take(tr.q_rad_s, "q_rad_s");
+  take(tr.r_rad_s, "r_rad_s");
+  return tr;
+}
+
+}  // namespace rotary::simulations

@@ -1,0 +1,159 @@
+#include "server/simulations/simulation_service.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+
+#include "analysis/gtm_t2_model.hpp"
+#include "data/gtm_t2.hpp"
+#include "server/json/json_text.hpp"
+#include "server/simulations/history_codec.hpp"
+#include "server/simulations/metrics_json.hpp"
+#include "server/store/simulation_repository.hpp"
+#include "server/store/store.hpp"
+
+namespace rotary::simulations {
+
+analysis::AeroModelPtr gtm_t2_simulation_model() {
+  static const analysis::AeroModelPtr model = analysis::make_gtm_t2_simulation_model(
+      {data::gtm_t2_file("static.csv"), data::gtm_t2_file("rotary_increment.csv"),
+       data::gtm_t2_file("elevator_increment.csv"), data::gtm_t2_file("rudder_increment.csv"),
+       data::gtm_t2_file("right_aileron_increment.csv")},
+      {data::gtm_t2_file("osc_roll_rate_increment.csv"), data::gtm_t2_file("osc_pitch_rate_increment.csv"),
+       data::gtm_t2_file("osc_yaw_rate_increment.csv")});
+  return model;
+}
+
+analysis::SpinMetrics metrics_of(const std::vector<HistoryRow>& rows, std::optional<double> recovery_at_s) {
+  analysis::SpinMetricsInputs in;
+  in.trace = spin_trace_of(rows);
+  in.recovery_start_s = recovery_at_s;
+  return analysis::spin_metrics(in);
+}
+
+SimulationService::SimulationService(store::Store& store, events::EventHub& events, std::shared_ptr<spdlog::logger> log,
+                                     SimulationServiceOptions options)
+    : store_(store), events_(events), log_(std::move(log)), options_(options) {}
+
+SimulationService::~SimulationService() { stop(); }
+
+void SimulationService::start() {
+  std::lock_guard lock(mutex_);
+  if (!workers_.empty() || stopping_) return;
+  for (std::size_t i = 0; i < std::max<std::size_t>(1, options_.threads); ++i) {
+    workers_.emplace_back([this] { worker_loop(); });
+  }
+}
+
+void SimulationService::stop() {
+  {
+    std::lock_guard lock(mutex_);
+    stopping_ = true;
+  }
+  cv_.notify_all();
+  for (auto& w : workers_) {
+    if (w.joinable()) w.join();
+  }
+  workers_.clear();
+}
+
+std::size_t SimulationService::waiting() const {
+  std::lock_guard lock(mutex_);
+  return queue_.size();
+}
+
+store::Id SimulationService::submit(PreparedSimulation sim, const std::string& request_json,
+                                    std::optional<store::Id> token_id) {
+  {
+    std::lock_guard lock(mutex_);
+    if (queue_.size() >= options_.max_waiting) {
+      throw QueueFull(std::to_string(queue_.size()) + " simulations are waiting already");
+    }
+  }
+  const store::Id id = store_.write(
+      [&](store::Connection& c) { return store::insert_simulation(c, sim.aircraft_id, request_json, token_id); });
+  {
+    std::lock_guard lock(mutex_);
+    queue_.push_back({id, std::move(sim)});
+  }
+  cv_.notify_one();
+  publish(id, "queued");
+  return id;
+}
+
+std::size_t SimulationService::recover(const Prepare& prepare) {
+  std::vector<store::SimulationRecord> left;
+  store_.read([&](store::Connection& c) {
+    for (const char* state : {"running", "queued"}) {
+      for (auto& r : store::simulations_in_state(c, state)) left.push_back(std::move(r));
+    }
+  });
+  std::sort(left.begin(), left.end(), [](const auto& a, const auto& b) { return a.id < b.id; });
+  std::size_t queued = 0;
+  for (const auto& r : left) {
+    try {
+      PreparedSimulation sim = store_.read([&](store::Connection& c) { return prepare(c, r.request_json); });
+      {
+        std::lock_guard lock(mutex_);
+        queue_.push_back({r.id, std::move(sim)});
+      }
+      ++queued;
+    } catch (const std::exception& e) {
+      store_.write([&](store::Connection& c) {
+        store::fail_simulation(c, r.id, std::string("could not be taken up again at start: ") + e.what());
+      });
+    }
+  }
+  cv_.notify_all();
+  return queued;
+}
+
+void SimulationService::run(store::Id id, const PreparedSimulation& sim) {
+  try {
+    store_.write([&](store::Connection& c) { store::mark_simulation_running(c, id); });
+    publish(id, "running");
+    const auto history = analysis::simulate(sim.inputs);
+    const auto rows = rows_of(history);
+    boost::json::object metrics;
+    if (rows.size() >= 2) metrics = to_json(metrics_of(rows, sim.recovery_at_s));
+    metrics["steps"] = history.steps;
+    metrics["diverged_at_s"] = history.diverged_at_s ? boost::json::value(*history.diverged_at_s) : nullptr;
+    const std::string text = json::to_json_text(metrics);
+    const auto packed = pack_history(rows);
+    store_.write([&](store::Connection& c) {
+      store::finish_simulation(c, id, text, static_cast<std::int64_t>(rows.size()), packed);
+    });
+    publish(id, "completed", {{"kind", metrics.contains("kind") ? metrics.at("kind") : boost::json::value("none")},
+                              {"rows", rows.size()}});
+  } catch (const std::exception& e) {
+    log_->warn("simulation {} failed: {}", id, e.what());
+    try {
+      store_.write([&](store::Connection& c) { store::fail_simulation(c, id, e.what()); });
+    } catch (const std::exception& e2) {
+      log_->error("simulation {}: the failure could not be stored: {}", id, e2.what());
+    }
+    publish(id, "failed", {{"error", e.what()}});
+  }
+}
+
+void SimulationService::worker_loop() {
+  for (;;) {
+    Job job;
+    {
+      std::unique_lock lock(mutex_);
+      cv_.wait(lock, [&] { return stopping_ || !queue_.empty(); });
+      if (stopping_) return;
+      job = std::move(queue_.front());
+      queue_.pop_front();
+    }
+    run(job.id, job.sim);
+  }
+}
+
+void SimulationService::publish(store::Id id, const std::string& state, const boost::json::object& extra) {
+  boost::json::object o{{"id", id}, {"state", state}};
+  for (const auto& kv : extra) o[kv.key()] = kv.value();
+  events_.publish("simulation", json::to_json_text(o));
+}
+
+}  // namespace rotary::simulations
