@@ -78,6 +78,13 @@ auto rhs_of(const SixDofSystem& sys) {
   return [&sys](const SixDofState& x, SixDofState& dxdt, double t) { sys(x, dxdt, t); };
 }
 
+// How many whole intervals fit in the duration. integrate_const compares
+// accumulated times with the end and can drop the last one (30 s / 0.05 s gave 599
+// or 600 depending on rounding); a count decided once keeps the end time in.
+std::size_t intervals_in(double duration_s, double interval_s) {
+  return static_cast<std::size_t>(std::floor(duration_s / interval_s * (1.0 + 1e-12)));
+}
+
 std::size_t run_rk4(const SimulationInputs& in, const SixDofSystem& sys, SixDofState& x, TimeHistory& h) {
   // Odeint observes every step; keep every n-th, n the output interval in steps.
   const auto every = std::max<std::size_t>(1, static_cast<std::size_t>(std::lround(in.output_interval_s / in.step_s)));
@@ -86,8 +93,9 @@ std::size_t run_rk4(const SimulationInputs& in, const SixDofSystem& sys, SixDofS
     require_finite(s, t);
     if (seen++ % every == 0) h.rows.push_back(make_row(sys, s, t));
   };
-  return odeint::integrate_const(odeint::runge_kutta4<SixDofState>(), rhs_of(sys), x, 0.0, in.duration_s, in.step_s,
-                                 observe);
+  const std::size_t steps = intervals_in(in.duration_s, in.step_s);
+  odeint::integrate_n_steps(odeint::runge_kutta4<SixDofState>(), rhs_of(sys), x, 0.0, in.step_s, steps, observe);
+  return steps;
 }
 
 std::size_t run_dopri5(const SimulationInputs& in, const SixDofSystem& sys, SixDofState& x, TimeHistory& h) {
@@ -99,7 +107,9 @@ std::size_t run_dopri5(const SimulationInputs& in, const SixDofSystem& sys, SixD
     require_finite(s, t);
     h.rows.push_back(make_row(sys, s, t));
   };
-  return odeint::integrate_const(stepper, rhs_of(sys), x, 0.0, in.duration_s, in.output_interval_s, observe);
+  std::vector<double> times(intervals_in(in.duration_s, in.output_interval_s) + 1);
+  for (std::size_t i = 0; i < times.size(); ++i) times[i] = static_cast<double>(i) * in.output_interval_s;
+  return odeint::integrate_times(stepper, rhs_of(sys), x, times.begin(), times.end(), in.output_interval_s, observe);
 }
 
 void check(const SimulationInputs& in) {

@@ -83,7 +83,7 @@ struct TimeHistoryRow {
 
 struct TimeHistory {
   std::vector<TimeHistoryRow> rows;
-  std::size_t steps = 0;  // as Odeint's integrate_const counts them
+  std::size_t steps = 0;  // RK4: its fixed steps; dopri5: the steps Odeint took
   // Set when the state stopped being finite (a model returning NaN, a divergence):
   // the time of the first bad output; the rows end before it.
   std::optional<double> diverged_at_s;

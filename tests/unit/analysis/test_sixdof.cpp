@@ -232,3 +232,18 @@ TEST(SixDof, RejectsUnusableInputsAndStopsAtANonFiniteState) {
   EXPECT_LT(h.rows.back().t_s, *h.diverged_at_s);
   EXPECT_GT(h.rows.back().alpha_deg, 40.0);
 }
+
+// Both steppers end on the duration: 30 s at 0.05 s is 601 rows, the last at 30 s
+// (accumulated times compared with the end can lose the last output).
+TEST(SixDof, TheHistoryEndsAtTheDurationWithEitherStepper) {
+  for (const Stepper s : {Stepper::rk4, Stepper::dopri5}) {
+    SimulationInputs in = torque_free(s);
+    in.abs_tolerance = in.rel_tolerance = 1e-8;
+    in.duration_s = 30.0;
+    in.output_interval_s = 0.05;
+    const TimeHistory h = simulate(in);
+    ASSERT_EQ(h.rows.size(), 601u);
+    EXPECT_NEAR(h.rows.back().t_s, 30.0, 1e-9);
+    EXPECT_NEAR(h.rows[300].t_s, 15.0, 1e-9);
+  }
+}
