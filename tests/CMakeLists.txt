@@ -30,6 +30,7 @@ add_executable(rotary_server_tests
   unit/server/test_prediction_routes.cpp
   unit/server/test_route_table.cpp
   unit/server/test_run_handlers.cpp
+  unit/server/test_simulation_routes.cpp
   unit/server/test_sqlite_migrations.cpp
   unit/server/test_store.cpp
   unit/server/test_url_json.cpp)

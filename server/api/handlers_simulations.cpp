@@ -91,8 +91,7 @@ std::vector<simulations::HistoryRow> completed_rows(Services& s, Id id, store::S
     if (rec.state == "completed") bytes = store::simulation_history(c, id);
   });
   if (rec.state != "completed") {
-    throw conflict("simulation " + std::to_string(id) + " is " + rec.state + ", not completed",
-                   {{"state", rec.state}});
+    throw conflict("simulation " + std::to_string(id) + " is " + rec.state + ", not completed", {{"state", rec.state}});
   }
   return simulations::unpack_history(bytes, rec.history_rows);
 }

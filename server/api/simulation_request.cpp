@@ -25,14 +25,15 @@ double bounded(FieldReader& r, std::string_view key, double fallback, double lo,
 }
 
 analysis::MassCase mass_case_of(store::Connection& c, FieldReader& r, Id aircraft_id) {
-  if (const auto* inline_mc = r.optional_value("mass_case")) return read_mass_case(FieldReader(*inline_mc, "mass_case"));
+  if (const auto* inline_mc = r.optional_value("mass_case"))
+    return read_mass_case(FieldReader(*inline_mc, "mass_case"));
   const auto cases = store::list_mass_cases(c, aircraft_id);
   if (const auto id = r.optional_integer("mass_case_id")) {
     for (const auto& m : cases) {
       if (m.id == *id) return m.mass_case;
     }
-    throw invalid_field("mass_case_id", "aircraft " + std::to_string(aircraft_id) + " has no mass case " +
-                                            std::to_string(*id));
+    throw invalid_field("mass_case_id",
+                        "aircraft " + std::to_string(aircraft_id) + " has no mass case " + std::to_string(*id));
   }
   if (cases.size() == 1) return cases.front().mass_case;
   throw invalid_field("mass_case_id", "aircraft " + std::to_string(aircraft_id) + " has " +
@@ -79,8 +80,8 @@ analysis::InitialState initial_on_mode(store::Connection& c, FieldReader& i, con
   const double psi = i.optional_number("psi_deg").value_or(0.0);
   const auto d = store::find_dataset(c, dataset);
   if (!d || d->aircraft_id != aircraft.id) {
-    throw invalid_field(i.path_of("dataset_id"), "aircraft " + std::to_string(aircraft.id) + " has no dataset " +
-                                                     std::to_string(dataset));
+    throw invalid_field(i.path_of("dataset_id"),
+                        "aircraft " + std::to_string(aircraft.id) + " has no dataset " + std::to_string(dataset));
   }
   auto in = runs::prediction_inputs(c, dataset, mc);
   if (!in) throw invalid_field(i.path_of("dataset_id"), "the dataset has no points");
@@ -170,6 +171,10 @@ simulations::PreparedSimulation prepare_simulation(store::Connection& c, const b
   in.controls = controls_of(r, held);
   r.finish();
   return out;
+}
+
+simulations::PreparedSimulation prepare_simulation_text(store::Connection& c, const std::string& request_json) {
+  return prepare_simulation(c, parse_json_text(request_json));
 }
 
 }  // namespace rotary::api

@@ -11,6 +11,7 @@
 #include "server/api/auth.hpp"
 #include "server/api/metrics.hpp"
 #include "server/api/router.hpp"
+#include "server/api/simulation_request.hpp"
 #include "server/daemon/data_dir.hpp"
 #include "server/daemon/logging.hpp"
 #include "server/events/event_hub.hpp"
@@ -19,6 +20,7 @@
 #include "server/net/io_runtime.hpp"
 #include "server/runs/prediction_service.hpp"
 #include "server/runs/run_manager.hpp"
+#include "server/simulations/simulation_service.hpp"
 #include "server/store/migrations.hpp"
 #include "server/store/store.hpp"
 #include "server/store/token_repository.hpp"
@@ -88,7 +90,10 @@ int run_daemon(const DaemonOptions& o) {
     run_options.raw_retention_days = o.raw_retention_days;
     run_options.dataset_changed = [&predictions](store::Id id) { predictions.dataset_changed(id); };
     runs::RunManager run_manager(store, hub, logs.acquisition, run_options);
-    api::Services services{store, tokens, metrics, logs.main, ROTARY_VERSION, &run_manager, &hub, &predictions};
+    simulations::SimulationServiceOptions sim_options;
+    sim_options.threads = static_cast<std::size_t>(o.simulation_threads);
+    simulations::SimulationService sims(store, hub, logs.main, sim_options);
+    api::Services services{store, tokens, metrics, logs.main, ROTARY_VERSION, &run_manager, &hub, &predictions, &sims};
     const api::Router router(services, api::api_routes());
 
     net::IoRuntime io(o.io_threads);
@@ -140,6 +145,10 @@ int run_daemon(const DaemonOptions& o) {
     dir->write_acquisition_port(acquisition_port);
     predictions.start();
     run_manager.start();
+    if (const auto n = sims.recover(api::prepare_simulation_text)) {
+      logs.main->info("{} simulations left queued or running are queued again", n);
+    }
+    sims.start();
     std::uint16_t port = 0;
     try {
       port = http.start();
@@ -158,6 +167,7 @@ int run_daemon(const DaemonOptions& o) {
     io.run();
     run_manager.stop();
     predictions.stop();
+    sims.stop();
     dir->remove_port();
     store.stop();
     logs.main->info("stopped; database closed");

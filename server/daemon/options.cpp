@@ -46,6 +46,7 @@ ParsedCommandLine parse_command_line(int argc, const char* const* argv) {
       ("header-timeout-ms", po::value<int>(), "time allowed for a request header (default 10000)")                   //
       ("idle-timeout-ms", po::value<int>(), "keep-alive connections idle longer are closed (default 60000)")         //
       ("ingest-threads", po::value<int>(), "threads decoding, reducing and storing rig streams (default 2)")         //
+      ("simulation-threads", po::value<int>(), "6-DOF simulations run at once (default 1)")                          //
       ("raw-retention-days", po::value<int>(),
        "drop the raw sample blocks of runs finished this many days ago (default 0: keep them)");
   po::options_description cli_only("Command line only");
@@ -129,8 +130,10 @@ ParsedCommandLine parse_command_line(int argc, const char* const* argv) {
   if (vm.count("header-timeout-ms")) o.header_timeout_ms = vm["header-timeout-ms"].as<int>();
   if (vm.count("idle-timeout-ms")) o.idle_timeout_ms = vm["idle-timeout-ms"].as<int>();
   if (vm.count("ingest-threads")) o.ingest_threads = vm["ingest-threads"].as<int>();
+  if (vm.count("simulation-threads")) o.simulation_threads = vm["simulation-threads"].as<int>();
   if (vm.count("raw-retention-days")) o.raw_retention_days = vm["raw-retention-days"].as<int>();
   if (o.ingest_threads < 1 || o.ingest_threads > 64) return fail("--ingest-threads must be 1 to 64");
+  if (o.simulation_threads < 1 || o.simulation_threads > 64) return fail("--simulation-threads must be 1 to 64");
   if (o.raw_retention_days < 0) return fail("--raw-retention-days must be 0 (keep) or a number of days");
   if (o.header_timeout_ms < 1) return fail("--header-timeout-ms must be positive");
   if (o.idle_timeout_ms < 1) return fail("--idle-timeout-ms must be positive");

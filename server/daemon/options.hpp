@@ -28,6 +28,7 @@ struct DaemonOptions {
   int header_timeout_ms = 10'000;  // a request's header must arrive within this
   int idle_timeout_ms = 60'000;    // a kept-alive connection may wait this long for the next request
   int ingest_threads = 2;          // decode, reduce and store rig streams
+  int simulation_threads = 1;      // 6-DOF simulations at once
   int raw_retention_days = 0;      // raw sample blocks of finished runs are dropped after this; 0 keeps them
 };
 

@@ -13,26 +13,10 @@ namespace rotary::simulations {
 static_assert(std::endian::native == std::endian::little, "history blobs are little-endian doubles");
 
 HistoryRow row_of(const analysis::TimeHistoryRow& r) {
-  return {r.t_s,
-          r.north_m,
-          r.east_m,
-          r.altitude_m,
-          r.velocity_m_s,
-          r.alpha_deg,
-          r.beta_deg,
-          r.phi_deg,
-          r.theta_deg,
-          r.psi_deg,
-          r.p_rad_s,
-          r.q_rad_s,
-          r.r_rad_s,
-          r.omega_rad_s,
-          r.omega_filtered_rad_s,
-          r.omega_b_2v,
-          r.controls.de_deg,
-          r.controls.da_deg,
-          r.controls.dr_deg,
-          r.load_factor};
+  return {r.t_s,        r.north_m,         r.east_m,          r.altitude_m,      r.velocity_m_s,
+          r.alpha_deg,  r.beta_deg,        r.phi_deg,         r.theta_deg,       r.psi_deg,
+          r.p_rad_s,    r.q_rad_s,         r.r_rad_s,         r.omega_rad_s,     r.omega_filtered_rad_s,
+          r.omega_b_2v, r.controls.de_deg, r.controls.da_deg, r.controls.dr_deg, r.load_factor};
 }
 
 std::vector<HistoryRow> rows_of(const analysis::TimeHistory& h) {

@@ -14,9 +14,10 @@
 namespace rotary::simulations {
 
 inline constexpr std::array<std::string_view, 20> history_columns = {
-    "t_s",        "north_m",    "east_m",      "altitude_m", "velocity_m_s",         "alpha_deg", "beta_deg",
-    "phi_deg",    "theta_deg",  "psi_deg",     "p_rad_s",    "q_rad_s",              "r_rad_s",   "omega_rad_s",
-    "omega_filtered_rad_s", "omega_b_2v", "de_deg", "da_deg", "dr_deg",              "load_factor"};
+    "t_s",        "north_m",  "east_m",  "altitude_m",  "velocity_m_s",
+    "alpha_deg",  "beta_deg", "phi_deg", "theta_deg",   "psi_deg",
+    "p_rad_s",    "q_rad_s",  "r_rad_s", "omega_rad_s", "omega_filtered_rad_s",
+    "omega_b_2v", "de_deg",   "da_deg",  "dr_deg",      "load_factor"};
 
 using HistoryRow = std::array<double, history_columns.size()>;
 

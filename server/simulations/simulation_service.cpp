@@ -123,8 +123,9 @@ void SimulationService::run(store::Id id, const PreparedSimulation& sim) {
     store_.write([&](store::Connection& c) {
       store::finish_simulation(c, id, text, static_cast<std::int64_t>(rows.size()), packed);
     });
-    publish(id, "completed", {{"kind", metrics.contains("kind") ? metrics.at("kind") : boost::json::value("none")},
-                              {"rows", rows.size()}});
+    publish(
+        id, "completed",
+        {{"kind", metrics.contains("kind") ? metrics.at("kind") : boost::json::value("none")}, {"rows", rows.size()}});
   } catch (const std::exception& e) {
     log_->warn("simulation {} failed: {}", id, e.what());
     try {

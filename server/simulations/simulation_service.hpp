@@ -45,8 +45,8 @@ struct PreparedSimulation {
 using Prepare = std::function<PreparedSimulation(store::Connection&, const std::string& request_json)>;
 
 struct SimulationServiceOptions {
-  std::size_t threads = 1;        // workers; a simulation uses one core
-  std::size_t max_waiting = 64;   // beyond this many queued, new requests are refused
+  std::size_t threads = 1;       // workers; a simulation uses one core
+  std::size_t max_waiting = 64;  // beyond this many queued, new requests are refused
 };
 
 class QueueFull : public std::runtime_error {

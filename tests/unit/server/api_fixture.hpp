@@ -15,6 +15,7 @@
 #include "server/events/event_hub.hpp"
 #include "server/runs/prediction_service.hpp"
 #include "server/runs/run_manager.hpp"
+#include "server/simulations/simulation_service.hpp"
 #include "server/store/store.hpp"
 #include "server/store/token_repository.hpp"
 #include "tests/support/test_paths.hpp"
@@ -28,7 +29,8 @@ class ApiFixture : public ::testing::Test {
         log_(std::make_shared<spdlog::logger>("test", std::make_shared<spdlog::sinks::null_sink_mt>())),
         predictions_(store_, hub_, log_),
         runs_(store_, hub_, log_, run_options()),
-        services_{store_, tokens_, metrics_, log_, "test", &runs_, &hub_, &predictions_},
+        simulations_(store_, hub_, log_),
+        services_{store_, tokens_, metrics_, log_, "test", &runs_, &hub_, &predictions_, &simulations_},
         router_(services_, api::api_routes()) {
     for (auto role : {store::Role::admin, store::Role::operator_, store::Role::engineer}) {
       const std::string t = api::generate_token();
@@ -116,6 +118,7 @@ class ApiFixture : public ::testing::Test {
   events::EventHub hub_;
   runs::PredictionService predictions_;  // not started: tests compute on demand or start it
   runs::RunManager runs_;
+  simulations::SimulationService simulations_;  // not started: tests start it when they need it
   api::Services services_;
   api::Router router_;
   std::map<store::Role, std::string> token_;

@@ -57,6 +57,11 @@ const std::map<std::string, std::set<Role>>& expected_policy() {
       {"POST /api/v1/datasets/{id}/sensitivity", all},
       {"GET /api/v1/configurations/{id}/recovery", all},
       {"GET /api/v1/aircraft/{id}/buildup", all},
+      {"POST /api/v1/simulations", engineers},
+      {"GET /api/v1/simulations", all},
+      {"GET /api/v1/simulations/{id}", all},
+      {"GET /api/v1/simulations/{id}/history", all},
+      {"POST /api/v1/simulations/{id}/card", all},
   };
   return policy;
 }
