@@ -188,13 +188,16 @@ SpinMetrics spin_metrics(const SpinMetricsInputs& in) {
   }
   if (in.recovery_start_s && *in.recovery_start_s < t_end) {
     const double rs = spin_end;
+    // The turn rate in the spin's own sense: recovered once it falls below the
+    // threshold, which a rate that reverses (a spin the other way) does as well.
+    const double sense = at(tr.t_s, tu.turns, rs) >= 0.0 ? 1.0 : -1.0;
     std::optional<double> done;
     const double below = in.recovered_below_deg_s * deg;
     for (std::size_t i = 1; i < tr.t_s.size() && !done; ++i) {
-      if (tr.t_s[i] <= rs || std::abs(tu.rate_rad_s[i]) >= below) continue;
-      // Where |rate| crossed the threshold between the samples.
-      const double a = std::abs(tu.rate_rad_s[i - 1]);
-      const double b = std::abs(tu.rate_rad_s[i]);
+      if (tr.t_s[i] <= rs || sense * tu.rate_rad_s[i] >= below) continue;
+      // Where the rate crossed the threshold between the samples.
+      const double a = sense * tu.rate_rad_s[i - 1];
+      const double b = sense * tu.rate_rad_s[i];
       const double f = a > below ? (a - below) / (a - b) : 0.0;
       done = std::max(rs, tr.t_s[i - 1] + f * (tr.t_s[i] - tr.t_s[i - 1]));
     }

@@ -31,7 +31,8 @@ struct SpinMetricsInputs {
   // mean for `developed_min_turns` turns in a row (seed 001: ±10 %, two turns).
   double developed_tolerance = 0.10;
   int developed_min_turns = 2;
-  // Recovered when the turn rate falls below this (deg/s) after the recovery input.
+  // Recovered when the turn rate in the spin's sense falls below this (deg/s) after
+  // the recovery input (a rate that reverses has fallen below it too).
   double recovered_below_deg_s = 5.0;
   // Steady rather than oscillatory when α varies less than this about its mean.
   double steady_alpha_amplitude_deg = 5.0;

@@ -263,6 +263,10 @@ int run_command(GlobalOptions options, Args args, const std::string& command) {
     return configuration_cmd(options, args, args.take_optional_positional().value_or("show"));
   }
   if (command == "predictions") return predictions_cmd(options, args);
+  if (command == "simulate") return simulate_cmd(options, args);
+  if (command == "simulations") {
+    return simulations_cmd(options, args, args.take_optional_positional().value_or("list"));
+  }
   if (command == "rigs") return rigs_cmd(options, args, args.take_optional_positional().value_or("list"));
   if (command == "get") {
     // Any GET, body to stdout: for scripts and for looking at what the API says.

@@ -44,6 +44,13 @@ Commands:
   runs abort ID | resume ID [--watch] | reduce ID
   predictions --dataset ID [--mass-case ID | --inline MASS_CASE.json]
                                           the predicted steady spins (live, or for a mass case given inline)
+  simulate --aircraft ID (--mode DATASET [--direction right|left] | --trim V_M_S) [--altitude M]
+           [--controls t:de:da:dr,...] [--recovery-at S] [--duration S] [--mass-case ID] [--stepper rk4|dopri5]
+           [--wait] | simulate --file REQUEST.json [--wait]
+                                          a 6-DOF simulation (on a predicted spin, or from a glide trim);
+                                          --wait prints its spin metrics
+  simulations [list] | show ID | history ID [--format csv|json] [-o FILE] | card ID CARD.json
+                                          metrics, time history, a spin test card's checks (exit 1 if any fails)
   rigs [list] | show | calibrate RIG FILE  balance calibrations ({"interactions": 6×6, "second_order": 6×6})
   get PATH                                any GET; the body as the server sent it
 

@@ -145,3 +145,16 @@ TEST(SpinMetrics, BadTracesAreRefused) {
   in.trace.t_s[5] = in.trace.t_s[4];
   EXPECT_THROW(spin_metrics(in), std::invalid_argument);
 }
+
+TEST(SpinMetrics, ASpinThatReversesHasRecoveredFromItsOwnSense) {
+  // 90°/s right, then from t = 20 s the rate swings through zero to a left spin:
+  // −90 + 180 e^{−(t−20)} … crossing +5°/s the way down at ln(180/95) s after 20.
+  const double w = std::numbers::pi / 2;
+  SpinMetricsInputs in;
+  in.trace = make_trace({[w](double t) { return t < 20.0 ? w : w * (2.0 * std::exp(-(t - 20.0)) - 1.0); }}, 40.0);
+  in.recovery_start_s = 20.0;
+  const auto m = spin_metrics(in);
+  ASSERT_TRUE(m.recovered_at_s);
+  // 90 (2 e^{−τ} − 1) = 5 → τ = ln(180/95).
+  EXPECT_NEAR(*m.seconds_to_recover, std::log(180.0 / 95.0), 0.011);
+}

@@ -126,3 +126,24 @@ TEST_F(SimulationRoutes, AGlideTrimIsNoSpin) {
   EXPECT_NEAR(entry.at("turns").as_double(), 0.0, 1e-3);
   EXPECT_NEAR(entry.at("alpha_deg").at("amplitude").as_double(), 0.0, 0.01);  // a trim: α stays put
 }
+
+// The shipped GTM scenario (glide, pro-spin entry, recovery by neutral controls)
+// meets the shipped card written from it: what the demo shows, kept true.
+TEST_F(SimulationRoutes, TheShippedGtmSpinPassesItsCard) {
+  aircraft_ = create_gtm();
+  ASSERT_EQ(aircraft_, 1);  // the scenario names aircraft 1
+  const std::filesystem::path root(ROTARY_SOURCE_DIR);
+  const auto r = post_json("/api/v1/simulations", test::read_text(root / "data/simulations/gtm-t2-spin-right.json"),
+                           store::Role::engineer);
+  ASSERT_EQ(r.status, 202) << r.body;
+  const auto id = json_of(r).at("id").as_int64();
+  simulations_.start();
+  const auto done = wait_done(id);
+  ASSERT_EQ(done.at("state").as_string(), "completed") << done;
+  const auto c = post_json("/api/v1/simulations/" + std::to_string(id) + "/card",
+                           test::read_text(root / "data/cards/gtm-t2-spin-right.json"), store::Role::engineer);
+  ASSERT_EQ(c.status, 200) << c.body;
+  const auto res = json_of(c);
+  EXPECT_TRUE(res.at("passed").as_bool()) << res;
+  EXPECT_EQ(res.at("checks_failed").as_int64(), 0);
+}
