@@ -4,7 +4,8 @@
 # rotary-balance tables through the public API, runs a test campaign on the
 # simulated rig (tare, then neutral, pro-spin-right and recovery-right controls),
 # a component build-up test of the analytic trainer (B, BW, BWH, BWHV) exported as
-# CSV, and keeps serving until Ctrl-C.
+# CSV, a 6-DOF spin of the GTM (entry, developed, recovery) with its metrics and test
+# card, and keeps serving until Ctrl-C.
 #
 #   ROTARY_HTTP=127.0.0.1:8080          where rotaryd listens (port 0: any free port)
 #   ROTARY_ACQUISITION=127.0.0.1:9090   where rigs connect (port 0: any free port)
@@ -121,6 +122,28 @@ for r in rows:
     if r['adds'] == 'V' and r['beta_deg'] == '5' and r['omega_b_2v'] == '0.3':
         print(f"  {float(r['alpha_deg']):6.1f} {float(r['dCY']):8.4f} {float(r['dCn']):8.4f} {float(r['u_dCn']):8.4f}")
 PY
+
+# A 6-DOF spin of the GTM T2 (data/simulations/gtm-t2-spin-right.json): from a 40 m/s
+# glide, stick full aft then full right rudder (entry), pro-spin controls held
+# (developed), all controls neutral at 20 s (recovery); its metrics, then the test
+# card written from it (data/cards/gtm-t2-spin-right.json).
+gtm_id=$("${ctl[@]}" --json aircraft list | python3 -c 'import json,sys; print(json.load(sys.stdin)["aircraft"][0]["id"])')
+sim_request=$(python3 -c '
+import json, sys
+r = json.load(open("data/simulations/gtm-t2-spin-right.json"))
+r["aircraft_id"] = int(sys.argv[1])
+print(json.dumps(r))' "$gtm_id")
+echo "$sim_request" > "$data_dir/gtm-t2-spin-right.json"
+echo "rotary: 6-DOF spin of the GTM T2: entry from a glide, developed, recovery by neutral controls at 20 s"
+sim_id=$("${ctl[@]}" --json simulate --file "$data_dir/gtm-t2-spin-right.json" | python3 -c 'import json,sys; print(json.load(sys.stdin)["id"])')
+for _ in $(seq 1 600); do
+  state=$("${ctl[@]}" --json simulations show "$sim_id" | python3 -c 'import json,sys; print(json.load(sys.stdin)["state"])')
+  [ "$state" = completed ] || [ "$state" = failed ] && break
+  sleep 0.1
+done
+"${ctl[@]}" simulations show "$sim_id"
+"${ctl[@]}" simulations card "$sim_id" data/cards/gtm-t2-spin-right.json || true
+"${ctl[@]}" simulations history "$sim_id" -o "$data_dir/gtm-t2-spin-right.csv"
 
 cat <<MSG
 
