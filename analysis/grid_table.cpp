@@ -61,23 +61,39 @@ void GridTable::evaluate(std::span<const double> x, std::span<double> out) const
     lower[d] = hi - 1;
     weight[d] = (x[d] - a[hi - 1]) / (a[hi] - a[hi - 1]);
   }
+  // Only the axes where x falls strictly between two samples take part in the
+  // blend: an axis on a sample (β = 0, a tested deflection, the edge held) adds a
+  // fixed offset instead, so a 4-D table read on two tested values costs 4 corners,
+  // not 16.
+  std::array<std::size_t, 8> active_stride{};
+  std::array<double, 8> active_weight{};
+  std::size_t active = 0;
+  std::size_t base = 0;
+  for (std::size_t d = 0; d < dims; ++d) {
+    if (weight[d] == 0.0) {
+      base += lower[d] * strides_[d];
+    } else if (weight[d] == 1.0) {
+      base += (lower[d] + 1) * strides_[d];
+    } else {
+      base += lower[d] * strides_[d];
+      active_stride[active] = strides_[d];
+      active_weight[active] = weight[d];
+      ++active;
+    }
+  }
   std::fill(out.begin(), out.end(), 0.0);
-  const std::size_t corners = std::size_t{1} << dims;
+  const std::size_t corners = std::size_t{1} << active;
   for (std::size_t c = 0; c < corners; ++c) {
     double w = 1.0;
-    std::size_t index = 0;
-    for (std::size_t d = 0; d < dims; ++d) {
-      const bool upper = ((c >> d) & 1U) != 0;
-      const double wd = upper ? weight[d] : 1.0 - weight[d];
-      if (wd == 0.0) {
-        w = 0.0;
-        break;
+    std::size_t index = base;
+    for (std::size_t a = 0; a < active; ++a) {
+      if (((c >> a) & 1U) != 0) {
+        w *= active_weight[a];
+        index += active_stride[a];
+      } else {
+        w *= 1.0 - active_weight[a];
       }
-      w *= wd;
-      // A one-sample axis has no upper neighbour; its weight is 0 there anyway.
-      index += (lower[d] + (upper ? 1 : 0)) * strides_[d];
     }
-    if (w == 0.0) continue;
     const double* v = &values_[index * outputs_];
     for (std::size_t k = 0; k < outputs_; ++k) out[k] += w * v[k];
   }
