@@ -1,8 +1,13 @@
 // 6-DOF simulations through the router: queued, run by the service, measured; the
 // history in both formats; a test card; bad requests naming their field.
 #include <chrono>
+#include <iostream>
 #include <thread>
 
+#include <map>
+#include <numbers>
+
+#include "analysis/spin_metrics.hpp"
 #include "tests/unit/server/api_fixture.hpp"
 
 using namespace rotary;
@@ -146,4 +151,56 @@ TEST_F(SimulationRoutes, TheShippedGtmSpinPassesItsCard) {
   const auto res = json_of(c);
   EXPECT_TRUE(res.at("passed").as_bool()) << res;
   EXPECT_EQ(res.at("checks_failed").as_int64(), 0);
+}
+
+// Issue 5's GTM case: on the stable right mode of the pro-spin table, pro-spin
+// controls held, then at 10 s the recovery-right table's controls (δe +20, δr +30)
+// or all controls neutral. Either stops the right spin within two turns; with
+// recovery controls the motion goes on as a left spin, as the predictor says of the
+// recovery-right table (its stable mode is to the left).
+TEST_F(SimulationRoutes, TheGtmRightSpinStopsWithRecoveryControls) {
+  const auto dataset = import("rb_prospin_right.csv");
+  simulations_.start();
+  auto run = [&](const std::string& recovery_knot) {
+    const std::string body = R"({"aircraft_id":)" + std::to_string(aircraft_) +
+                             R"(,"initial":{"kind":"mode","dataset_id":)" + std::to_string(dataset) +
+                             R"(},"duration_s":30,"recovery_at_s":10,"controls":[{"t_s":0,"de_deg":-20,"dr_deg":-30},)"
+                             R"({"t_s":10,"de_deg":-20,"dr_deg":-30},)" +
+                             recovery_knot + "]}";
+    const auto r = post_json("/api/v1/simulations", body, store::Role::engineer);
+    EXPECT_EQ(r.status, 202) << r.body;
+    return json_of(r).at("id").as_int64();
+  };
+  // The mean turn rate about the vertical over the last 5 s (deg/s, > 0 right).
+  auto final_turn_rate = [&](std::int64_t id) {
+    const auto h = json_of(get("/api/v1/simulations/" + std::to_string(id) + "/history"));
+    std::map<std::string, std::size_t> col;
+    const auto& names = h.at("columns").as_array();
+    for (std::size_t k = 0; k < names.size(); ++k) col[std::string(names[k].as_string())] = k;
+    double sum = 0.0;
+    int n = 0;
+    for (const auto& row : h.at("rows").as_array()) {
+      const auto& r = row.as_array();
+      if (r[col["t_s"]].to_number<double>() < 25.0) continue;
+      const auto v = [&](const char* c) { return r[col[c]].to_number<double>(); };
+      sum += analysis::vertical_turn_rate_rad_s(v("phi_deg") * std::numbers::pi / 180.0,
+                                                v("theta_deg") * std::numbers::pi / 180.0, v("p_rad_s"), v("q_rad_s"),
+                                                v("r_rad_s"));
+      ++n;
+    }
+    return sum / n * 180.0 / std::numbers::pi;
+  };
+  const auto recovery_id = run(R"({"t_s":10.5,"de_deg":20,"dr_deg":30})");
+  const auto neutral_id = run(R"({"t_s":10.5,"de_deg":0,"dr_deg":0})");
+  for (const auto id : {recovery_id, neutral_id}) {
+    const auto m = wait_done(id).at("metrics");
+    ASSERT_FALSE(m.at("turns_to_recover").is_null()) << m;
+    EXPECT_LT(m.at("turns_to_recover").as_double(), 2.0) << m;
+    std::cout << "simulation " << id << ": recovered in " << m.at("turns_to_recover").as_double() << " turns, "
+              << m.at("height_to_recover_m").as_double() << " m\n";
+  }
+  // With recovery controls it turns left afterwards (a spin: well over 90°/s); with
+  // neutral controls it has stopped turning (a dive and pull-out, under 10°/s).
+  EXPECT_LT(final_turn_rate(recovery_id), -90.0);
+  EXPECT_LT(std::abs(final_turn_rate(neutral_id)), 10.0);
 }
