@@ -143,137 +143,182 @@ double blob_baseline(const std::string& path, const std::vector<std::vector<acqu
   return static_cast<double>(samples) / s;
 }
 
-int run(ctl::GlobalOptions g, ctl::Args args) {
+struct Options {
+  std::int64_t run_id = 0;
+  Target target;
+  std::optional<std::string> pace;
+  bool preload = false;
+  std::size_t window = 4;
+  double retry_s = 30.0;
+  std::optional<std::string> baseline_file;
+  bool report = false;
+  std::optional<std::string> ready_file;
+  std::optional<std::string> go_file;
+  double points_per_s = 0.0;
+  std::optional<std::string> ack_log;
+};
+
+Options read_options(ctl::Args& args, const std::string& data_dir) {
+  Options o;
   const auto run_flag = args.take_flag("--run");
   if (!run_flag) throw ctl::CliError(ctl::exit_usage, "--run ID is required");
-  const std::int64_t run_id = std::atoll(run_flag->c_str());
-  if (run_id <= 0) throw ctl::CliError(ctl::exit_usage, "--run must be a run id");
-  const Target target = acquisition_target(args.take_flag("--acquisition"), g.data_dir);
-  const auto pace = args.take_flag("--pace");
-  const bool preload = args.take_switch("--preload");
-  const auto window = static_cast<std::size_t>(std::atoi(args.take_flag("--window").value_or("4").c_str()));
-  const double retry_s = std::atof(args.take_flag("--retry-s").value_or("30").c_str());
-  const auto baseline_file = args.take_flag("--blob-baseline");
-  const bool report = args.take_switch("--report");
-  const auto ready_file = args.take_flag("--ready-file");
-  const auto go_file = args.take_flag("--go-file");
-  const double points_per_s = std::atof(args.take_flag("--points-per-s").value_or("0").c_str());
-  const auto ack_log = args.take_flag("--ack-log");
+  o.run_id = std::atoll(run_flag->c_str());
+  if (o.run_id <= 0) throw ctl::CliError(ctl::exit_usage, "--run must be a run id");
+  o.target = acquisition_target(args.take_flag("--acquisition"), data_dir);
+  o.pace = args.take_flag("--pace");
+  o.preload = args.take_switch("--preload");
+  o.window = static_cast<std::size_t>(std::atoi(args.take_flag("--window").value_or("4").c_str()));
+  o.retry_s = std::atof(args.take_flag("--retry-s").value_or("30").c_str());
+  o.baseline_file = args.take_flag("--blob-baseline");
+  o.report = args.take_switch("--report");
+  o.ready_file = args.take_flag("--ready-file");
+  o.go_file = args.take_flag("--go-file");
+  o.points_per_s = std::atof(args.take_flag("--points-per-s").value_or("0").c_str());
+  o.ack_log = args.take_flag("--ack-log");
   args.finish();
-  if (points_per_s < 0.0) throw ctl::CliError(ctl::exit_usage, "--points-per-s must be positive");
-  if (pace && *pace != "realtime" && *pace != "fast") throw ctl::CliError(ctl::exit_usage, "--pace realtime|fast");
+  if (o.points_per_s < 0.0) throw ctl::CliError(ctl::exit_usage, "--points-per-s must be positive");
+  if (o.pace && *o.pace != "realtime" && *o.pace != "fast") {
+    throw ctl::CliError(ctl::exit_usage, "--pace realtime|fast");
+  }
+  return o;
+}
 
-  ctl::Session http(std::move(g), "engineer");
-  json::object run = running_run(http, run_id);
-  acquisition::RunSpec spec = acquisition::run_spec_from_json(run.at("spec"));
-  if (pace) spec.fast = *pace == "fast";
-  if (points_per_s > 0.0) spec.fast = true;  // the points' own timing gives way to the even pacing
-  const auto cfg = http.call("GET", "/api/v1/configurations/" + std::to_string(spec.configuration_id));
-  std::vector<std::string> components;
-  for (const auto& c : cfg.at("components").as_array()) components.emplace_back(c.as_string());
-  const auto model = acquisition::model_geometry_from_json(cfg.at("model"));
-  const auto truth =
-      acquisition::truth_for(spec, components, [&] { return dataset_points(http, spec.truth.dataset_id); });
-  const acquisition::RigSimulator sim(acquisition::rig_for(spec), acquisition::plan_for(run_id, spec, model, truth));
+// Each point's bytes from the simulated rig, made when needed (paced as the rig
+// would) or all at once before connecting; the sample blocks kept for the baseline.
+class PointMaker {
+ public:
+  using Flush = std::function<void(std::vector<std::uint8_t>&, bool)>;
+  PointMaker(const acquisition::RigSimulator& sim, bool keep_blocks) : sim_(sim), keep_blocks_(keep_blocks) {}
 
-  // Each point's bytes, made when needed or all at once before connecting.
-  std::vector<std::vector<std::uint8_t>> preloaded;
-  std::vector<std::vector<acquisition::SampleBlock>> blocks_for_baseline;
-  const auto make_point = [&](std::size_t i, const acquisition::RigSimulator::Wait& wait,
-                              const std::function<void(std::vector<std::uint8_t>&, bool)>& flush) {
+  void make(std::size_t i, const acquisition::RigSimulator::Wait& wait, const Flush& flush) {
     std::vector<std::uint8_t> bytes;
     std::vector<acquisition::SampleBlock> kept;
-    const bool done = sim.stream_point(
+    sim_.stream_point(
         i,
         [&](const acquisition::Frame& f) {
           acquisition::encode(f, bytes);
-          if (baseline_file) {
+          if (keep_blocks_) {
             if (const auto* b = std::get_if<acquisition::SampleBlock>(&f)) kept.push_back(*b);
           }
           const bool end = std::holds_alternative<acquisition::PointEnd>(f);
           if (end || bytes.size() >= (std::size_t{1} << 18)) flush(bytes, end);
         },
         wait);
-    if (baseline_file) blocks_for_baseline.push_back(std::move(kept));
-    return done;
-  };
-  const auto next_point = [&] {
-    const auto v = http.call("GET", "/api/v1/runs/" + std::to_string(run_id));
-    const auto& np = v.at("next_point");
-    return np.is_null() ? sim.point_count() : static_cast<std::size_t>(np.to_number<std::int64_t>());
-  };
-  std::size_t first = static_cast<std::size_t>(run.at("points_done").to_number<std::int64_t>());
-  if (preload) {
-    preloaded.resize(sim.point_count());
-    for (std::size_t i = first; i < sim.point_count(); ++i) {
-      make_point(
+    if (keep_blocks_) blocks_.push_back(std::move(kept));
+  }
+
+  void preload(std::size_t first) {
+    preloaded_.resize(sim_.point_count());
+    for (std::size_t i = first; i < sim_.point_count(); ++i) {
+      make(
           i, [](double) { return true; },
           [&](std::vector<std::uint8_t>& b, bool) {
-            preloaded[i].insert(preloaded[i].end(), b.begin(), b.end());
+            preloaded_[i].insert(preloaded_[i].end(), b.begin(), b.end());
             b.clear();
           });
     }
   }
 
-  if (ready_file) std::ofstream(*ready_file) << "ready\n";
-  if (go_file) {
-    while (!std::filesystem::exists(*go_file)) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  [[nodiscard]] const std::vector<std::uint8_t>* preloaded(std::size_t i) const {
+    return i < preloaded_.size() ? &preloaded_[i] : nullptr;
+  }
+  [[nodiscard]] const std::vector<std::vector<acquisition::SampleBlock>>& blocks() const { return blocks_; }
+
+ private:
+  const acquisition::RigSimulator& sim_;
+  bool keep_blocks_;
+  std::vector<std::vector<std::uint8_t>> preloaded_;
+  std::vector<std::vector<acquisition::SampleBlock>> blocks_;
+};
+
+// Sends points `first`… over one connection; throws rigsim::Lost if it drops.
+void stream_points(rigsim::RigLink& link, const Options& o, const acquisition::RigSimulator& sim, PointMaker& maker,
+                   std::size_t first, bool fast, Figures& fig) {
+  const auto paced_from = Clock::now();
+  for (std::size_t i = first; i < sim.point_count(); ++i) {
+    if (o.points_per_s > 0.0) {
+      std::this_thread::sleep_until(
+          paced_from + std::chrono::duration_cast<Clock::duration>(
+                           std::chrono::duration<double>(static_cast<double>(i - first) / o.points_per_s)));
+    }
+    if (const auto* bytes = o.preload ? maker.preloaded(i) : nullptr) {
+      link.send(*bytes, true);
+      fig.bytes += bytes->size();
+    } else {
+      const auto t0 = Clock::now();
+      maker.make(
+          i,
+          [&](double t_s) {
+            if (!fast) {
+              std::this_thread::sleep_until(
+                  t0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(t_s)));
+            }
+            return true;
+          },
+          [&](std::vector<std::uint8_t>& b, bool end) {
+            link.send(b, end);
+            fig.bytes += b.size();
+            b.clear();
+          });
+    }
+    std::fprintf(stderr, "\rrotary-rig-sim: run %lld point %zu/%zu sent", static_cast<long long>(o.run_id), i + 1,
+                 sim.point_count());
+  }
+}
+
+void write_ack_log(const std::string& path, const rigsim::RigLink& link) {
+  std::ofstream log(path, std::ios::app);
+  for (const auto& a : link.ack_times()) log << a.point << ' ' << a.steady_ns << '\n';
+  if (!log) throw ctl::CliError(ctl::exit_usage, "cannot write " + path);
+}
+
+double unix_now() { return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count(); }
+
+int run(ctl::GlobalOptions g, ctl::Args args) {
+  const Options o = read_options(args, g.data_dir);
+  ctl::Session http(std::move(g), "engineer");
+  json::object run = running_run(http, o.run_id);
+  acquisition::RunSpec spec = acquisition::run_spec_from_json(run.at("spec"));
+  if (o.pace) spec.fast = *o.pace == "fast";
+  if (o.points_per_s > 0.0) spec.fast = true;  // the points' own timing gives way to the even pacing
+  const auto cfg = http.call("GET", "/api/v1/configurations/" + std::to_string(spec.configuration_id));
+  std::vector<std::string> components;
+  for (const auto& c : cfg.at("components").as_array()) components.emplace_back(c.as_string());
+  const auto model = acquisition::model_geometry_from_json(cfg.at("model"));
+  const auto truth =
+      acquisition::truth_for(spec, components, [&] { return dataset_points(http, spec.truth.dataset_id); });
+  const acquisition::RigSimulator sim(acquisition::rig_for(spec), acquisition::plan_for(o.run_id, spec, model, truth));
+  PointMaker maker(sim, o.baseline_file.has_value());
+  std::size_t first = static_cast<std::size_t>(run.at("points_done").to_number<std::int64_t>());
+  if (o.preload) maker.preload(first);
+
+  if (o.ready_file) std::ofstream(*o.ready_file) << "ready\n";
+  if (o.go_file) {
+    while (!std::filesystem::exists(*o.go_file)) std::this_thread::sleep_for(std::chrono::milliseconds(1));
   }
   Figures fig;
   const auto t_start = Clock::now();
-  const auto unix_now = [] {
-    return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
-  };
   const double unix_start = unix_now();
-  auto retry_until = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(retry_s));
+  const auto retry_window = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o.retry_s));
+  auto retry_until = Clock::now() + retry_window;
   for (;;) {
     try {
-      rigsim::RigLink link(target.host, target.port, spec.rig, window);
-      retry_until = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(retry_s));
-      const auto paced_from = Clock::now();
-      for (std::size_t i = first; i < sim.point_count(); ++i) {
-        if (points_per_s > 0.0) {
-          std::this_thread::sleep_until(
-              paced_from + std::chrono::duration_cast<Clock::duration>(
-                               std::chrono::duration<double>(static_cast<double>(i - first) / points_per_s)));
-        }
-        if (preload) {
-          link.send(preloaded[i], true);
-          fig.bytes += preloaded[i].size();
-        } else {
-          const auto t0 = Clock::now();
-          make_point(
-              i,
-              [&](double t_s) {
-                if (!spec.fast)
-                  std::this_thread::sleep_until(
-                      t0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(t_s)));
-                return true;
-              },
-              [&](std::vector<std::uint8_t>& b, bool end) {
-                link.send(b, end);
-                fig.bytes += b.size();
-                b.clear();
-              });
-        }
-        std::fprintf(stderr, "\rrotary-rig-sim: run %lld point %zu/%zu sent", static_cast<long long>(run_id), i + 1,
-                     sim.point_count());
-      }
+      rigsim::RigLink link(o.target.host, o.target.port, spec.rig, o.window);
+      retry_until = Clock::now() + retry_window;
+      stream_points(link, o, sim, maker, first, spec.fast, fig);
       fig.points = link.drain();
-      if (ack_log) {
-        std::ofstream log(*ack_log, std::ios::app);
-        for (const auto& a : link.ack_times()) log << a.point << ' ' << a.steady_ns << '\n';
-        if (!log) throw ctl::CliError(ctl::exit_usage, "cannot write " + *ack_log);
-      }
+      if (o.ack_log) write_ack_log(*o.ack_log, link);
       std::fprintf(stderr, "\rrotary-rig-sim: run %lld: %u points stored, %u acknowledged in all (%s)\n",
-                   static_cast<long long>(run_id), fig.points, link.acknowledged(), link.server().c_str());
+                   static_cast<long long>(o.run_id), fig.points, link.acknowledged(), link.server().c_str());
       break;
     } catch (const rigsim::Lost& e) {
       if (Clock::now() > retry_until) throw ctl::CliError(ctl::exit_connection, e.what());
       std::fprintf(stderr, "\nrotary-rig-sim: %s; reconnecting\n", e.what());
       std::this_thread::sleep_for(std::chrono::seconds(1));
       try {
-        first = next_point();
+        const auto v = http.call("GET", "/api/v1/runs/" + std::to_string(o.run_id));
+        const auto& np = v.at("next_point");
+        first = np.is_null() ? sim.point_count() : static_cast<std::size_t>(np.to_number<std::int64_t>());
       } catch (const ctl::CliError&) {
         // rotaryd itself is not back yet: keep trying
       }
@@ -283,15 +328,15 @@ int run(ctl::GlobalOptions g, ctl::Args args) {
   }
   fig.seconds = std::chrono::duration<double>(Clock::now() - t_start).count();
   const double unix_end = unix_now();
-  const auto points = http.call("GET", "/api/v1/runs/" + std::to_string(run_id) + "/points");
+  const auto points = http.call("GET", "/api/v1/runs/" + std::to_string(o.run_id) + "/points");
   for (const auto& p : points.at("points").as_array()) fig.samples += p.at("samples").to_number<std::uint64_t>();
-  if (report) {
-    json::object o{{"run_id", run_id},           {"points", fig.points},
-                   {"samples", fig.samples},     {"bytes", fig.bytes},
-                   {"seconds", fig.seconds},     {"samples_per_s", static_cast<double>(fig.samples) / fig.seconds},
-                   {"start_unix_s", unix_start}, {"end_unix_s", unix_end}};
-    if (baseline_file) o["baseline_samples_per_s"] = blob_baseline(*baseline_file, blocks_for_baseline);
-    std::cout << json::serialize(o) << std::endl;
+  if (o.report) {
+    json::object out{{"run_id", o.run_id},         {"points", fig.points},
+                     {"samples", fig.samples},     {"bytes", fig.bytes},
+                     {"seconds", fig.seconds},     {"samples_per_s", static_cast<double>(fig.samples) / fig.seconds},
+                     {"start_unix_s", unix_start}, {"end_unix_s", unix_end}};
+    if (o.baseline_file) out["baseline_samples_per_s"] = blob_baseline(*o.baseline_file, maker.blocks());
+    std::cout << json::serialize(out) << std::endl;
   }
   return 0;
 }
