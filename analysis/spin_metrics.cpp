@@ -199,7 +199,12 @@ SpinMetrics spin_metrics(const SpinMetricsInputs& in) {
       const double a = sense * tu.rate_rad_s[i - 1];
       const double b = sense * tu.rate_rad_s[i];
       const double f = a > below ? (a - below) / (a - b) : 0.0;
-      done = std::max(rs, tr.t_s[i - 1] + f * (tr.t_s[i] - tr.t_s[i - 1]));
+      const double crossed = std::max(rs, tr.t_s[i - 1] + f * (tr.t_s[i] - tr.t_s[i - 1]));
+      // A dip of an oscillating spin is not a recovery: the rate must stay down.
+      std::size_t j = i;
+      while (j < tr.t_s.size() && tr.t_s[j] < crossed + in.recovered_hold_s && sense * tu.rate_rad_s[j] < below) ++j;
+      const bool held = j < tr.t_s.size() ? tr.t_s[j] >= crossed + in.recovered_hold_s : false;
+      if (held) done = crossed;
     }
     out.phases.push_back(phase_metrics("recovery", tr, tu, rs, done.value_or(t_end)));
     if (done) {

@@ -34,6 +34,7 @@ struct SpinMetricsInputs {
   // Recovered when the turn rate in the spin's sense falls below this (deg/s) after
   // the recovery input (a rate that reverses has fallen below it too).
   double recovered_below_deg_s = 5.0;
+  double recovered_hold_s = 1.0;  // … and stays below it this long
   // Steady rather than oscillatory when α varies less than this about its mean.
   double steady_alpha_amplitude_deg = 5.0;
 };

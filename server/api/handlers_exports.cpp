@@ -118,7 +118,9 @@ class DatasetExport {
     const std::size_t limit = out.size() + 64 * 1024;
     while (out.size() < limit) {
       if (!cursor_->next(point_)) {
-        if (!csv_) out += "]}";
+        // The last line says the table is whole: a cut-off download is then plain to see.
+        out += csv_ ? "# end of dataset " + std::to_string(dataset_.id) + ": " + std::to_string(written_) + " points\n"
+                    : "]}";
         return false;
       }
       if (csv_) {

@@ -122,7 +122,9 @@ Response card(Services& s, const RouteContext& ctx) {
   if (rows.size() < 2) throw conflict("simulation " + std::to_string(id) + " has too short a history to measure");
   std::optional<double> recovery_at;
   const auto request = boost::json::parse(rec.request_json);
-  if (const auto* t = request.as_object().if_contains("recovery_at_s")) recovery_at = t->to_number<double>();
+  if (const auto* t = request.as_object().if_contains("recovery_at_s"); t && t->is_number()) {
+    recovery_at = t->to_number<double>();
+  }
   const auto metrics = simulations::metrics_of(rows, recovery_at);
   auto out = api::to_json(analysis::evaluate_card(test_card, metrics));
   out["simulation_id"] = id;

@@ -1,5 +1,6 @@
 #include "server/api/simulation_request.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "analysis/glide_trim.hpp"
@@ -119,12 +120,13 @@ analysis::InitialState initial_state(FieldReader& i) {
   s.velocity_m_s = bounded(i, "velocity_m_s", 0.0, 1.0, 400.0, "an airspeed from 1 to 400 m/s");
   s.alpha_deg = bounded(i, "alpha_deg", 0.0, -180, 180, "within ±180");
   s.beta_deg = bounded(i, "beta_deg", 0.0, -90, 90, "within ±90");
-  s.phi_deg = i.optional_number("phi_deg").value_or(0.0);
+  s.phi_deg = bounded(i, "phi_deg", 0.0, -180, 180, "within ±180");
   s.theta_deg = bounded(i, "theta_deg", 0.0, -90, 90, "within ±90");
-  s.psi_deg = i.optional_number("psi_deg").value_or(0.0);
-  s.p_rad_s = i.optional_number("p_rad_s").value_or(0.0);
-  s.q_rad_s = i.optional_number("q_rad_s").value_or(0.0);
-  s.r_rad_s = i.optional_number("r_rad_s").value_or(0.0);
+  s.psi_deg = bounded(i, "psi_deg", 0.0, -360, 360, "within ±360");
+  // 20 rad/s is over 1100°/s: ten times the roll rate of a violent spin.
+  s.p_rad_s = bounded(i, "p_rad_s", 0.0, -20, 20, "within ±20 rad/s");
+  s.q_rad_s = bounded(i, "q_rad_s", 0.0, -20, 20, "within ±20 rad/s");
+  s.r_rad_s = bounded(i, "r_rad_s", 0.0, -20, 20, "within ±20 rad/s");
   return s;
 }
 
@@ -143,13 +145,17 @@ simulations::PreparedSimulation prepare_simulation(store::Connection& c, const b
   in.duration_s = bounded(r, "duration_s", 30.0, 0.01, max_duration_s, "from 0.01 to 600 s");
   in.step_s = bounded(r, "step_s", 1.0 / 120.0, 1e-4, 0.1, "from 0.0001 to 0.1 s");
   in.output_interval_s = bounded(r, "output_interval_s", 0.05, in.step_s, in.duration_s, "from step_s to duration_s");
-  if (in.duration_s / in.output_interval_s > max_rows) {
-    throw invalid_field("output_interval_s", "would give more than 200000 rows");
-  }
-  in.filter_time_constant_s = bounded(r, "filter_time_constant_s", 0.5, 0.0, 10.0, "from 0 to 10 s");
+  in.filter_time_constant_s = bounded(r, "filter_time_constant_s", 0.5, 1e-3, 10.0, "from 0.001 to 10 s");
   const std::string stepper = r.optional_string("stepper").value_or("rk4");
   if (stepper != "rk4" && stepper != "dopri5") throw invalid_field("stepper", "must be rk4 or dopri5");
   in.stepper = stepper == "rk4" ? analysis::Stepper::rk4 : analysis::Stepper::dopri5;
+  // RK4 records every n-th step, n = round(output / step): that is the interval to count rows by.
+  const double effective_output_s = in.stepper == analysis::Stepper::rk4
+                                        ? std::max(1.0, std::round(in.output_interval_s / in.step_s)) * in.step_s
+                                        : in.output_interval_s;
+  if (in.duration_s / effective_output_s > max_rows) {
+    throw invalid_field("output_interval_s", "would give more than 200000 rows");
+  }
   if (const auto t = r.optional_number("recovery_at_s")) {
     if (!(*t >= 0.0 && *t <= in.duration_s)) throw invalid_field("recovery_at_s", "must be within the duration");
     out.recovery_at_s = *t;

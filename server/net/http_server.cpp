@@ -299,7 +299,10 @@ asio::awaitable<bool> Session::serve_one(bool first) {
   }
   if (resp.stream) {
     co_await write_streamed(resp, keep, req.request_id);
-    if (version_ < 11) co_return false;
+    if (version_ < 11) {
+      record(req, resp, t0);
+      co_return false;  // the body ended with the connection
+    }
   } else {
     co_await write(resp, keep, req.request_id);
   }

@@ -106,7 +106,6 @@ void PredictionService::keep(const Computation& comp) {
   // A computation kept late must not overwrite a newer one kept before it.
   auto& last = kept_generation_[comp.dataset_id];
   if (comp.generation <= last) return;
-  last = comp.generation;
   std::vector<std::string> texts;
   for (const auto& r : comp.results) texts.push_back(json::to_json_text(to_json(r.prediction)));
   store_.write([&](store::Connection& c) {
@@ -117,6 +116,7 @@ void PredictionService::keep(const Computation& comp) {
                                static_cast<std::int64_t>(comp.results[i].prediction.points_used), texts[i]);
     }
   });
+  last = comp.generation;  // only once stored: a failed write is tried by the next computation
 }
 
 void PredictionService::compute(store::Id dataset_id) {

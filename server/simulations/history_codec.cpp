@@ -1,6 +1,7 @@
 #include "server/simulations/history_codec.hpp"
 
 #include <bit>
+#include <cmath>
 #include <cstring>
 #include <stdexcept>
 
@@ -42,6 +43,20 @@ std::vector<HistoryRow> unpack_history(std::span<const std::uint8_t> bytes, std:
   return out;
 }
 
+namespace {
+
+// A value the integration could not give (a derived column at a singular point) is
+// left empty in CSV and null in JSON: never text that does not read as a number.
+void append_value(std::string& out, double v, const char* missing) {
+  if (std::isfinite(v)) {
+    analysis::append_shortest(out, v);
+  } else {
+    out += missing;
+  }
+}
+
+}  // namespace
+
 std::string history_csv(const std::vector<HistoryRow>& rows) {
   std::string out;
   out.reserve(rows.size() * 240 + 256);
@@ -53,7 +68,7 @@ std::string history_csv(const std::vector<HistoryRow>& rows) {
   for (const auto& r : rows) {
     for (std::size_t k = 0; k < r.size(); ++k) {
       if (k > 0) out += ',';
-      analysis::append_shortest(out, r[k]);
+      append_value(out, r[k], "");
     }
     out += '\n';
   }
@@ -74,7 +89,7 @@ std::string history_json(const std::vector<HistoryRow>& rows) {
     out += '[';
     for (std::size_t k = 0; k < rows[i].size(); ++k) {
       if (k > 0) out += ',';
-      analysis::append_shortest(out, rows[i][k]);
+      append_value(out, rows[i][k], "null");
     }
     out += ']';
   }

@@ -114,8 +114,9 @@ void SimulationService::run(store::Id id, const PreparedSimulation& sim) {
     publish(id, "running");
     const auto history = analysis::simulate(sim.inputs);
     const auto rows = rows_of(history);
-    boost::json::object metrics;
-    if (rows.size() >= 2) metrics = to_json(metrics_of(rows, sim.recovery_at_s));
+    // Too short a history to measure (it diverged at once) is no spin, said the same way.
+    boost::json::object metrics =
+        to_json(rows.size() >= 2 ? metrics_of(rows, sim.recovery_at_s) : analysis::SpinMetrics{});
     metrics["steps"] = history.steps;
     metrics["diverged_at_s"] = history.diverged_at_s ? boost::json::value(*history.diverged_at_s) : nullptr;
     const std::string text = json::to_json_text(metrics);
@@ -123,9 +124,7 @@ void SimulationService::run(store::Id id, const PreparedSimulation& sim) {
     store_.write([&](store::Connection& c) {
       store::finish_simulation(c, id, text, static_cast<std::int64_t>(rows.size()), packed);
     });
-    publish(
-        id, "completed",
-        {{"kind", metrics.contains("kind") ? metrics.at("kind") : boost::json::value("none")}, {"rows", rows.size()}});
+    publish(id, "completed", {{"kind", metrics.at("kind")}, {"rows", rows.size()}});
   } catch (const std::exception& e) {
     log_->warn("simulation {} failed: {}", id, e.what());
     try {

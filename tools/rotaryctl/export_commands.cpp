@@ -229,7 +229,7 @@ int export_cmd(Session& s, Args& a) {
       throw CliError(exit_usage, "--aircraft, --de/--da/--dr and --configurations are for export buildup");
     d.target = "/api/v1/datasets/" + url_encode(*dataset) + "/points?format=" + format;
     d.what = "dataset " + *dataset;
-    d.end_marker = d.csv ? "" : "]}";
+    d.end_marker = d.csv ? "# end of dataset " : "]}";
     d.total_points = s.call("GET", "/api/v1/datasets/" + url_encode(*dataset)).at("points").to_number<std::int64_t>();
     return download(s, d);
   }

@@ -158,3 +158,22 @@ TEST(SpinMetrics, ASpinThatReversesHasRecoveredFromItsOwnSense) {
   // 90 (2 e^{−τ} − 1) = 5 → τ = ln(180/95).
   EXPECT_NEAR(*m.seconds_to_recover, std::log(180.0 / 95.0), 0.011);
 }
+
+TEST(SpinMetrics, ADipOfAnOscillatingSpinIsNotARecovery) {
+  // 90°/s with a swing of ±88°/s (period 2 s): the rate dips to 2°/s for a moment
+  // each cycle, then at 20 s falls to zero over 6 s as in the recovery test.
+  const double w = std::numbers::pi / 2;
+  SpinMetricsInputs in;
+  in.trace = make_trace({[w](double t) {
+                          const double spin = w * (1.0 + (88.0 / 90.0) * std::sin(std::numbers::pi * t));
+                          return t < 20.0 ? spin : spin * std::max(0.0, 1.0 - (t - 20.0) / 6.0);
+                        }},
+                        40.0);
+  in.recovery_start_s = 20.0;
+  const auto m = spin_metrics(in);
+  ASSERT_TRUE(m.recovered_at_s);
+  // Not at the first dip (≈ 21.5 s): only once the rate has stayed under 5°/s for 1 s,
+  // which it does from the last crossing before 26 s.
+  EXPECT_GT(*m.recovered_at_s, 24.5);
+  EXPECT_LT(*m.recovered_at_s, 26.0);
+}
