@@ -2,6 +2,8 @@
 // time history, and a spin test card evaluated against it.
 #include <boost/json/parse.hpp>
 
+#include <memory>
+
 #include "server/api/card_json.hpp"
 #include "server/api/handler_support.hpp"
 #include "server/api/json_input.hpp"
@@ -101,14 +103,12 @@ Response history(Services& s, const RouteContext& ctx) {
   const std::string format(ctx.query("format").value_or("json"));
   if (format != "json" && format != "csv") throw invalid_field("format", "must be json or csv");
   store::SimulationRecord rec;
-  const auto rows = completed_rows(s, id, rec);
+  auto writer = std::make_shared<simulations::HistoryWriter>(completed_rows(s, id, rec), format == "csv");
   Response r;
+  r.stream = [writer](std::string& out) { return writer->next(out); };
   if (format == "csv") {
     r.content_type = "text/csv; charset=utf-8";
-    r.body = simulations::history_csv(rows);
     r.with_header("content-disposition", "attachment; filename=\"simulation-" + std::to_string(id) + ".csv\"");
-  } else {
-    r.body = simulations::history_json(rows);
   }
   return r;
 }

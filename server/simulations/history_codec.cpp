@@ -57,44 +57,33 @@ void append_value(std::string& out, double v, const char* missing) {
 
 }  // namespace
 
-std::string history_csv(const std::vector<HistoryRow>& rows) {
-  std::string out;
-  out.reserve(rows.size() * 240 + 256);
-  for (std::size_t k = 0; k < history_columns.size(); ++k) {
-    if (k > 0) out += ',';
-    out += history_columns[k];
+HistoryWriter::HistoryWriter(std::vector<HistoryRow> rows, bool csv) : rows_(std::move(rows)), csv_(csv) {}
+
+bool HistoryWriter::next(std::string& out) {
+  if (!begun_) {
+    begun_ = true;
+    if (!csv_) out += "{\"columns\":[";
+    for (std::size_t k = 0; k < history_columns.size(); ++k) {
+      if (k > 0) out += ',';
+      if (!csv_) out += '"';
+      out += history_columns[k];
+      if (!csv_) out += '"';
+    }
+    out += csv_ ? "\n" : "],\"rows\":[";
   }
-  out += '\n';
-  for (const auto& r : rows) {
+  const std::size_t limit = out.size() + 64 * 1024;
+  for (; next_row_ < rows_.size() && out.size() < limit; ++next_row_) {
+    const auto& r = rows_[next_row_];
+    if (!csv_) out += next_row_ > 0 ? ",[" : "[";
     for (std::size_t k = 0; k < r.size(); ++k) {
       if (k > 0) out += ',';
-      append_value(out, r[k], "");
+      append_value(out, r[k], csv_ ? "" : "null");
     }
-    out += '\n';
+    out += csv_ ? "\n" : "]";
   }
-  return out;
-}
-
-std::string history_json(const std::vector<HistoryRow>& rows) {
-  std::string out = "{\"columns\":[";
-  for (std::size_t k = 0; k < history_columns.size(); ++k) {
-    if (k > 0) out += ',';
-    out += '"';
-    out += history_columns[k];
-    out += '"';
-  }
-  out += "],\"rows\":[";
-  for (std::size_t i = 0; i < rows.size(); ++i) {
-    if (i > 0) out += ',';
-    out += '[';
-    for (std::size_t k = 0; k < rows[i].size(); ++k) {
-      if (k > 0) out += ',';
-      append_value(out, rows[i][k], "null");
-    }
-    out += ']';
-  }
-  out += "]}";
-  return out;
+  if (next_row_ < rows_.size()) return true;
+  if (!csv_) out += "]}";
+  return false;
 }
 
 analysis::SpinTrace spin_trace_of(const std::vector<HistoryRow>& rows) {

@@ -27,9 +27,21 @@ std::vector<std::uint8_t> pack_history(const std::vector<HistoryRow>& rows);
 // Throws std::invalid_argument when the bytes are not `rows` whole rows.
 std::vector<HistoryRow> unpack_history(std::span<const std::uint8_t> bytes, std::int64_t rows);
 
-// CSV with a header line; JSON as {"columns": [...], "rows": [[...], ...]}.
-std::string history_csv(const std::vector<HistoryRow>& rows);
-std::string history_json(const std::vector<HistoryRow>& rows);
+// CSV with a header line; JSON as {"columns": [...], "rows": [[...], ...]}; a piece
+// (some tens of kB) at a time, so that the text of a long history is never whole in
+// memory.
+class HistoryWriter {
+ public:
+  HistoryWriter(std::vector<HistoryRow> rows, bool csv);
+  // Appends the next piece; false once the last is given.
+  bool next(std::string& out);
+
+ private:
+  std::vector<HistoryRow> rows_;
+  bool csv_;
+  bool begun_ = false;
+  std::size_t next_row_ = 0;
+};
 
 analysis::SpinTrace spin_trace_of(const std::vector<HistoryRow>& rows);
 
