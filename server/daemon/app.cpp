@@ -156,13 +156,14 @@ int run_daemon(const DaemonOptions& o) {
       logs.main->critical("cannot listen for HTTP on {}:{}: {}", o.http.address, o.http.port, e.what());
       return 1;
     }
-    dir->write_port(port);
     const std::string url = "http://" + o.http.address + ":" + std::to_string(port);
     logs.main->info("rotaryd {} serving {} (data {})", ROTARY_VERSION, url, dir->root().string());
     logs.main->info("rigs connect to {}:{}", o.acquisition.address, acquisition_port);
     std::printf("rotaryd: listening on %s (rigs on %s:%u)\n", url.c_str(), o.acquisition.address.c_str(),
                 static_cast<unsigned>(acquisition_port));
     std::fflush(stdout);
+    // Last: whoever waits for the port file may read the line above as soon as it appears.
+    dir->write_port(port);
 
     io.run();
     run_manager.stop();
