@@ -1,5 +1,7 @@
 #include "server/store/buildup_cursor.hpp"
 
+#include "server/store/dataset_repository.hpp"
+
 #include <array>
 #include <cmath>
 #include <string>
@@ -86,21 +88,7 @@ bool BuildupCursor::read_row(Row& r) {
   r.controls = {st_.get_double(0), st_.get_double(1), st_.get_double(2)};
   r.key = {st_.get_int64(3), st_.get_int64(4), st_.get_int64(5)};
   r.configuration_id = st_.get_int64(6);
-  auto& p = r.point;
-  p.alpha_deg = st_.get_double(7);
-  p.beta_deg = st_.get_double(8);
-  p.omega_b_2v = st_.get_double(9);
-  p.controls = {st_.get_double(10), st_.get_double(11), st_.get_double(12)};
-  p.coefficients = {st_.get_double(13), st_.get_double(14), st_.get_double(15),
-                    st_.get_double(16), st_.get_double(17), st_.get_double(18)};
-  p.lift_drag = {st_.get_double(19), st_.get_double(20)};
-  if (st_.is_null(21)) {
-    p.uncertainty.reset();
-  } else {
-    std::array<double, analysis::coefficient_count> u{};
-    for (int i = 0; i < 6; ++i) u[static_cast<std::size_t>(i)] = st_.get_double(21 + i);
-    p.uncertainty = u;
-  }
+  read_test_point(st_, 7, r.point);
   r.flags = static_cast<std::uint32_t>(st_.get_int64(27));
   return true;
 }

@@ -13,21 +13,7 @@ constexpr const char* point_select =
 void read_stored_point(const Statement& st, StoredPoint& sp) {
   sp.id = st.get_int64(0);
   sp.seq = st.get_int64(1);
-  auto& p = sp.point;
-  p.alpha_deg = st.get_double(2);
-  p.beta_deg = st.get_double(3);
-  p.omega_b_2v = st.get_double(4);
-  p.controls = {st.get_double(5), st.get_double(6), st.get_double(7)};
-  p.coefficients = {st.get_double(8),  st.get_double(9),  st.get_double(10),
-                    st.get_double(11), st.get_double(12), st.get_double(13)};
-  p.lift_drag = {st.get_double(14), st.get_double(15)};
-  if (st.is_null(16)) {
-    p.uncertainty.reset();
-  } else {
-    std::array<double, analysis::coefficient_count> u{};
-    for (int i = 0; i < 6; ++i) u[static_cast<std::size_t>(i)] = st.get_double(16 + i);
-    p.uncertainty = u;
-  }
+  read_test_point(st, 2, sp.point);
   sp.source = st.get_text(22);
   sp.measured_at = st.get_text(23);
   sp.flags = static_cast<std::uint32_t>(st.get_int64(24));
@@ -53,6 +39,24 @@ DatasetRecord read_dataset(const Statement& st) {
 }
 
 }  // namespace
+
+void read_test_point(const Statement& st, int first, analysis::TestPoint& p) {
+  const auto col = [first](int i) { return first + i; };
+  p.alpha_deg = st.get_double(col(0));
+  p.beta_deg = st.get_double(col(1));
+  p.omega_b_2v = st.get_double(col(2));
+  p.controls = {st.get_double(col(3)), st.get_double(col(4)), st.get_double(col(5))};
+  p.coefficients = {st.get_double(col(6)), st.get_double(col(7)),  st.get_double(col(8)),
+                    st.get_double(col(9)), st.get_double(col(10)), st.get_double(col(11))};
+  p.lift_drag = {st.get_double(col(12)), st.get_double(col(13))};
+  if (st.is_null(col(14))) {
+    p.uncertainty.reset();
+  } else {
+    std::array<double, analysis::coefficient_count> u{};
+    for (int i = 0; i < 6; ++i) u[static_cast<std::size_t>(i)] = st.get_double(col(14 + i));
+    p.uncertainty = u;
+  }
+}
 
 Id find_or_create_dataset(Connection& c, Id configuration_id, const analysis::ControlSetting& controls,
                           const std::string& source) {
