@@ -6,11 +6,14 @@ add_library(rotary_analysis
   buildup_model.cpp
   coefficients.cpp
   coefficient_table.cpp
+  control_interpolation.cpp
   csv_reader.cpp
+  dataset_aero_model.cpp
   glide_trim.cpp
   grid_table.cpp
   gtm_t2_model.cpp
   number_text.cpp
+  oscillation_table.cpp
   sixdof.cpp
   sixdof_dynamics.cpp
   spin_grid.cpp

@@ -116,14 +116,16 @@ NamedGrid parse_grid_csv(std::string_view csv, std::size_t axis_count, const std
   while (reader.next(rec)) {
     if (rec.fields.size() != width) {
       throw GridError(what + ": line " + std::to_string(rec.line) + " has " + std::to_string(rec.fields.size()) +
-                      " fields, the header " + std::to_string(width));
+                          " fields, the header " + std::to_string(width),
+                      rec.line);
     }
     std::vector<double> row(width);
     for (std::size_t i = 0; i < width; ++i) {
       const auto v = parse_double(rec.fields[i]);
       if (!v || !std::isfinite(*v)) {
         throw GridError(what + ": line " + std::to_string(rec.line) + ", column " + std::to_string(i + 1) +
-                        " is not a finite number");
+                            " is not a finite number",
+                        rec.line, static_cast<int>(i + 1));
       }
       row[i] = *v;
     }
@@ -149,7 +151,8 @@ NamedGrid parse_grid_csv(std::string_view csv, std::size_t axis_count, const std
     }
     if (seen[index] != 0) {
       throw GridError(what + ": line " + std::to_string(lines[r]) + " repeats the grid point of line " +
-                      std::to_string(seen[index]));
+                          std::to_string(seen[index]),
+                      lines[r]);
     }
     seen[index] = lines[r];
     std::copy(rows[r].begin() + static_cast<std::ptrdiff_t>(axis_count), rows[r].end(),

@@ -37,7 +37,14 @@ class GridTable {
 // What a CSV table could not be turned into a grid for.
 class GridError : public std::runtime_error {
  public:
-  using std::runtime_error::runtime_error;
+  explicit GridError(const std::string& message, int line = 0, int column = 0)
+      : std::runtime_error(message), line_(line), column_(column) {}
+  [[nodiscard]] int line() const { return line_; }      // 1-based, 0 when not about one line
+  [[nodiscard]] int column() const { return column_; }  // 1-based, 0 when not about one field
+
+ private:
+  int line_;
+  int column_;
 };
 
 struct NamedGrid {

@@ -3,6 +3,8 @@
 #include <array>
 #include <utility>
 
+#include "analysis/oscillation_table.hpp"
+
 namespace rotary::analysis {
 namespace {
 
@@ -16,28 +18,6 @@ std::vector<BuildupTerm> gtm_t2_terms(const GtmT2Tables& t) {
   terms.push_back(std::move(rudder));
   terms.push_back(parse_buildup_term(t.right_aileron_csv, 3, "right aileron"));
   return terms;
-}
-
-// A term over (α, rate) minus its value at rate 0 for the same α. Evaluating at the
-// grid nodes is exact, so the result has the same grid and is zero on the rate-0 line.
-BuildupTerm without_zero_rate_offset(BuildupTerm t) {
-  const std::vector<double>& alphas = t.table.axis(0);
-  const std::vector<double>& rates = t.table.axis(1);
-  const std::size_t n_out = t.table.outputs();
-  std::vector<double> values;
-  values.reserve(alphas.size() * rates.size() * n_out);
-  std::vector<double> at(n_out), at_zero(n_out);
-  for (const double a : alphas) {
-    const std::array<double, 2> zero{a, 0.0};
-    t.table.evaluate(zero, at_zero);
-    for (const double w : rates) {
-      const std::array<double, 2> x{a, w};
-      t.table.evaluate(x, at);
-      for (std::size_t k = 0; k < n_out; ++k) values.push_back(at[k] - at_zero[k]);
-    }
-  }
-  t.table = GridTable({alphas, rates}, n_out, std::move(values));
-  return t;
 }
 
 }  // namespace
@@ -58,7 +38,7 @@ std::shared_ptr<const BuildupModel> make_gtm_t2_simulation_model(const GtmT2Tabl
       {osc.yaw_csv, "yaw rate (forced oscillation)"},
   }};
   for (const auto& [csv, name] : tables) {
-    BuildupTerm term = parse_buildup_term(csv, 2, name);
+    BuildupTerm term = parse_oscillation_table(csv, name).term;
     if (offsets == OscillationOffsets::removed) term = without_zero_rate_offset(std::move(term));
     terms.push_back(std::move(term));
   }

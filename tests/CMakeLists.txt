@@ -6,7 +6,9 @@ add_executable(rotary_analysis_tests
   unit/analysis/test_buildup.cpp
   unit/analysis/test_coefficient_table.cpp
   unit/analysis/test_coefficients.cpp
+  unit/analysis/test_control_interpolation.cpp
   unit/analysis/test_csv_reader.cpp
+  unit/analysis/test_dataset_aero_model.cpp
   unit/analysis/test_grid_and_buildup.cpp
   unit/analysis/test_sixdof.cpp
   unit/analysis/test_sixdof_gtm.cpp
