@@ -47,7 +47,8 @@ std::vector<std::string> header_of(std::string_view csv, const std::string& name
 
 OscillationTable parse_oscillation_table(std::string_view csv, const std::string& name) {
   const auto header = header_of(csv, name);
-  OscillationTable out{parse_buildup_term(csv, 2, name), FlowVariable::p_hat};
+  OscillationTable out{parse_buildup_term(csv, 2, name), FlowVariable::p_hat, header[1],
+                       std::vector<std::string>(header.begin() + 2, header.end())};
   out.rate = out.term.axes.at(1);
   const auto& rates = out.term.table.axis(1);
   if (!(rates.front() <= 0.0 && rates.back() >= 0.0)) {

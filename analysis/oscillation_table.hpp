@@ -14,14 +14,17 @@
 //   skipped); the rates must reach from ≤ 0 to ≥ 0 (an oscillation is about zero).
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "analysis/buildup_model.hpp"
 
 namespace rotary::analysis {
 
 struct OscillationTable {
-  BuildupTerm term;   // axes (alpha_deg, the rate), outputs the increments
-  FlowVariable rate;  // p_hat, q_hat or r_hat
+  BuildupTerm term;                       // axes (alpha_deg, the rate), outputs the increments
+  FlowVariable rate;                      // p_hat, q_hat or r_hat
+  std::string rate_name;                  // as in the header: "p_hat", …
+  std::vector<std::string> output_names;  // as in the header: "dCY", …
 };
 
 // Throws GridError (with line and column where the fault is in one place) or

@@ -7,5 +7,6 @@ rotary_embed_files(rotary_schema
     0002_acquisition.sql
     0003_prediction.sql
     0004_dataset_revision.sql
-    0005_simulation.sql)
+    0005_simulation.sql
+    0006_oscillation_table.sql)
 add_library(rotary::schema ALIAS rotary_schema)

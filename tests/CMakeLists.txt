@@ -29,6 +29,7 @@ add_executable(rotary_server_tests
   unit/server/test_card_json.cpp
   unit/server/test_handlers.cpp
   unit/server/test_options.cpp
+  unit/server/test_oscillation_routes.cpp
   unit/server/test_prediction_routes.cpp
   unit/server/test_route_table.cpp
   unit/server/test_run_handlers.cpp

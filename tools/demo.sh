@@ -145,6 +145,38 @@ done
 "${ctl[@]}" simulations card "$sim_id" data/cards/gtm-t2-spin-right.json || true
 "${ctl[@]}" simulations history "$sim_id" -o "$data_dir/gtm-t2-spin-right.csv"
 
+# The same aircraft flown on the tunnel's own data instead of GTM's database: the four
+# imported rotary-balance tables (configuration "complete", one per control setting,
+# blended between settings) plus GTM's forced-oscillation tables imported as such.
+# Started on the predicted right spin of the pro-spin table, pro-spin held, recovery
+# controls (the recovery-right table's) from 10 s; then the same on the database.
+existing=$("${ctl[@]}" --json oscillation list --aircraft "$gtm_id")
+for rate in roll pitch yaw; do
+  if ! echo "$existing" | python3 -c 'import json,sys; sys.exit(0 if any(t["name"] == sys.argv[1] for t in json.load(sys.stdin)["oscillation_tables"]) else 1)' "$rate"; then
+    "${ctl[@]}" oscillation import --aircraft "$gtm_id" --name "$rate" "data/gtm-t2/osc_${rate}_rate_increment.csv"
+  fi
+done
+"${ctl[@]}" oscillation list --aircraft "$gtm_id"
+read -r osc_ids prospin_dataset complete_cfg < <(python3 - "$gtm_id" "${ctl[@]}" <<'PY'
+import json, subprocess, sys
+gtm, ctl = sys.argv[1], sys.argv[2:]
+run = lambda *a: json.loads(subprocess.check_output(ctl + ["--json", *a]))
+tables = run("oscillation", "list", "--aircraft", gtm)["oscillation_tables"]
+osc = ",".join(str(t["id"]) for t in tables if t["name"] in ("roll", "pitch", "yaw"))
+datasets = [d for d in run("datasets", "--aircraft", gtm)["datasets"] if d["configuration"] == "complete"]
+prospin = next(d["id"] for d in datasets if d["controls"] == {"de_deg": -20, "da_deg": 0, "dr_deg": -30})
+print(osc, prospin, datasets[0]["configuration_id"])
+PY
+)
+recovery_controls=0:-20:0:-30,10:-20:0:-30,10.5:20:0:30
+for aero in datasets database; do
+  aero_flags=()
+  [ "$aero" = datasets ] && aero_flags=(--aero-configuration "$complete_cfg" --oscillation-tables "$osc_ids")
+  echo "rotary: 6-DOF on the $aero: on the predicted right spin, pro-spin held, recovery controls at 10 s"
+  "${ctl[@]}" simulate --aircraft "$gtm_id" --mode "$prospin_dataset" --duration 25 \
+    --controls "$recovery_controls" --recovery-at 10 "${aero_flags[@]}" --wait
+done
+
 cat <<MSG
 
   API      $url/api/v1/   (OpenAPI: $url/api/v1/openapi.json, needs a token)

@@ -7,6 +7,7 @@ rotary_embed_files(rotary_api_assets
     openapi.json)
 
 add_library(rotary_api
+  aero_request.cpp
   assets.cpp
   auth.cpp
   buildup_export.cpp
@@ -17,6 +18,7 @@ add_library(rotary_api
   handlers_events.cpp
   handlers_exports.cpp
   handlers_import.cpp
+  handlers_oscillation.cpp
   handlers_predictions.cpp
   handlers_runs.cpp
   handlers_simulations.cpp

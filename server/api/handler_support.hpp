@@ -54,5 +54,6 @@ void add_event_routes(std::vector<Route>& routes);
 void add_prediction_routes(std::vector<Route>& routes);
 void add_export_routes(std::vector<Route>& routes);
 void add_simulation_routes(std::vector<Route>& routes);
+void add_oscillation_routes(std::vector<Route>& routes);
 
 }  // namespace rotary::api

@@ -14,6 +14,7 @@ std::vector<Route> api_routes() {
   add_prediction_routes(routes);
   add_export_routes(routes);
   add_simulation_routes(routes);
+  add_oscillation_routes(routes);
   return routes;
 }
 

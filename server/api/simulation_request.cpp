@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "analysis/glide_trim.hpp"
+#include "server/api/aero_request.hpp"
 #include "server/api/json_codec.hpp"
 #include "server/api/json_input.hpp"
 #include "server/api/problem.hpp"
@@ -41,14 +42,11 @@ analysis::MassCase mass_case_of(store::Connection& c, FieldReader& r, Id aircraf
                                           std::to_string(cases.size()) + " mass cases: say which");
 }
 
-analysis::AeroModelPtr aero_of(FieldReader& r) {
+analysis::AeroModelPtr aero_of(store::Connection& c, FieldReader& r, Id aircraft_id) {
   const auto* v = r.optional_value("aero");
   if (v == nullptr) return simulations::gtm_t2_simulation_model();
   FieldReader a(*v, "aero");
-  const std::string model = a.string("model");
-  a.finish();
-  if (model != "gtm-t2") throw invalid_field("aero.model", "must be gtm-t2 (the embedded GTM T2 database)");
-  return simulations::gtm_t2_simulation_model();
+  return read_aero(c, a, aircraft_id);
 }
 
 analysis::ControlSchedule controls_of(FieldReader& r, const analysis::ControlSetting& fallback) {
@@ -141,7 +139,7 @@ simulations::PreparedSimulation prepare_simulation(store::Connection& c, const b
   auto& in = out.inputs;
   in.reference = aircraft->reference;
   in.mass_case = mass_case_of(c, r, aircraft->id);
-  in.aero = aero_of(r);
+  in.aero = aero_of(c, r, aircraft->id);
   in.duration_s = bounded(r, "duration_s", 30.0, 0.01, max_duration_s, "from 0.01 to 600 s");
   in.step_s = bounded(r, "step_s", 1.0 / 120.0, 1e-4, 0.1, "from 0.0001 to 0.1 s");
   in.output_interval_s = bounded(r, "output_interval_s", 0.05, in.step_s, in.duration_s, "from step_s to duration_s");

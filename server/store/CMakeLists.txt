@@ -5,6 +5,7 @@ add_library(rotary_store
   buildup_cursor.cpp
   dataset_repository.cpp
   migrations.cpp
+  oscillation_repository.cpp
   run_repository.cpp
   simulation_repository.cpp
   sqlite.cpp

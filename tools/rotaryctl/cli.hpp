@@ -80,6 +80,7 @@ int runs_cmd(const GlobalOptions& options, Args& args, const std::string& sub);
 int export_cmd(Session& s, Args& a);
 int simulate_cmd(const GlobalOptions& options, Args& a);
 int simulations_cmd(const GlobalOptions& options, Args& a, const std::string& sub);
+int oscillation_cmd(const GlobalOptions& options, Args& a, const std::string& sub);
 int configuration_cmd(const GlobalOptions& options, Args& args, const std::string& sub);
 int rigs_cmd(const GlobalOptions& options, Args& args, const std::string& sub);
 int predictions_cmd(const GlobalOptions& options, Args& args);

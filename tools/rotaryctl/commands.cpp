@@ -267,6 +267,7 @@ int run_command(GlobalOptions options, Args args, const std::string& command) {
   if (command == "simulations") {
     return simulations_cmd(options, args, args.take_optional_positional().value_or("list"));
   }
+  if (command == "oscillation") return oscillation_cmd(options, args, args.take_optional_positional().value_or("list"));
   if (command == "rigs") return rigs_cmd(options, args, args.take_optional_positional().value_or("list"));
   if (command == "get") {
     // Any GET, body to stdout: for scripts and for looking at what the API says.

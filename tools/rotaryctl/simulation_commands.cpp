@@ -34,6 +34,29 @@ json::array control_knots(const std::string& spec) {
   return knots;
 }
 
+// "3,4,7" → [3, 4, 7].
+json::array id_list(const std::string& spec, const char* flag) {
+  json::array ids;
+  std::size_t start = 0;
+  for (;;) {
+    const auto comma = spec.find(',', start);
+    const std::string item = spec.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+    std::size_t used = 0;
+    long long id = 0;
+    try {
+      id = std::stoll(item, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used == 0 || used != item.size() || id < 1) {
+      throw CliError(exit_usage, std::string(flag) + ": '" + item + "' is not an id (give ID,ID,...)");
+    }
+    ids.push_back(id);
+    if (comma == std::string::npos) return ids;
+    start = comma + 1;
+  }
+}
+
 json::object request_from_flags(Args& a) {
   json::object body;
   const auto aircraft = a.take_flag("--aircraft");
@@ -59,6 +82,21 @@ json::object request_from_flags(Args& a) {
   if (auto v = a.take_flag("--recovery-at")) body["recovery_at_s"] = std::stod(*v);
   if (auto v = a.take_flag("--duration")) body["duration_s"] = std::stod(*v);
   if (auto v = a.take_flag("--stepper")) body["stepper"] = *v;
+  const auto datasets = a.take_flag("--aero-datasets");
+  const auto configuration = a.take_flag("--aero-configuration");
+  const auto oscillation = a.take_flag("--oscillation-tables");
+  if (datasets && configuration) {
+    throw CliError(exit_usage, "simulate: --aero-datasets or --aero-configuration, not both");
+  }
+  if (datasets || configuration) {
+    json::object aero{{"model", "datasets"}};
+    if (datasets) aero["dataset_ids"] = id_list(*datasets, "--aero-datasets");
+    if (configuration) aero["configuration_id"] = std::stoll(*configuration);
+    if (oscillation) aero["oscillation_table_ids"] = id_list(*oscillation, "--oscillation-tables");
+    body["aero"] = std::move(aero);
+  } else if (oscillation) {
+    throw CliError(exit_usage, "simulate: --oscillation-tables go with --aero-datasets or --aero-configuration");
+  }
   return body;
 }
 
@@ -139,6 +177,44 @@ int simulate_cmd(const GlobalOptions& options, Args& a) {
     print_metrics(done);
   }
   return done.at("state") == "completed" ? 0 : exit_api;
+}
+
+int oscillation_cmd(const GlobalOptions& options, Args& a, const std::string& sub) {
+  Session s(options, "engineer");
+  if (sub == "import") {
+    const auto aircraft = a.take_flag("--aircraft");
+    const auto name = a.take_flag("--name");
+    const std::string file = a.take_positional("forced-oscillation table CSV");
+    a.finish();
+    if (!aircraft) throw CliError(exit_usage, "oscillation import needs --aircraft ID");
+    const std::string target =
+        "/api/v1/aircraft/" + *aircraft + "/oscillation-tables" + (name ? "?name=" + url_encode(*name) : std::string());
+    const auto v = s.call("POST", target, read_file(file), "text/csv");
+    if (s.options().json) return print_json(v), 0;
+    std::cout << "oscillation table " << num(v.at("id")) << " (" << std::string(v.at("name").as_string()) << ", "
+              << std::string(v.at("rate").as_string()) << ", " << num(v.at("alpha_count")) << " α × "
+              << num(v.at("rate_count")) << " rates) imported from " << file << "\n";
+    return 0;
+  }
+  if (sub == "list") {
+    const auto aircraft = a.take_flag("--aircraft");
+    a.finish();
+    if (!aircraft) throw CliError(exit_usage, "oscillation list needs --aircraft ID");
+    const auto v = s.call("GET", "/api/v1/aircraft/" + *aircraft + "/oscillation-tables");
+    if (s.options().json) return print_json(v), 0;
+    std::vector<std::vector<std::string>> rows{{"ID", "NAME", "RATE", "OUTPUTS", "ALPHAS", "RATES", "CREATED"}};
+    for (const auto& t : v.at("oscillation_tables").as_array()) {
+      std::string outputs;
+      for (const auto& o : t.at("outputs").as_array())
+        outputs += (outputs.empty() ? "" : ",") + std::string(o.as_string());
+      rows.push_back({num(t.at("id")), std::string(t.at("name").as_string()), std::string(t.at("rate").as_string()),
+                      outputs, num(t.at("alpha_count")), num(t.at("rate_count")),
+                      std::string(t.at("created_at").as_string())});
+    }
+    print_table(rows);
+    return 0;
+  }
+  throw CliError(exit_usage, "oscillation import --aircraft ID [--name N] FILE.csv | list --aircraft ID");
 }
 
 int simulations_cmd(const GlobalOptions& options, Args& a, const std::string& sub) {

@@ -21,6 +21,7 @@ const std::map<std::string, std::set<Role>>& expected_policy() {
   static const std::set<Role> operators{Role::admin, Role::operator_};
   static const std::set<Role> engineers{Role::admin, Role::engineer};
   static const std::set<Role> admins{Role::admin};
+  static const std::set<Role> operators_and_engineers{Role::admin, Role::operator_, Role::engineer};
   static const std::map<std::string, std::set<Role>> policy = {
       {"GET /api/v1/health", all},
       {"GET /metrics", all},
@@ -62,6 +63,9 @@ const std::map<std::string, std::set<Role>>& expected_policy() {
       {"GET /api/v1/simulations/{id}", all},
       {"GET /api/v1/simulations/{id}/history", all},
       {"POST /api/v1/simulations/{id}/card", all},
+      {"POST /api/v1/aircraft/{id}/oscillation-tables", operators_and_engineers},
+      {"GET /api/v1/aircraft/{id}/oscillation-tables", all},
+      {"GET /api/v1/oscillation-tables/{id}", all},
   };
   return policy;
 }
