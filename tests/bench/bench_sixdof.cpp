@@ -1,11 +1,16 @@
 // The 6-DOF with the GTM T2 simulation model (static, rotary, control and forced-
 // oscillation tables), RK4 at 120 Hz, a developed pro-spin right spin started on the
 // predicted mode. Reported: simulated seconds per wall-clock second (goal ≥ 3000).
+// The same on aerodynamics built from GTM's four rotary-balance tables (blended
+// between control settings) plus its forced-oscillation tables, as an engineer flies
+// the tunnel's own data.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
 
 #include "analysis/coefficient_table.hpp"
+#include "analysis/dataset_aero_model.hpp"
+#include "analysis/oscillation_table.hpp"
 #include "analysis/sixdof.hpp"
 #include "analysis/spin_prediction.hpp"
 #include "tests/support/gtm_models.hpp"
@@ -13,6 +18,25 @@
 using namespace rotary::analysis;
 
 namespace {
+
+RotaryDataset gtm_dataset(const char* file) {
+  const auto table = parse_coefficient_table(rotary::test::read_text(rotary::test::gtm_dir() / file));
+  RotaryDataset d{file, table.rows.front().point.controls, {}};
+  for (const auto& r : table.rows) d.points.push_back(r.point);
+  return d;
+}
+
+AeroModelPtr gtm_datasets_model() {
+  DatasetAeroInputs in;
+  for (const char* f : {"rb_neutral.csv", "rb_prospin_right.csv", "rb_recovery_right.csv", "rb_rudder_right.csv"}) {
+    in.datasets.push_back(gtm_dataset(f));
+  }
+  for (const char* f : {"osc_roll_rate_increment.csv", "osc_pitch_rate_increment.csv", "osc_yaw_rate_increment.csv"}) {
+    in.increments.push_back(without_zero_rate_offset(
+        parse_oscillation_table(rotary::test::read_text(rotary::test::gtm_dir() / f), f).term));
+  }
+  return std::make_shared<const DatasetAeroModel>(std::move(in));
+}
 
 SimulationInputs gtm_spin(double duration_s) {
   const auto table = parse_coefficient_table(rotary::test::read_text(rotary::test::gtm_dir() / "rb_prospin_right.csv"));
@@ -47,6 +71,23 @@ void BM_SixDofGtmRk4At120Hz(benchmark::State& state) {
   state.counters["x_real_time"] = benchmark::Counter(simulated_s, benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_SixDofGtmRk4At120Hz)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Repetitions(5)
+    ->ReportAggregatesOnly(true);
+
+void BM_SixDofGtmOnDatasetsRk4At120Hz(benchmark::State& state) {
+  SimulationInputs in = gtm_spin(30.0);
+  in.aero = gtm_datasets_model();
+  double simulated_s = 0.0;
+  for (auto _ : state) {
+    const TimeHistory h = simulate(in);
+    benchmark::DoNotOptimize(h.rows.back().alpha_deg);
+    simulated_s += in.duration_s;
+  }
+  state.counters["x_real_time"] = benchmark::Counter(simulated_s, benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_SixDofGtmOnDatasetsRk4At120Hz)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()
     ->Repetitions(5)
