@@ -36,7 +36,8 @@ add_executable(rotary_server_tests
   unit/server/test_simulation_routes.cpp
   unit/server/test_sqlite_migrations.cpp
   unit/server/test_store.cpp
-  unit/server/test_url_json.cpp)
+  unit/server/test_url_json.cpp
+  unit/server/test_web_routes.cpp)
 target_link_libraries(rotary_server_tests PRIVATE rotary::api rotary::daemon SQLite::SQLite3 GTest::gtest_main)
 target_compile_definitions(rotary_server_tests PRIVATE ROTARY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 rotary_configure_test_target(rotary_server_tests)

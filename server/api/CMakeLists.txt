@@ -23,6 +23,7 @@ add_library(rotary_api
   handlers_runs.cpp
   handlers_simulations.cpp
   handlers_system.cpp
+  handlers_web.cpp
   http_types.cpp
   json_codec.cpp
   json_input.cpp
@@ -31,7 +32,8 @@ add_library(rotary_api
   router.cpp
   routes.cpp
   simulation_request.cpp
-  url.cpp)
+  url.cpp
+  web_root.cpp)
 add_library(rotary::api ALIAS rotary_api)
 target_include_directories(rotary_api PUBLIC "${PROJECT_SOURCE_DIR}")
 target_link_libraries(rotary_api

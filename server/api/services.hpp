@@ -25,6 +25,7 @@ namespace rotary::api {
 
 class TokenRegistry;
 class Metrics;
+class WebRoot;
 
 struct Services {
   store::Store& store;
@@ -37,6 +38,7 @@ struct Services {
   events::EventHub* events = nullptr;
   runs::PredictionService* predictions = nullptr;
   simulations::SimulationService* simulations = nullptr;
+  const WebRoot* web = nullptr;  // the dashboard's files; none: / answers 404
 };
 
 }  // namespace rotary::api

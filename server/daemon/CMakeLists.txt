@@ -6,7 +6,8 @@ add_library(rotary_daemon
   options.cpp)
 add_library(rotary::daemon ALIAS rotary_daemon)
 target_include_directories(rotary_daemon PUBLIC "${PROJECT_SOURCE_DIR}")
-target_compile_definitions(rotary_daemon PRIVATE ROTARY_VERSION="${PROJECT_VERSION}")
+target_compile_definitions(rotary_daemon
+  PRIVATE ROTARY_VERSION="${PROJECT_VERSION}" ROTARY_DEFAULT_WEB_DIR="${PROJECT_SOURCE_DIR}/web/dist")
 target_link_libraries(rotary_daemon
   PUBLIC rotary::net rotary::api rotary::runs rotary::store spdlog::spdlog
   PRIVATE Boost::program_options Boost::json)

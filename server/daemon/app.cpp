@@ -12,6 +12,7 @@
 #include "server/api/metrics.hpp"
 #include "server/api/router.hpp"
 #include "server/api/simulation_request.hpp"
+#include "server/api/web_root.hpp"
 #include "server/daemon/data_dir.hpp"
 #include "server/daemon/logging.hpp"
 #include "server/events/event_hub.hpp"
@@ -93,7 +94,12 @@ int run_daemon(const DaemonOptions& o) {
     simulations::SimulationServiceOptions sim_options;
     sim_options.threads = static_cast<std::size_t>(o.simulation_threads);
     simulations::SimulationService sims(store, hub, logs.main, sim_options);
-    api::Services services{store, tokens, metrics, logs.main, ROTARY_VERSION, &run_manager, &hub, &predictions, &sims};
+    const api::WebRoot web(o.web_dir);
+    if (!web.built())
+      logs.main->warn("no dashboard at {}: / answers 404 until it is built (cd web && npm ci && npm run build)",
+                      o.web_dir);
+    api::Services services{store,        tokens, metrics,      logs.main, ROTARY_VERSION,
+                           &run_manager, &hub,   &predictions, &sims,     &web};
     const api::Router router(services, api::api_routes());
 
     net::IoRuntime io(o.io_threads);

@@ -47,6 +47,8 @@ ParsedCommandLine parse_command_line(int argc, const char* const* argv) {
       ("idle-timeout-ms", po::value<int>(), "keep-alive connections idle longer are closed (default 60000)")         //
       ("ingest-threads", po::value<int>(), "threads decoding, reducing and storing rig streams (default 2)")         //
       ("simulation-threads", po::value<int>(), "6-DOF simulations run at once (default 1)")                          //
+      ("web-dir", po::value<std::string>(),
+       "the built dashboard served at / (default: web/dist of the source tree rotaryd was built from)")  //
       ("raw-retention-days", po::value<int>(),
        "drop the raw sample blocks of runs finished this many days ago (default 0: keep them)");
   po::options_description cli_only("Command line only");
@@ -89,6 +91,7 @@ ParsedCommandLine parse_command_line(int argc, const char* const* argv) {
     return out;
   }
   DaemonOptions o;
+  o.web_dir = ROTARY_DEFAULT_WEB_DIR;
   std::string error;
   auto fail = [&](const std::string& msg) {
     out.message = "rotaryd: " + msg;
@@ -131,6 +134,7 @@ ParsedCommandLine parse_command_line(int argc, const char* const* argv) {
   if (vm.count("idle-timeout-ms")) o.idle_timeout_ms = vm["idle-timeout-ms"].as<int>();
   if (vm.count("ingest-threads")) o.ingest_threads = vm["ingest-threads"].as<int>();
   if (vm.count("simulation-threads")) o.simulation_threads = vm["simulation-threads"].as<int>();
+  if (vm.count("web-dir")) o.web_dir = vm["web-dir"].as<std::string>();
   if (vm.count("raw-retention-days")) o.raw_retention_days = vm["raw-retention-days"].as<int>();
   if (o.ingest_threads < 1 || o.ingest_threads > 64) return fail("--ingest-threads must be 1 to 64");
   if (o.simulation_threads < 1 || o.simulation_threads > 64) return fail("--simulation-threads must be 1 to 64");

@@ -30,6 +30,9 @@ struct DaemonOptions {
   int ingest_threads = 2;          // decode, reduce and store rig streams
   int simulation_threads = 1;      // 6-DOF simulations at once
   int raw_retention_days = 0;      // raw sample blocks of finished runs are dropped after this; 0 keeps them
+  // The built dashboard served at /; the command line defaults it to the web/dist of
+  // the source tree rotaryd was built from.
+  std::string web_dir;
 };
 
 struct ParsedCommandLine {

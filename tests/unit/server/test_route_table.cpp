@@ -66,6 +66,10 @@ const std::map<std::string, std::set<Role>>& expected_policy() {
       {"POST /api/v1/aircraft/{id}/oscillation-tables", operators_and_engineers},
       {"GET /api/v1/aircraft/{id}/oscillation-tables", all},
       {"GET /api/v1/oscillation-tables/{id}", all},
+      {"GET /api/v1/session", all},
+      {"GET /", all},
+      {"GET /assets/{file}", all},
+      {"GET /{file}", all},
   };
   return policy;
 }
@@ -74,6 +78,7 @@ std::string key(const api::Route& r) { return std::string(api::method_name(r.met
 
 std::string concrete(std::string pattern) {
   for (std::size_t p; (p = pattern.find("{id}")) != std::string::npos;) pattern.replace(p, 4, "1");
+  for (std::size_t p; (p = pattern.find("{file}")) != std::string::npos;) pattern.replace(p, 6, "index.js");
   return pattern;
 }
 
@@ -100,7 +105,9 @@ TEST_F(RouteTable, RolesAreEnforcedOnEveryRoute) {
   for (const auto& r : router_.routes()) {
     const auto& allowed = expected_policy().at(key(r));
     const bool is_public = r.permission.kind == api::Permission::Kind::public_;
-    EXPECT_EQ(is_public, r.pattern == "/api/v1/health") << key(r);
+    // Public: health, and the dashboard's files (the page loads before sign-in).
+    const bool web_file = !r.pattern.starts_with("/api/") && r.pattern != "/metrics";
+    EXPECT_EQ(is_public, r.pattern == "/api/v1/health" || web_file) << key(r);
     for (auto role : {Role::admin, Role::operator_, Role::engineer}) {
       const auto resp = call({r.method, concrete(r.pattern), role, "", "", true});
       if (allowed.contains(role)) {
@@ -112,7 +119,9 @@ TEST_F(RouteTable, RolesAreEnforcedOnEveryRoute) {
       }
     }
     const auto anonymous = call({r.method, concrete(r.pattern), std::nullopt, "", "", true});
-    if (is_public) {
+    if (web_file) {
+      expect_problem(anonymous, 404);  // no --web-dir in these tests
+    } else if (is_public) {
       EXPECT_EQ(anonymous.status, 200) << key(r);
     } else {
       expect_problem(anonymous, 401);
