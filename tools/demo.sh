@@ -23,6 +23,8 @@ tools/setup-deps.sh
 echo "rotary: building (first time: a few minutes on 2 cores)"
 cmake --preset default >/dev/null
 cmake --build --preset default --target rotaryd rotaryctl rotary-rig-sim -- --no-print-directory >/dev/null
+echo "rotary: bundling the dashboard (web/dist)"
+(cd web && npm ci --no-audit --no-fund --silent && npm run build --silent >/dev/null)
 
 rotaryd=build/default/server/daemon/rotaryd
 ctl=(build/default/tools/rotaryctl/rotaryctl --data-dir "$data_dir")
@@ -179,6 +181,7 @@ done
 
 cat <<MSG
 
+  Page     $url/   (the live dashboard: sign in with a token from the file below)
   API      $url/api/v1/   (OpenAPI: $url/api/v1/openapi.json, needs a token)
   Tokens   $data_dir/tokens.json  ({"admin":…, "operator":…, "engineer":…}, mode 0600)
   Log      $data_dir/log/rotaryd.log
