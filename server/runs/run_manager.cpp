@@ -318,6 +318,20 @@ std::shared_ptr<RunManager::ActiveRun> RunManager::active_run(store::Id run_id) 
   return it == active_.end() ? nullptr : it->second;
 }
 
+bool RunManager::still_running(store::Id run_id) const {
+  const auto a = active_run(run_id);
+  if (!a) return false;
+  // finish() stores the final state before it lets go of the run: a client that saw
+  // "completed" and at once asks for more must not be told the run is running.
+  const bool ended_in_store = store_.read([&](store::Connection& c) {
+    const auto r = store::find_run(c, run_id);
+    return r && r->state != "running" && r->state != "queued";
+  });
+  if (!ended_in_store) return true;
+  std::unique_lock l(a->m);
+  return !a->cv.wait_for(l, std::chrono::seconds(5), [&] { return a->finished; });
+}
+
 std::optional<PointBegin> RunManager::current_point(store::Id run_id) const {
   const auto a = active_run(run_id);
   if (!a) return std::nullopt;
@@ -460,7 +474,7 @@ store::RunRecord RunManager::abort(store::Id run_id, const store::AuditEntry& au
 }
 
 store::RunRecord RunManager::resume(store::Id run_id, const store::AuditEntry& audit) {
-  if (active_run(run_id)) throw RunStateError("run " + std::to_string(run_id) + " is running");
+  if (still_running(run_id)) throw RunStateError("run " + std::to_string(run_id) + " is running");
   const auto rec = store_.write([&](store::Connection& c) {
     const auto r = store::find_run(c, run_id);
     if (!r) throw std::out_of_range("run " + std::to_string(run_id) + " does not exist");
@@ -481,7 +495,9 @@ store::RunRecord RunManager::resume(store::Id run_id, const store::AuditEntry& a
 }
 
 RereductionSummary RunManager::reduce_again(store::Id run_id, const store::AuditEntry& audit) {
-  if (active_run(run_id)) throw RunStateError("run " + std::to_string(run_id) + " is running; reduce it once it ends");
+  if (still_running(run_id)) {
+    throw RunStateError("run " + std::to_string(run_id) + " is running; reduce it once it ends");
+  }
   const auto [summary, rec] = store_.write([&](store::Connection& c) {
     const auto r = store::find_run(c, run_id);
     if (!r) throw std::out_of_range("run " + std::to_string(run_id) + " does not exist");

@@ -86,6 +86,8 @@ class RunManager final : public PointSink {
   void stream_simulated(ActiveRun& active);
   void wait_external(ActiveRun& active);
   std::shared_ptr<ActiveRun> active_run(store::Id run_id) const;
+  // Active and not merely finishing (its final state already stored).
+  [[nodiscard]] bool still_running(store::Id run_id) const;
   void finish(ActiveRun& active, const std::string& state, const std::string& message);
   void prune_raw();
 
