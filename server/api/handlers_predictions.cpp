@@ -50,6 +50,20 @@ Response get_prediction(Services& s, const RouteContext& ctx) {
     });
   };
   auto [mass_case, stored] = lookup();
+  if (s.predictions != nullptr) {
+    if (const auto live = s.predictions->latest(id)) {
+      for (const auto& r : live->results) {
+        if (r.mass_case_id != mass_case) continue;
+        auto v = runs::to_json(r.prediction);
+        v["dataset_id"] = id;
+        v["mass_case_id"] = mass_case;
+        v["point_count"] = live->point_count;
+        v["computed_at"] = live->computed_at;
+        v["source"] = "live";
+        return json_response(200, v);
+      }
+    }
+  }
   if (!stored && s.predictions != nullptr) {
     // Not computed yet (a mass case added since the last point): compute it now.
     s.predictions->compute(id);
@@ -61,6 +75,7 @@ Response get_prediction(Services& s, const RouteContext& ctx) {
   v["mass_case_id"] = mass_case;
   v["points_used"] = stored->points_used;
   v["computed_at"] = stored->computed_at;
+  v["source"] = "stored";  // as kept before rotaryd last started
   return json_response(200, v);
 }
 

@@ -8,7 +8,8 @@ add_library(rotary_runs
   prediction_service.cpp
   reduction_stage.cpp
   run_json.cpp
-  run_manager.cpp)
+  run_manager.cpp
+  utc_text.cpp)
 add_library(rotary::runs ALIAS rotary_runs)
 target_include_directories(rotary_runs PUBLIC "${PROJECT_SOURCE_DIR}")
 target_link_libraries(rotary_runs

@@ -4,6 +4,7 @@
 
 #include "server/json/json_text.hpp"
 #include "server/runs/prediction_json.hpp"
+#include "server/runs/utc_text.hpp"
 #include "server/store/aircraft_repository.hpp"
 #include "server/store/dataset_repository.hpp"
 #include "server/store/store.hpp"
@@ -67,6 +68,7 @@ std::uint64_t PredictionService::computed() const {
 PredictionService::Computation PredictionService::predict(store::Id dataset_id) {
   Computation out;
   out.dataset_id = dataset_id;
+  out.computed_at = iso_utc_ms(std::chrono::system_clock::now());
   std::lock_guard lock(cache_mutex_);
   store_.read([&](store::Connection& c) {
     const auto d = store::find_dataset(c, dataset_id);
@@ -119,11 +121,26 @@ void PredictionService::keep(const Computation& comp) {
   last = comp.generation;  // only once stored: a failed write is tried by the next computation
 }
 
+std::shared_ptr<const PredictionService::Computation> PredictionService::latest(store::Id dataset_id) const {
+  std::lock_guard lock(mutex_);
+  const auto it = latest_.find(dataset_id);
+  return it == latest_.end() ? nullptr : it->second;
+}
+
+void PredictionService::announce(const std::shared_ptr<const Computation>& comp) {
+  {
+    std::lock_guard lock(mutex_);
+    auto& slot = latest_[comp->dataset_id];
+    if (!slot || slot->generation < comp->generation) slot = comp;
+  }
+  publish(*comp);
+}
+
 void PredictionService::compute(store::Id dataset_id) {
-  const Computation comp = predict(dataset_id);
-  if (comp.results.empty()) return;
-  publish(comp);
-  keep(comp);
+  const auto comp = std::make_shared<const Computation>(predict(dataset_id));
+  if (comp->results.empty()) return;
+  announce(comp);
+  keep(*comp);
   std::lock_guard lock(mutex_);
   ++computed_;
 }
@@ -139,12 +156,12 @@ void PredictionService::loop() {
     }
     for (const auto id : batch) {
       try {
-        Computation comp = predict(id);
-        if (comp.results.empty()) continue;
+        auto comp = std::make_shared<const Computation>(predict(id));
+        if (comp->results.empty()) continue;
         // Announced first: what it is computed from is committed already, and an
         // engineer watching the tunnel should not wait for the prediction's own
         // commit (an fsync queued behind the run's points). The keeper stores it.
-        publish(comp);
+        announce(comp);
         {
           std::lock_guard lock(mutex_);
           to_keep_[id] = std::move(comp);  // the latest per dataset: never a growing queue
@@ -160,7 +177,7 @@ void PredictionService::loop() {
 
 void PredictionService::keep_loop() {
   for (;;) {
-    std::map<store::Id, Computation> batch;
+    std::map<store::Id, std::shared_ptr<const Computation>> batch;
     bool last = false;
     {
       std::unique_lock lock(mutex_);
@@ -170,7 +187,7 @@ void PredictionService::keep_loop() {
     }
     for (const auto& [id, comp] : batch) {
       try {
-        keep(comp);
+        keep(*comp);
       } catch (const std::exception& e) {
         log_->error("storing the prediction of dataset {}: {}", id, e.what());
       }

@@ -47,7 +47,6 @@ class PredictionService {
 
   [[nodiscard]] std::uint64_t computed() const;
 
- private:
   struct Result {
     store::Id mass_case_id = 0;
     analysis::SpinPrediction prediction;
@@ -56,9 +55,18 @@ class PredictionService {
     store::Id dataset_id = 0;
     std::size_t point_count = 0;  // the stored points it was computed from
     std::uint64_t generation = 0;
+    std::string computed_at;      // as the stored prediction's
     std::vector<Result> results;  // one per mass case; none: nothing to predict
   };
+  // The last computation announced for the dataset in this process (null before
+  // one): never older than the stored one, which the keeper writes after the
+  // announcement and only for the latest of a burst. A client that heard the event
+  // reads this, not a prediction one or two points behind it.
+  [[nodiscard]] std::shared_ptr<const Computation> latest(store::Id dataset_id) const;
+
+ private:
   Computation predict(store::Id dataset_id);
+  void announce(const std::shared_ptr<const Computation>& comp);  // publish, and remember as the latest
   void publish(const Computation& comp);
   void keep(const Computation& comp);  // stores it unless a newer one is stored
   void loop();
@@ -72,7 +80,8 @@ class PredictionService {
   std::condition_variable cv_;       // the worker's: datasets changed, or stop
   std::condition_variable keep_cv_;  // the keeper's: something to store, or stop
   std::set<store::Id> dirty_;
-  std::map<store::Id, Computation> to_keep_;  // computed, announced, not yet stored
+  std::map<store::Id, std::shared_ptr<const Computation>> to_keep_;  // computed, announced, not yet stored
+  std::map<store::Id, std::shared_ptr<const Computation>> latest_;   // under mutex_
   bool stopping_ = false;
   bool keeper_stopping_ = false;
   std::uint64_t computed_ = 0;

@@ -10,6 +10,7 @@
 
 #include "acquisition/rig_simulator.hpp"
 #include "server/runs/run_json.hpp"
+#include "server/runs/utc_text.hpp"
 #include "server/store/aircraft_repository.hpp"
 #include "server/store/dataset_repository.hpp"
 #include "server/store/store.hpp"
@@ -47,15 +48,6 @@ namespace {
 // cannot stream into a simulated run by naming the same rig.
 std::string expected_rig_id(const store::RunRecord& r) {
   return r.source == "simulated" ? r.rig + "@in-process" : r.rig;
-}
-
-std::string iso_utc(std::chrono::system_clock::time_point t) {
-  const std::time_t tt = std::chrono::system_clock::to_time_t(t);
-  std::tm tm{};
-  gmtime_r(&tt, &tm);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%S.000Z", &tm);
-  return buf;
 }
 
 bool same(double a, double b) { return std::abs(a - b) <= 1e-9 * std::max(1.0, std::abs(a)); }
@@ -521,7 +513,8 @@ void RunManager::publish_run(const store::RunRecord& r) { events_.publish("run",
 
 void RunManager::prune_raw() {
   if (options_.raw_retention_days <= 0) return;
-  const auto cutoff = iso_utc(std::chrono::system_clock::now() - std::chrono::hours(24) * options_.raw_retention_days);
+  const auto cutoff =
+      iso_utc_ms(std::chrono::system_clock::now() - std::chrono::hours(24) * options_.raw_retention_days);
   const auto dropped = store_.write([&](store::Connection& c) { return store::prune_raw_blocks(c, cutoff); });
   if (dropped > 0) log_->info("raw blocks of runs finished before {}: {} dropped (retention)", cutoff, dropped);
 }

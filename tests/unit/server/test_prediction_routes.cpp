@@ -85,6 +85,12 @@ TEST_F(PredictionRoutes, StoredPointsAreFollowedByAnAnnouncedPrediction) {
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
   EXPECT_TRUE(announced);
+  // Whoever heard the event reads that computation at once, whether or not the
+  // keeper has stored it yet: the answer names the points it covers.
+  const auto live = json_of(get("/api/v1/datasets/" + std::to_string(dataset) + "/prediction"));
+  EXPECT_EQ(live.at("source").as_string(), "live");
+  EXPECT_EQ(live.at("point_count").as_int64(), 4347);
+  EXPECT_TRUE(live.at("computed_at").is_string());
   predictions_.stop();
   // A hundred changes before the worker gets to them are one computation, not a
   // queue of a hundred.
