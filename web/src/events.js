@@ -1,0 +1,184 @@
+// GET /api/v1/events as a stream of typed events. EventSource cannot send the
+// Authorization header, so the stream is read with fetch and parsed here.
+// rotaryd sends "id:", "event:" (run, point, reduced, prediction, simulation, and
+// "dropped" before it closes on a client that fell behind) and one-line JSON
+// "data:", and a ": keep-alive" comment every 15 s.
+
+// The text/event-stream format (WHATWG HTML, "Server-sent events"): lines end in
+// CRLF, LF or CR; a blank line ends an event; ":" starts a comment; "field: value"
+// (one space after the colon dropped); data lines are joined by "\n"; an event
+// without data is not dispatched; "retry:" is not used (rotaryd sends none, and
+// the backoff below decides). Text comes in arbitrary pieces, so a line, and
+// a CR LF pair, may be split between two pushes.
+export class SseParser {
+  constructor(onEvent) {
+    this.onEvent = onEvent;
+    this.lastEventId = '';
+    this.pending = '';
+    this.afterCr = false;
+    this.resetEvent();
+  }
+
+  resetEvent() {
+    this.type = '';
+    this.data = [];
+    this.id = null;
+  }
+
+  push(text) {
+    let start = 0;
+    if (this.afterCr && text.startsWith('\n')) start = 1;
+    this.afterCr = false;
+    for (let i = start; i < text.length; i++) {
+      const c = text[i];
+      if (c !== '\n' && c !== '\r') continue;
+      this.line(this.pending + text.slice(start, i));
+      this.pending = '';
+      if (c === '\r') {
+        if (i + 1 === text.length) this.afterCr = true;
+        else if (text[i + 1] === '\n') i++;
+      }
+      start = i + 1;
+    }
+    this.pending += text.slice(start);
+  }
+
+  line(line) {
+    if (line === '') {
+      this.dispatch();
+      return;
+    }
+    if (line.startsWith(':')) return; // a comment, like the keep-alive
+    const colon = line.indexOf(':');
+    const field = colon < 0 ? line : line.slice(0, colon);
+    const value = colon < 0 ? '' : line.slice(colon + 1).replace(/^ /, '');
+    if (field === 'event') this.type = value;
+    else if (field === 'data') this.data.push(value);
+    else if (field === 'id' && !value.includes('\0')) this.id = value;
+  }
+
+  dispatch() {
+    if (this.id !== null) this.lastEventId = this.id;
+    if (this.data.length > 0) {
+      this.onEvent({ type: this.type || 'message', data: this.data.join('\n'), id: this.lastEventId });
+    }
+    this.resetEvent();
+  }
+}
+
+// Delay before reconnection attempt n (0-based): doubling from min up to max.
+export function backoffMs(attempt, minMs = 500, maxMs = 15000) {
+  return Math.min(maxMs, minMs * 2 ** Math.min(attempt, 30));
+}
+
+function parsed(data) {
+  try {
+    return JSON.parse(data);
+  } catch {
+    return data;
+  }
+}
+
+// openEvents(api, handlers): handlers is {type: fn}; more can be added with
+// on(type, fn), which returns a function that removes it. A handler is called as
+// fn(data, arrivedAt, {type, id}) with data parsed from JSON and arrivedAt the
+// performance.now() at which the piece of stream carrying the event reached the
+// page (the redraw benchmark measures from there).
+// Besides the server's types: "open" is called at every (re)connection (what
+// happened while away may be missed: reload lists), and onStatus(state, detail)
+// reports 'connecting' | 'open' | 'retrying' | 'failed' | 'closed'.
+// A 401/403 is not retried: the token is wrong and will stay wrong.
+export function openEvents(api, handlers = {}, options = {}) {
+  const {
+    onStatus = () => {},
+    fetchImpl = (...args) => fetch(...args),
+    minDelayMs = 500,
+    maxDelayMs = 15000,
+    // Three missed keep-alives: the connection is gone even if no error said so.
+    idleMs = 45000,
+    path = '/api/v1/events',
+  } = options;
+  const listeners = new Map();
+  const on = (type, fn) => {
+    if (!listeners.has(type)) listeners.set(type, new Set());
+    listeners.get(type).add(fn);
+    return () => listeners.get(type).delete(fn);
+  };
+  for (const [type, fn] of Object.entries(handlers)) on(type, fn);
+
+  const emit = (type, data, arrivedAt, meta) => {
+    for (const fn of listeners.get(type) ?? []) {
+      try {
+        fn(data, arrivedAt, meta);
+      } catch (e) {
+        console.error(`a handler of "${type}" events failed:`, e);
+      }
+    }
+  };
+
+  let closed = false;
+  let controller = null;
+  let retryTimer = null;
+  let watchdog = null;
+  let attempt = 0;
+  let lastEventId = '';
+
+  async function connect() {
+    controller = new AbortController();
+    const headers = api.headers({ Accept: 'text/event-stream' });
+    if (lastEventId) headers['Last-Event-ID'] = lastEventId;
+    const feedWatchdog = () => {
+      clearTimeout(watchdog);
+      watchdog = setTimeout(() => controller.abort(new Error(`no data for ${idleMs / 1000} s`)), idleMs);
+    };
+    let why = 'the stream ended';
+    onStatus('connecting');
+    try {
+      feedWatchdog();
+      const response = await fetchImpl(path, { headers, signal: controller.signal, cache: 'no-store' });
+      if (response.status === 401 || response.status === 403) {
+        clearTimeout(watchdog);
+        closed = true;
+        onStatus('failed', `${path} answered ${response.status}: the token is not accepted`);
+        return;
+      }
+      if (!response.ok || !response.body) throw new Error(`${path} answered ${response.status}`);
+      attempt = 0;
+      onStatus('open');
+      emit('open', null, performance.now(), { type: 'open', id: lastEventId });
+      let arrivedAt = 0;
+      const parser = new SseParser((e) => {
+        lastEventId = e.id || lastEventId;
+        emit(e.type, parsed(e.data), arrivedAt, { type: e.type, id: e.id });
+      });
+      const reader = response.body.pipeThrough(new TextDecoderStream()).getReader();
+      for (;;) {
+        const { value, done } = await reader.read();
+        if (done) break;
+        arrivedAt = performance.now();
+        feedWatchdog();
+        parser.push(value);
+      }
+    } catch (e) {
+      why = controller.signal.aborted && controller.signal.reason ? String(controller.signal.reason.message) : e.message;
+    } finally {
+      clearTimeout(watchdog);
+    }
+    if (closed) return;
+    const delay = backoffMs(attempt++, minDelayMs, maxDelayMs);
+    onStatus('retrying', `${why}; connecting again in ${Math.round(delay / 100) / 10} s`);
+    retryTimer = setTimeout(connect, delay);
+  }
+
+  connect();
+  return {
+    on,
+    close() {
+      closed = true;
+      clearTimeout(retryTimer);
+      clearTimeout(watchdog);
+      controller?.abort(new Error('closed'));
+      onStatus('closed');
+    },
+  };
+}

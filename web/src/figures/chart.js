@@ -1,0 +1,102 @@
+// One figure: a container carrying the test id and the redraw attributes the
+// browser tests read, a title, a row for its pickers, the uPlot chart and a note.
+// The chart is made once and fed with setData while its series stay the same
+// (recreating a uPlot costs far more than a redraw); it is rebuilt only when the
+// set of series changes.
+import uPlot from 'uplot';
+import 'uplot/dist/uPlot.min.css';
+
+import { plottedPoints } from '../transforms.js';
+import { el } from './dom.js';
+import { errorBarHook, rangeWithBars } from './error_bars.js';
+import { seriesOptions } from './series_style.js';
+
+const fallbackWidth = 640;
+
+// `legend: false` for a family of many curves (Fig. 3's β's): then the note says
+// what the colours are, and the curves are drawn without their point symbols.
+export function createChart({ testid, title, xLabel, yLabel: initialYLabel, legend = true, height = 300 }) {
+  const titleEl = el('h3', { class: 'dv-fig-title' }, title);
+  const controls = el('div', { class: 'dv-fig-controls' });
+  const plotEl = el('div', { class: 'dv-fig-plot' });
+  const note = el('p', { class: 'dv-fig-note' });
+  const root = el(
+    'figure',
+    { class: 'dv-figure', 'data-testid': testid, 'data-series': '[]', 'data-points': 0, 'data-redraws': 0 },
+    titleEl,
+    controls,
+    plotEl,
+    note,
+  );
+
+  let chart = null;
+  let yLabel = initialYLabel;
+  let seriesKey = '';
+  let bars = null;
+  let redraws = 0;
+  let waiting = [];
+
+  const width = () => plotEl.clientWidth || fallbackWidth;
+
+  function drawn(u) {
+    redraws += 1;
+    root.dataset.series = JSON.stringify(u.series.map((s) => s.label));
+    root.dataset.points = String(plottedPoints(u.data));
+    root.dataset.redraws = String(redraws);
+    const done = waiting;
+    waiting = [];
+    for (const resolve of done) resolve();
+  }
+
+  function build(plot) {
+    chart?.destroy();
+    if (plot.yLabel) yLabel = plot.yLabel;
+    chart = new uPlot(
+      {
+        width: width(),
+        height,
+        legend: { show: legend, live: false },
+        scales: { x: { time: false }, y: { range: rangeWithBars(() => bars) } },
+        axes: [
+          { label: xLabel, labelSize: 22 },
+          { label: yLabel, labelSize: 22, size: 62 },
+        ],
+        series: plot.series.map((s, i) => (i === 0 ? { label: s.label } : seriesOptions(s, { symbols: legend }))),
+        hooks: { draw: [errorBarHook(() => bars), drawn] },
+      },
+      plot.data,
+      plotEl,
+    );
+  }
+
+  new ResizeObserver(() => {
+    if (chart && Math.abs(chart.width - width()) > 1) chart.setSize({ width: width(), height });
+  }).observe(plotEl);
+
+  return {
+    root,
+    controls,
+    setTitle(text) {
+      titleEl.textContent = text;
+    },
+    setNote(text) {
+      note.textContent = text;
+    },
+    // Draws `plot` ({series, data, bars?, yLabel?}); resolves once the chart has
+    // drawn it. A new y label, like new series, needs a new chart.
+    update(plot) {
+      bars = plot.bars ?? null;
+      const done = new Promise((resolve) => waiting.push(resolve));
+      const key = JSON.stringify([plot.yLabel ?? yLabel, ...plot.series.map((s) => [s.label, s.shape, s.hue])]);
+      if (chart && key === seriesKey) {
+        // batch() commits now instead of on the next microtask: the redraw is over
+        // when this returns, so its time is measured where it happens.
+        chart.batch(() => chart.setData(plot.data));
+      } else {
+        seriesKey = key;
+        build(plot);
+      }
+      return done;
+    },
+  };
+}
