@@ -65,6 +65,12 @@ Statement& Statement::bind(int index, std::string_view v) {
 }
 
 Statement& Statement::bind_blob(int index, const void* data, std::size_t size) {
+  // SQLite binds a null pointer as NULL, whatever the size: an empty vector's data()
+  // may be null, and an empty block is a zero-length BLOB, not a missing one.
+  if (size == 0) {
+    check(sqlite3_bind_zeroblob(stmt_, index, 0));
+    return *this;
+  }
   check(sqlite3_bind_blob64(stmt_, index, data, size, SQLITE_TRANSIENT));
   return *this;
 }

@@ -31,7 +31,9 @@ json::array number_list(const std::string& flag, const std::string& spec) {
     if (!(in >> a >> c1 >> b >> c2 >> step) || c1 != ':' || c2 != ':' || step <= 0 || b < a) throw fail();
     const auto n = static_cast<long>(std::floor((b - a) / step + 1e-9));
     if (n > 1000) throw fail();
-    for (long i = 0; i <= n; ++i) out.emplace_back(a + static_cast<double>(i) * step);
+    // a + i·step to 1e-9: -0.3:0.3:0.1 must give Ω̄ 0, not 5.55e-17 (a "rotating"
+    // point too slow to turn once) and 0.3, not 0.30000000000000004.
+    for (long i = 0; i <= n; ++i) out.emplace_back(std::round((a + static_cast<double>(i) * step) * 1e9) / 1e9);
     return out;
   }
   std::istringstream in(spec);

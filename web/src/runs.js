@@ -17,7 +17,8 @@ const DECIMAL = /^[+-]?(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?$/;
 
 // The list syntax of rotaryctl (tools/rotaryctl/run_commands.cpp): "0,10,20", or
 // "first:last:step" with both ends included, at most 1001 values, the same
-// floating-point values as rotaryctl computes (a + i·step). Where rotaryctl's
+// floating-point values as rotaryctl computes (a + i·step rounded to 1e-9, so that
+// -0.3:0.3:0.1 holds an exact 0). Where rotaryctl's
 // stream reading lets trailing text after the step pass, this refuses it.
 export function numberList(spec, what) {
   const fail = () => new Error(`${what}: '${spec}' is neither 0,10,20 nor first:last:step`);
@@ -28,7 +29,7 @@ export function numberList(spec, what) {
     if (step <= 0 || last < first) throw fail();
     const n = Math.floor((last - first) / step + 1e-9);
     if (n > 1000) throw fail();
-    return Array.from({ length: n + 1 }, (_, i) => first + i * step);
+    return Array.from({ length: n + 1 }, (_, i) => Math.round((first + i * step) * 1e9) / 1e9);
   }
   const items = spec.split(',');
   // Like getline: a comma at the very end ends the list, an empty item inside it does not.

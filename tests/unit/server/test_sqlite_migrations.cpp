@@ -156,3 +156,17 @@ TEST(Sqlite, BindsAndReadsEveryType) {
   EXPECT_FALSE(sel.get_optional_double(3).has_value());
   EXPECT_FALSE(sel.step());
 }
+
+// An empty block (a vector whose data() is null) is a zero-length BLOB: SQLite would
+// bind a null pointer as NULL and a NOT NULL column would refuse it.
+TEST(Sqlite, AnEmptyBlobIsNotNull) {
+  auto c = memory();
+  c.exec("CREATE TABLE t(b BLOB NOT NULL)");
+  const std::vector<std::uint8_t> empty;
+  Statement ins(c, "INSERT INTO t VALUES (?)");
+  ins.bind_blob(1, empty.data(), empty.size()).run();
+  Statement sel(c, "SELECT typeof(b), length(b) FROM t");
+  ASSERT_TRUE(sel.step());
+  EXPECT_EQ(sel.get_text(0), "blob");
+  EXPECT_EQ(sel.get_int64(1), 0);
+}

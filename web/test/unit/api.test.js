@@ -103,10 +103,10 @@ test('lists read as rotaryctl reads them: 0,10,20 and first:last:step with both 
   assert.deepEqual(numberList(' 0 : 80 : 40 ', 'α'), [0, 40, 80]);
   assert.deepEqual(numberList('1e1,.5,-2.', 'α'), [10, 0.5, -2]);
   assert.deepEqual(numberList('1,2,', 'α'), [1, 2]);
-  // The same doubles as rotaryctl's a + i·step (so the server sees the same matrix).
+  // a + i·step rounded to 1e-9, as rotaryctl does: an exact 0 and 0.3 (the sum
+  // alone gives 5.55e-17 and 0.30000000000000004).
   const rates = numberList('-0.3:0.3:0.1', 'Ω̄');
-  assert.equal(rates.length, 7);
-  assert.deepEqual(rates, [0, 1, 2, 3, 4, 5, 6].map((i) => -0.3 + i * 0.1));
+  assert.deepEqual(rates, [-0.3, -0.2, -0.1, 0, 0.1, 0.2, 0.3]);
   assert.equal(numberList('0:1000:1', 'α').length, 1001);
 });
 
