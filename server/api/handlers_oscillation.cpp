@@ -86,7 +86,6 @@ Response import(Services& s, const RouteContext& ctx) {
                                     {{"aircraft_id", aircraft_id}, {"name", rec.name}, {"rate", rec.rate}}));
     return table_id;
   });
-  rec.id = id;
   return created(s.store.read([&](Connection& c) { return to_json(*store::find_oscillation_table(c, id)); }),
                  "/api/v1/oscillation-tables/" + std::to_string(id));
 }

@@ -39,9 +39,8 @@ AeroModelPtr gtm_datasets_model() {
 }
 
 SimulationInputs gtm_spin(double duration_s) {
-  const auto table = parse_coefficient_table(rotary::test::read_text(rotary::test::gtm_dir() / "rb_prospin_right.csv"));
   SpinPredictionInputs pin;
-  for (const auto& r : table.rows) pin.points.push_back(r.point);
+  pin.points = gtm_dataset("rb_prospin_right.csv").points;
   pin.reference = rotary::test::gtm_reference();
   pin.mass_case = rotary::test::gtm_full_fuel();
   const auto modes = predict_spins(pin).modes;
@@ -59,17 +58,18 @@ SimulationInputs gtm_spin(double duration_s) {
   return in;
 }
 
-void BM_SixDofGtmRk4At120Hz(benchmark::State& state) {
-  const SimulationInputs in = gtm_spin(30.0);
+// Seconds of flight per second of the benchmark's (wall-clock) time.
+void fly(benchmark::State& state, const SimulationInputs& in) {
   double simulated_s = 0.0;
   for (auto _ : state) {
     const TimeHistory h = simulate(in);
     benchmark::DoNotOptimize(h.rows.back().alpha_deg);
     simulated_s += in.duration_s;
   }
-  // Seconds of flight per second of the benchmark's (wall-clock) time.
   state.counters["x_real_time"] = benchmark::Counter(simulated_s, benchmark::Counter::kIsRate);
 }
+
+void BM_SixDofGtmRk4At120Hz(benchmark::State& state) { fly(state, gtm_spin(30.0)); }
 BENCHMARK(BM_SixDofGtmRk4At120Hz)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()
@@ -79,13 +79,7 @@ BENCHMARK(BM_SixDofGtmRk4At120Hz)
 void BM_SixDofGtmOnDatasetsRk4At120Hz(benchmark::State& state) {
   SimulationInputs in = gtm_spin(30.0);
   in.aero = gtm_datasets_model();
-  double simulated_s = 0.0;
-  for (auto _ : state) {
-    const TimeHistory h = simulate(in);
-    benchmark::DoNotOptimize(h.rows.back().alpha_deg);
-    simulated_s += in.duration_s;
-  }
-  state.counters["x_real_time"] = benchmark::Counter(simulated_s, benchmark::Counter::kIsRate);
+  fly(state, in);
 }
 BENCHMARK(BM_SixDofGtmOnDatasetsRk4At120Hz)
     ->Unit(benchmark::kMillisecond)

@@ -7,7 +7,9 @@
 
 #include <boost/json/parse.hpp>
 
+#include <chrono>
 #include <map>
+#include <thread>
 
 #include "server/api/auth.hpp"
 #include "server/api/metrics.hpp"
@@ -103,6 +105,19 @@ class ApiFixture : public ::testing::Test {
     EXPECT_TRUE(v.at("title").is_string());
     EXPECT_EQ(v.at("status").as_int64(), status);
     EXPECT_TRUE(v.at("detail").is_string());
+  }
+
+  // A queued simulation's record once it has completed or failed (the service must
+  // have been started).
+  boost::json::value wait_simulation(std::int64_t id) {
+    for (int i = 0; i < 3000; ++i) {
+      auto v = json_of(get("/api/v1/simulations/" + std::to_string(id)));
+      const auto state = v.at("state").as_string();
+      if (state == "completed" || state == "failed") return v;
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    ADD_FAILURE() << "simulation " << id << " did not finish";
+    return nullptr;
   }
 
   std::int64_t create_gtm() {

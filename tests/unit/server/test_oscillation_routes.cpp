@@ -29,16 +29,6 @@ class OscillationRoutes : public ApiFixture {
     EXPECT_EQ(r.status, 201) << r.body;
     return json_of(r).at("id").as_int64();
   }
-  boost::json::value wait_done(std::int64_t id) {
-    for (int i = 0; i < 3000; ++i) {
-      auto v = json_of(get("/api/v1/simulations/" + std::to_string(id)));
-      const auto state = v.at("state").as_string();
-      if (state == "completed" || state == "failed") return v;
-      std::this_thread::sleep_for(std::chrono::milliseconds(5));
-    }
-    ADD_FAILURE() << "simulation " << id << " did not finish";
-    return nullptr;
-  }
   static std::string ids(const std::vector<std::int64_t>& v) {
     std::string s = "[";
     for (const auto id : v) s += (s.size() > 1 ? "," : "") + std::to_string(id);
@@ -118,9 +108,16 @@ TEST_F(OscillationRoutes, ASpinIsFlownOnTheStoredDatasets) {
                                 std::to_string(cfg) + R"(,"oscillation_table_ids":)" + ids(tables) + "}}";
   const auto r2 = post_json("/api/v1/simulations", by_config, store::Role::engineer);
   ASSERT_EQ(r2.status, 202) << r2.body;
+  // And on the datasets alone: that the request's aero is what is flown shows in the
+  // tumble, which the default (GTM's database with its dynamic derivatives) does not do.
+  const std::string undamped = R"({"aircraft_id":)" + std::to_string(aircraft_) +
+                               R"(,"initial":{"kind":"mode","dataset_id":)" + std::to_string(datasets[1]) +
+                               R"(},"duration_s":12,"aero":{"model":"datasets","dataset_ids":)" + ids(datasets) + "}}";
+  const auto r3 = post_json("/api/v1/simulations", undamped, store::Role::engineer);
+  ASSERT_EQ(r3.status, 202) << r3.body;
   simulations_.start();
   for (const auto& response : {r, r2}) {
-    const auto done = wait_done(json_of(response).at("id").as_int64());
+    const auto done = wait_simulation(json_of(response).at("id").as_int64());
     ASSERT_EQ(done.at("state").as_string(), "completed") << done;
     const auto& metrics = done.at("metrics");
     EXPECT_NE(metrics.at("kind").as_string(), "none") << response.body;
@@ -128,6 +125,10 @@ TEST_F(OscillationRoutes, ASpinIsFlownOnTheStoredDatasets) {
     EXPECT_GT(phase.at("turns").as_double(), 2.0) << metrics;  // 12 s of a ~1.8 s/turn right spin
     EXPECT_GT(phase.at("alpha_deg").at("mean").as_double(), 25.0) << metrics;
   }
+  const auto tumbled = wait_simulation(json_of(r3).at("id").as_int64());
+  ASSERT_EQ(tumbled.at("state").as_string(), "completed") << tumbled;
+  const auto& alpha = tumbled.at("metrics").at("phases").at(0).at("alpha_deg");
+  EXPECT_GT(alpha.at("max").as_double() - alpha.at("min").as_double(), 180.0) << tumbled;  // past ±90°
 }
 
 TEST_F(OscillationRoutes, BadAeroNamesTheMemberAndWhy) {

@@ -25,16 +25,6 @@ class SimulationRoutes : public ApiFixture {
     EXPECT_EQ(r.status, 201) << r.body;
     return json_of(r).at("datasets").at(0).at("id").as_int64();
   }
-  boost::json::value wait_done(std::int64_t id) {
-    for (int i = 0; i < 3000; ++i) {
-      auto v = json_of(get("/api/v1/simulations/" + std::to_string(id)));
-      const auto state = v.at("state").as_string();
-      if (state == "completed" || state == "failed") return v;
-      std::this_thread::sleep_for(std::chrono::milliseconds(5));
-    }
-    ADD_FAILURE() << "simulation " << id << " did not finish";
-    return nullptr;
-  }
   std::string on_mode(std::int64_t dataset, double duration_s) {
     return R"({"aircraft_id":)" + std::to_string(aircraft_) + R"(,"initial":{"kind":"mode","dataset_id":)" +
            std::to_string(dataset) + R"(},"duration_s":)" + std::to_string(duration_s) + "}";
@@ -60,7 +50,7 @@ TEST_F(SimulationRoutes, ASpinOnAPredictedModeIsRunMeasuredAndCheckedAgainstACar
   const auto id = json_of(r).at("id").as_int64();
   expect_problem(get("/api/v1/simulations/" + std::to_string(id) + "/history"), 409);  // not run yet
   simulations_.start();
-  const auto done = wait_done(id);
+  const auto done = wait_simulation(id);
   ASSERT_EQ(done.at("state").as_string(), "completed") << done;
   EXPECT_EQ(done.at("rows").as_int64(), 241);  // 12 s at 20 Hz, both ends
   const auto& metrics = done.at("metrics");
@@ -124,7 +114,7 @@ TEST_F(SimulationRoutes, AGlideTrimIsNoSpin) {
                            store::Role::engineer);
   ASSERT_EQ(r.status, 202) << r.body;
   simulations_.start();
-  const auto done = wait_done(json_of(r).at("id").as_int64());
+  const auto done = wait_simulation(json_of(r).at("id").as_int64());
   ASSERT_EQ(done.at("state").as_string(), "completed") << done;
   EXPECT_EQ(done.at("metrics").at("kind").as_string(), "none");
   const auto& entry = done.at("metrics").at("phases").at(0);
@@ -143,7 +133,7 @@ TEST_F(SimulationRoutes, TheShippedGtmSpinPassesItsCard) {
   ASSERT_EQ(r.status, 202) << r.body;
   const auto id = json_of(r).at("id").as_int64();
   simulations_.start();
-  const auto done = wait_done(id);
+  const auto done = wait_simulation(id);
   ASSERT_EQ(done.at("state").as_string(), "completed") << done;
   const auto c = post_json("/api/v1/simulations/" + std::to_string(id) + "/card",
                            test::read_text(root / "data/cards/gtm-t2-spin-right.json"), store::Role::engineer);
@@ -193,7 +183,7 @@ TEST_F(SimulationRoutes, TheGtmRightSpinStopsWithRecoveryControls) {
   const auto recovery_id = run(R"({"t_s":10.5,"de_deg":20,"dr_deg":30})");
   const auto neutral_id = run(R"({"t_s":10.5,"de_deg":0,"dr_deg":0})");
   for (const auto id : {recovery_id, neutral_id}) {
-    const auto m = wait_done(id).at("metrics");
+    const auto m = wait_simulation(id).at("metrics");
     ASSERT_FALSE(m.at("turns_to_recover").is_null()) << m;
     EXPECT_LT(m.at("turns_to_recover").as_double(), 2.0) << m;
     std::cout << "simulation " << id << ": recovered in " << m.at("turns_to_recover").as_double() << " turns, "

@@ -81,9 +81,9 @@ TEST_F(WebRoutes, ServesThePageAndItsAssetsWithTypesAndCaching) {
 }
 
 TEST_F(WebRoutes, NothingOutsideTheDirectoryIsServed) {
-  for (const char* target : {"/.env", "/assets/leak.js", "/%2e%2e/secret.txt", "/..%2fsecret.txt",
-                             "/assets/../../secret.txt", "/assets/%2e%2e/%2e%2e/secret.txt", "/assets/sub/x.js",
-                             "/secret.txt", "/assets/.%2e/index.html"}) {
+  for (const char* target :
+       {"/.env", "/assets/leak.js", "/%2e%2e/secret.txt", "/..%2fsecret.txt", "/assets/../../secret.txt",
+        "/assets/%2e%2e/%2e%2e/secret.txt", "/assets/sub/x.js", "/secret.txt", "/assets/.%2e/index.html"}) {
     const auto r = fetch(target);
     EXPECT_TRUE(r.status == 404 || r.status == 400) << target << " gave " << r.status;
     EXPECT_EQ(r.body.find("outside"), std::string::npos) << target;
