@@ -430,7 +430,9 @@ acquisition::Ack RunManager::complete(const std::string& rig_id, CompletedPoint&
 
 store::RunRecord RunManager::abort(store::Id run_id, const store::AuditEntry& audit) {
   for (int attempt = 0; attempt < 2; ++attempt) {
-    if (const auto a = active_run(run_id)) {
+    // A run whose final state is stored is finished, not abortable: still_running
+    // waits for it to let go, and the stored state answers below.
+    if (const auto a = active_run(run_id); a && still_running(run_id)) {
       std::unique_lock l(a->m);
       a->abort = true;
       a->abort_audit = audit;
