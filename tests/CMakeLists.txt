@@ -82,6 +82,7 @@ gtest_discover_tests(rotary_acquisition_tests DISCOVERY_TIMEOUT 60 PROPERTIES LA
 # Runs: event hub, ingest of rig streams, the run manager on an in-memory store.
 add_executable(rotary_runs_tests
   unit/runs/test_event_hub.cpp
+  unit/runs/test_prediction_json.cpp
   unit/runs/test_ingest_session.cpp
   unit/runs/test_point_cache.cpp
   unit/runs/test_run_manager.cpp)

@@ -2,7 +2,10 @@
 #include "server/api/handler_support.hpp"
 #include "server/events/event_hub.hpp"
 
+#include <algorithm>
+#include <array>
 #include <charconv>
+#include <set>
 
 namespace rotary::api {
 namespace {
@@ -10,6 +13,31 @@ namespace {
 // A bounded queue per client: this many events behind and it is dropped (it can
 // reconnect with Last-Event-ID and get what the hub still keeps).
 constexpr std::size_t client_queue_events = 1024;
+// ... or this many bytes of event text: a client that asked for predictions with
+// their curves (~100 kB each) is dropped long before 1024 of them pile up.
+constexpr std::size_t client_queue_bytes = 16U << 20U;
+
+// The event types that have a detailed form, and what it adds.
+constexpr std::array detailed_types{std::string_view{"prediction"}};
+
+std::set<std::string, std::less<>> detail_of(const RouteContext& ctx) {
+  std::set<std::string, std::less<>> out;
+  const auto q = ctx.query("detail");
+  if (!q) return out;
+  std::string_view rest = *q;
+  for (;;) {
+    const auto comma = rest.find(',');
+    const auto type = rest.substr(0, comma);
+    if (std::find(detailed_types.begin(), detailed_types.end(), type) == detailed_types.end()) {
+      throw bad_request(
+          "detail: '" + std::string(type) + "' is not an event type with a detailed form (there is: prediction)",
+          {{"field", "detail"}});
+    }
+    out.emplace(type);
+    if (comma == std::string_view::npos) return out;
+    rest = rest.substr(comma + 1);
+  }
+}
 
 class SseFeed final : public EventFeed {
  public:
@@ -18,7 +46,7 @@ class SseFeed final : public EventFeed {
     batch_.clear();
     const bool live = sub_->take(batch_);
     for (const auto& e : batch_) {
-      out += "id: " + std::to_string(e.id) + "\nevent: " + e.type + "\ndata: " + e.data + "\n\n";
+      out += "id: " + std::to_string(e.id) + "\nevent: " + e.type + "\ndata: " + e.text() + "\n\n";
     }
     if (!live && sub_->dropped()) out += "event: dropped\ndata: {\"reason\":\"the client fell behind\"}\n\n";
     return live;
@@ -44,11 +72,15 @@ Response events_stream(Services& s, const RouteContext& ctx) {
     }
     last_seen = v;
   }
+  events::SubscriptionOptions options;
+  options.max_queue = client_queue_events;
+  options.max_queue_bytes = client_queue_bytes;
+  options.detail = detail_of(ctx);
   Response r;
   r.content_type = "text/event-stream";
   r.with_header("cache-control", "no-store");
   r.with_header("x-accel-buffering", "no");
-  r.events = std::make_shared<SseFeed>(s.events->subscribe(client_queue_events, last_seen));
+  r.events = std::make_shared<SseFeed>(s.events->subscribe(std::move(options), last_seen));
   return r;
 }
 

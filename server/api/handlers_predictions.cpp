@@ -53,14 +53,7 @@ Response get_prediction(Services& s, const RouteContext& ctx) {
   if (s.predictions != nullptr) {
     if (const auto live = s.predictions->latest(id)) {
       for (const auto& r : live->results) {
-        if (r.mass_case_id != mass_case) continue;
-        auto v = runs::to_json(r.prediction);
-        v["dataset_id"] = id;
-        v["mass_case_id"] = mass_case;
-        v["point_count"] = live->point_count;
-        v["computed_at"] = live->computed_at;
-        v["source"] = "live";
-        return json_response(200, v);
+        if (r.mass_case_id == mass_case) return json_response(200, runs::to_json(*live, r));
       }
     }
   }

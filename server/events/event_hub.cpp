@@ -8,6 +8,7 @@ bool Subscription::take(std::vector<Event>& out) {
   std::lock_guard lock(mutex_);
   for (auto& e : queue_) out.push_back(std::move(e));
   queue_.clear();
+  queued_bytes_ = 0;
   return !ended_;
 }
 
@@ -41,13 +42,16 @@ void Subscription::push(const Event& e) {
   {
     std::lock_guard lock(mutex_);
     if (ended_) return;
-    if (queue_.size() >= max_queue_) {
+    const bool detailed = e.detail && options_.detail.contains(e.type);
+    const std::size_t bytes = detailed ? e.detail->size() : e.data.size();
+    if (queue_.size() >= options_.max_queue || queued_bytes_ + bytes > options_.max_queue_bytes) {
       // Falling behind: the client gets what is queued, then the stream ends; it
       // can reconnect with Last-Event-ID.
       ended_ = true;
       dropped_ = true;
     } else {
-      queue_.push_back(e);
+      queue_.push_back(detailed ? e : Event{e.id, e.type, e.data, nullptr});
+      queued_bytes_ += bytes;
     }
     w = waker_;
   }
@@ -55,7 +59,14 @@ void Subscription::push(const Event& e) {
 }
 
 std::shared_ptr<Subscription> EventHub::subscribe(std::size_t max_queue, std::optional<std::uint64_t> last_seen) {
-  std::shared_ptr<Subscription> s(new Subscription(std::max<std::size_t>(max_queue, 1)));
+  SubscriptionOptions options;
+  options.max_queue = max_queue;
+  return subscribe(std::move(options), last_seen);
+}
+
+std::shared_ptr<Subscription> EventHub::subscribe(SubscriptionOptions options, std::optional<std::uint64_t> last_seen) {
+  options.max_queue = std::max<std::size_t>(options.max_queue, 1);
+  std::shared_ptr<Subscription> s(new Subscription(std::move(options)));
   std::lock_guard lock(mutex_);
   if (last_seen) {
     for (const auto& e : history_) {
@@ -66,9 +77,9 @@ std::shared_ptr<Subscription> EventHub::subscribe(std::size_t max_queue, std::op
   return s;
 }
 
-void EventHub::publish(std::string type, std::string data) {
+void EventHub::publish(std::string type, std::string data, std::shared_ptr<const std::string> detail) {
   std::lock_guard lock(mutex_);
-  Event e{next_id_++, std::move(type), std::move(data)};
+  Event e{next_id_++, std::move(type), std::move(data), std::move(detail)};
   std::erase_if(subscribers_, [&](const std::weak_ptr<Subscription>& w) {
     auto s = w.lock();
     if (!s) return true;
@@ -79,8 +90,17 @@ void EventHub::publish(std::string type, std::string data) {
     }
     return false;
   });
+  e.detail.reset();  // replayed compact only
   history_.push_back(std::move(e));
   if (history_.size() > history_limit_) history_.pop_front();
+}
+
+bool EventHub::wants_detail(std::string_view type) const {
+  std::lock_guard lock(mutex_);
+  return std::any_of(subscribers_.begin(), subscribers_.end(), [&](const std::weak_ptr<Subscription>& w) {
+    const auto s = w.lock();
+    return s && s->options_.detail.contains(type);
+  });
 }
 
 void EventHub::close_all() {

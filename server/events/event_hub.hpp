@@ -4,13 +4,19 @@
 // client never holds events in memory without bound or slows down the publisher.
 // Recent events are kept for a while, so that a client reconnecting with the id of
 // the last event it saw gets what it missed.
+// An event may carry a detailed form besides its compact one (a prediction with the
+// curves behind its figures, ~100 kB): it goes only to subscribers that asked for
+// that type's detail, is shared between them rather than copied, and is not kept
+// for replay, where 100 kB times the kept events would be too much memory.
 #include <cstdint>
 #include <deque>
 #include <functional>
 #include <memory>
 #include <mutex>
 #include <optional>
+#include <set>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace rotary::events {
@@ -19,6 +25,18 @@ struct Event {
   std::uint64_t id = 0;  // increasing from 1
   std::string type;      // "run", "point", ...
   std::string data;      // one JSON object, on one line
+  // The detailed form, one JSON object on one line, for subscribers that asked for
+  // it; null when there is none (or it was not asked for).
+  std::shared_ptr<const std::string> detail;
+
+  [[nodiscard]] const std::string& text() const { return detail ? *detail : data; }
+};
+
+// What a subscriber wants besides the compact events.
+struct SubscriptionOptions {
+  std::size_t max_queue = 1024;               // events behind before it is dropped
+  std::size_t max_queue_bytes = 16U << 20U;   // or this many bytes of queued event text
+  std::set<std::string, std::less<>> detail;  // event types to get in detailed form
 };
 
 class EventHub;
@@ -36,12 +54,13 @@ class Subscription {
 
  private:
   friend class EventHub;
-  explicit Subscription(std::size_t max_queue) : max_queue_(max_queue) {}
+  explicit Subscription(SubscriptionOptions options) : options_(std::move(options)) {}
   void push(const Event& e);  // hub's mutex held
 
   mutable std::mutex mutex_;
   std::deque<Event> queue_;
-  std::size_t max_queue_;
+  std::size_t queued_bytes_ = 0;
+  const SubscriptionOptions options_;
   bool ended_ = false;
   bool dropped_ = false;
   std::function<void()> waker_;
@@ -52,8 +71,12 @@ class EventHub {
   explicit EventHub(std::size_t history = 512) : history_limit_(history) {}
 
   // A new subscriber; with `last_seen`, the kept events after it are queued first.
+  std::shared_ptr<Subscription> subscribe(SubscriptionOptions options, std::optional<std::uint64_t> last_seen = {});
   std::shared_ptr<Subscription> subscribe(std::size_t max_queue, std::optional<std::uint64_t> last_seen = {});
-  void publish(std::string type, std::string data);
+  void publish(std::string type, std::string data, std::shared_ptr<const std::string> detail = nullptr);
+  // Whether a subscriber now wants `type` in detail: a publisher can skip building
+  // a detailed form nobody reads.
+  [[nodiscard]] bool wants_detail(std::string_view type) const;
   // Ends every subscription (daemon shutdown).
   void close_all();
 

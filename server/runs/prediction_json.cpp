@@ -1,14 +1,31 @@
 #include "server/runs/prediction_json.hpp"
 
+#include <array>
+#include <charconv>
+#include <cmath>
+
 namespace rotary::runs {
 namespace {
 
 namespace json = boost::json;
 
+// The curves are drawn, not computed from (the modes carry the full precision):
+// six significant digits are a relative 5e-7, far below a balance's resolution,
+// and make the ~85 kB of a GTM prediction's curves ~50 kB, which is most of what
+// the dashboard parses per prediction event.
+double drawn_value(double v) {
+  if (!std::isfinite(v) || v == 0.0) return v;
+  std::array<char, 32> buf{};
+  const auto end = std::to_chars(buf.data(), buf.data() + buf.size(), v, std::chars_format::general, 6).ptr;
+  double out = v;
+  std::from_chars(buf.data(), end, out);
+  return out;
+}
+
 json::array numbers(const std::vector<double>& v) {
   json::array a;
   a.reserve(v.size());
-  for (double d : v) a.emplace_back(d);
+  for (double d : v) a.emplace_back(drawn_value(d));
   return a;
 }
 

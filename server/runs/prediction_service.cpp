@@ -91,15 +91,32 @@ PredictionService::Computation PredictionService::predict(store::Id dataset_id) 
   return out;
 }
 
+boost::json::object to_json(const PredictionService::Computation& comp, const PredictionService::Result& r) {
+  auto v = to_json(r.prediction);
+  v["dataset_id"] = comp.dataset_id;
+  v["mass_case_id"] = r.mass_case_id;
+  v["point_count"] = comp.point_count;
+  v["computed_at"] = comp.computed_at;
+  v["source"] = "live";
+  return v;
+}
+
 void PredictionService::publish(const Computation& comp) {
+  // The curves only if a subscriber reads them: ~100 kB of JSON per mass case.
+  const bool detailed = events_.wants_detail("prediction");
   for (const auto& r : comp.results) {
     boost::json::array modes;
     for (const auto& m : r.prediction.modes) modes.push_back(to_json(m));
-    events_.publish("prediction", json::to_json_text(boost::json::object{{"dataset_id", comp.dataset_id},
-                                                                         {"mass_case_id", r.mass_case_id},
-                                                                         {"points_used", r.prediction.points_used},
-                                                                         {"point_count", comp.point_count},
-                                                                         {"modes", std::move(modes)}}));
+    std::shared_ptr<const std::string> detail;
+    if (detailed) detail = std::make_shared<const std::string>(json::to_json_text(to_json(comp, r)));
+    events_.publish("prediction",
+                    json::to_json_text(boost::json::object{{"dataset_id", comp.dataset_id},
+                                                           {"mass_case_id", r.mass_case_id},
+                                                           {"points_used", r.prediction.points_used},
+                                                           {"point_count", comp.point_count},
+                                                           {"computed_at", comp.computed_at},
+                                                           {"modes", std::move(modes)}}),
+                    std::move(detail));
   }
 }
 

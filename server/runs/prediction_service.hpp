@@ -12,6 +12,8 @@
 #include <set>
 #include <thread>
 
+#include <boost/json/object.hpp>
+
 #include "analysis/spin_prediction.hpp"
 #include "server/events/event_hub.hpp"
 #include "server/runs/point_cache.hpp"
@@ -96,5 +98,10 @@ class PredictionService {
   std::thread worker_;  // computes and announces
   std::thread keeper_;  // stores, off the path from a point to its announcement
 };
+
+// A live computation's prediction for one mass case, as GET …/prediction answers it
+// and a `prediction` event carries it in detail: the prediction's JSON plus
+// dataset_id, mass_case_id, point_count, computed_at and source "live".
+boost::json::object to_json(const PredictionService::Computation& comp, const PredictionService::Result& r);
 
 }  // namespace rotary::runs

@@ -2,8 +2,11 @@
 // seed 000), its coefficients against Ω̄ and the aircraft's component build-up;
 // try another mass case inline; read the recovery verdict; download the tables.
 // Live: `point` events append to the points tables and redraw the coefficient
-// figure, `prediction` events refresh the modes and re-fetch the curves, each
-// fetch coalesced so that a burst of events costs one fetch in flight and one after.
+// figure; `prediction` events come with their curves (the stream is opened with
+// ?detail=prediction) and redraw the modes and Figs. 2–7 at once. One without
+// curves (replayed after a reconnection, or from a stream opened without the
+// detail) shows its modes and re-fetches the curves, each fetch coalesced so that
+// a burst of events costs one fetch in flight and one after.
 import './dataset_view.css';
 
 import { createBuildupFigure } from './figures/buildup_figure.js';
@@ -15,7 +18,7 @@ import { createModesTable } from './figures/modes_table.js';
 import { createPointTables } from './figures/point_tables.js';
 import { createRecoveryPanel } from './figures/recovery_panel.js';
 import { createSpinFigures } from './figures/spin_figures.js';
-import { eventPoint, inputOfField } from './transforms.js';
+import { eventPoint, inputOfField, olderPrediction } from './transforms.js';
 
 const finished = new Set(['completed', 'aborted', 'failed', 'interrupted']);
 const controlsText = (c) => `δe ${fmt(c.de_deg, 0)} δa ${fmt(c.da_deg, 0)} δr ${fmt(c.dr_deg, 0)}`;
@@ -67,7 +70,7 @@ export function mountDatasetView(root, { api, events }) {
   let datasets = [];
   let aircraftNames = new Map();
   // The dataset shown: {id, dataset, aircraft, massCaseId, stored, inline,
-  // waiting}. Async answers for a dataset no longer shown are dropped by comparing
+  // waiting, pushed}. Async answers for a dataset no longer shown are dropped by comparing
   // with it.
   let current = null;
   let inlineSeq = 0;
@@ -129,34 +132,56 @@ export function mountDatasetView(root, { api, events }) {
   const waitFor = (w, since, pointsUsed) =>
     w ? { since: Math.min(w.since, since), pointsUsed: Math.max(w.pointsUsed, pointsUsed) } : { since, pointsUsed };
 
+  const sourceText = (p, c) => `${p?.source === 'live' ? 'live' : 'stored'} prediction, mass case ${c.massCaseId}`;
+
+  // Makes p the shown stored prediction of c and draws it.
+  async function adopt(c, p, source) {
+    const first = c.stored === null;
+    c.stored = p;
+    await showPrediction(p, source);
+    // The other figures look at the spin's α until the user picks one.
+    if (first) {
+      drawData();
+      buildup.hintAlpha(spinAlpha());
+    }
+  }
+
   const fetchPrediction = coalesced(async () => {
     const c = current;
     if (!c || c.inline || c.massCaseId == null) return;
     const covered = c.waiting;
     c.waiting = null;
     let p = null;
-    let source = `stored prediction, mass case ${c.massCaseId}`;
+    let source = '';
     try {
       p = await api.get(`/api/v1/datasets/${c.id}/prediction?mass_case=${c.massCaseId}`);
+      source = sourceText(p, c);
     } catch (e) {
       if (e.status !== 404) message.textContent = describeError(`The prediction of dataset ${c.id} could not be read`, e);
       source = e.status === 404 ? `dataset ${c.id} has no prediction yet` : 'no prediction';
     }
     if (c !== current || c.inline) return;
-    const first = c.stored === null;
-    c.stored = p;
-    await showPrediction(p, source);
+    // A pushed prediction drawn while this was on its way is newer: keep it.
+    if (p && olderPrediction(p, c.stored)) return;
+    await adopt(c, p, source);
     if (covered && p && p.points_used < covered.pointsUsed) {
       c.waiting = waitFor(c.waiting, covered.since, covered.pointsUsed);
       setTimeout(fetchPrediction, retryMs);
     } else if (covered) {
       recordRedraw('prediction', covered.since);
     }
-    // The other figures look at the spin's α until the user picks one.
-    if (first) {
-      drawData();
-      buildup.hintAlpha(spinAlpha());
-    }
+  });
+
+  // Predictions that came with their curves: the latest is drawn, timed from the
+  // first that arrived since the last drawing.
+  const drawPushed = coalesced(async () => {
+    const c = current;
+    const pushed = c?.pushed;
+    if (!pushed) return;
+    c.pushed = null;
+    if (c.inline || olderPrediction(pushed.p, c.stored)) return;
+    await adopt(c, pushed.p, sourceText(pushed.p, c));
+    recordRedraw('prediction', pushed.since);
   });
 
   async function predictInline(body) {
@@ -217,7 +242,7 @@ export function mountDatasetView(root, { api, events }) {
     const dataset = datasetOf(id);
     if (!dataset) return;
     inlineSeq += 1;
-    const c = { id, dataset, aircraft: null, massCaseId: null, stored: null, inline: null, waiting: null };
+    const c = { id, dataset, aircraft: null, massCaseId: null, stored: null, inline: null, waiting: null, pushed: null };
     current = c;
     renderDatasets();
     message.textContent = '';
@@ -276,6 +301,11 @@ export function mountDatasetView(root, { api, events }) {
     if (!c) return;
     if (datasetOf(data.dataset_id)?.configuration_id === c.dataset.configuration_id) recovery.loadSoon();
     if (data.dataset_id !== c.id || data.mass_case_id !== c.massCaseId || c.inline) return;
+    if (data.curves) {
+      c.pushed = { p: data, since: c.pushed?.since ?? at };
+      drawPushed();
+      return;
+    }
     // The modes come with the event: shown at once; the curves are fetched.
     c.waiting = waitFor(c.waiting, at, data.points_used);
     modes.show(data.modes, `stored prediction, mass case ${c.massCaseId}`);

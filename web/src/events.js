@@ -23,22 +23,27 @@ export class SseParser {
     this.type = '';
     this.data = [];
     this.id = null;
+    this.startedAt = null;
   }
 
-  push(text) {
+  // `at` (optional): when this piece reached the page. An event is dispatched with
+  // the `at` of the piece its first field came in, so a large event (a prediction
+  // with its curves) split over several pieces is timed from its start.
+  push(text, at) {
+    this.at = at;
     let start = 0;
     if (this.afterCr && text.startsWith('\n')) start = 1;
     this.afterCr = false;
-    for (let i = start; i < text.length; i++) {
-      const c = text[i];
-      if (c !== '\n' && c !== '\r') continue;
-      this.line(this.pending + text.slice(start, i));
+    // The line ends are found by the regular expression engine, not a loop over
+    // characters in script: a prediction with its curves is ~100 kB on one line.
+    const lineEnd = /\r\n?|\n/g;
+    lineEnd.lastIndex = start;
+    for (let m = lineEnd.exec(text); m; m = lineEnd.exec(text)) {
+      this.line(this.pending + text.slice(start, m.index));
       this.pending = '';
-      if (c === '\r') {
-        if (i + 1 === text.length) this.afterCr = true;
-        else if (text[i + 1] === '\n') i++;
-      }
-      start = i + 1;
+      // A CR last in the piece may be the first half of a CR LF split between two.
+      if (m[0] === '\r' && lineEnd.lastIndex === text.length) this.afterCr = true;
+      start = lineEnd.lastIndex;
     }
     this.pending += text.slice(start);
   }
@@ -49,6 +54,7 @@ export class SseParser {
       return;
     }
     if (line.startsWith(':')) return; // a comment, like the keep-alive
+    this.startedAt ??= this.at ?? null;
     const colon = line.indexOf(':');
     const field = colon < 0 ? line : line.slice(0, colon);
     const value = colon < 0 ? '' : line.slice(colon + 1).replace(/^ /, '');
@@ -60,7 +66,7 @@ export class SseParser {
   dispatch() {
     if (this.id !== null) this.lastEventId = this.id;
     if (this.data.length > 0) {
-      this.onEvent({ type: this.type || 'message', data: this.data.join('\n'), id: this.lastEventId });
+      this.onEvent({ type: this.type || 'message', data: this.data.join('\n'), id: this.lastEventId, at: this.startedAt });
     }
     this.resetEvent();
   }
@@ -82,8 +88,8 @@ function parsed(data) {
 // openEvents(api, handlers): handlers is {type: fn}; more can be added with
 // on(type, fn), which returns a function that removes it. A handler is called as
 // fn(data, arrivedAt, {type, id}) with data parsed from JSON and arrivedAt the
-// performance.now() at which the piece of stream carrying the event reached the
-// page (the redraw benchmark measures from there).
+// performance.now() at which the piece of stream carrying the event's start
+// reached the page (the redraw benchmark measures from there).
 // Besides the server's types: "open" is called at every (re)connection (what
 // happened while away may be missed: reload lists), and onStatus(state, detail)
 // reports 'connecting' | 'open' | 'retrying' | 'failed' | 'closed'.
@@ -146,18 +152,16 @@ export function openEvents(api, handlers = {}, options = {}) {
       attempt = 0;
       onStatus('open');
       emit('open', null, performance.now(), { type: 'open', id: lastEventId });
-      let arrivedAt = 0;
       const parser = new SseParser((e) => {
         lastEventId = e.id || lastEventId;
-        emit(e.type, parsed(e.data), arrivedAt, { type: e.type, id: e.id });
+        emit(e.type, parsed(e.data), e.at, { type: e.type, id: e.id });
       });
       const reader = response.body.pipeThrough(new TextDecoderStream()).getReader();
       for (;;) {
         const { value, done } = await reader.read();
         if (done) break;
-        arrivedAt = performance.now();
         feedWatchdog();
-        parser.push(value);
+        parser.push(value, performance.now());
       }
     } catch (e) {
       why = controller.signal.aborted && controller.signal.reason ? String(controller.signal.reason.message) : e.message;

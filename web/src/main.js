@@ -52,7 +52,9 @@ function start(api, session) {
   q('session-name').textContent = session.name;
   document.querySelector('nav.tabs').hidden = false;
 
-  const events = openEvents(api, {}, { onStatus: showStream });
+  // Predictions with their curves: the figures redraw from the event, without a
+  // fetch per prediction (which took most of the time from event to figure).
+  const events = openEvents(api, {}, { onStatus: showStream, path: '/api/v1/events?detail=prediction' });
   const context = { api, events, role: session.role };
   mountRuns(q('runs-panel'), context);
   mountDatasetView(q('dataset-root'), context);

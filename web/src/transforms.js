@@ -318,3 +318,29 @@ export function inputOfField(field) {
   const hit = massFields.find(([, key]) => field === key || String(field).endsWith(`.${key}`));
   return hit ? hit[0] : null;
 }
+
+// Whether prediction a was computed before b (both as GET …/prediction answers or a
+// detailed `prediction` event carries them). computed_at is ISO 8601 UTC to the
+// millisecond, so its text orders like its time; without b, or without either
+// time, nothing is known to be older.
+export function olderPrediction(a, b) {
+  if (!a?.computed_at || !b?.computed_at) return false;
+  return a.computed_at < b.computed_at;
+}
+
+// Whether two plots' values are the same: arrays and plain objects compared member
+// by member, numbers with Object.is (so NaN is NaN, and 0 is not -0, which draws
+// the same but is a different value), null and undefined as themselves.
+export function sameValues(a, b) {
+  if (Object.is(a, b)) return true;
+  if (typeof a !== 'object' || typeof b !== 'object' || a === null || b === null) return false;
+  if (Array.isArray(a) !== Array.isArray(b)) return false;
+  if (Array.isArray(a)) {
+    if (a.length !== b.length) return false;
+    for (let i = 0; i < a.length; i++) if (!sameValues(a[i], b[i])) return false;
+    return true;
+  }
+  const keys = Object.keys(a);
+  if (keys.length !== Object.keys(b).length) return false;
+  return keys.every((k) => Object.hasOwn(b, k) && sameValues(a[k], b[k]));
+}

@@ -94,3 +94,60 @@ TEST(EventHub, ConcurrentPublishersLoseNothingAndKeepIdsUnique) {
   ASSERT_EQ(got.size(), 4000u);
   for (std::size_t i = 0; i < got.size(); ++i) EXPECT_EQ(got[i].id, i + 1) << "ids are increasing in queue order";
 }
+
+TEST(EventHub, ADetailedFormGoesOnlyToSubscribersThatAskedAndIsNotReplayed) {
+  EventHub hub;
+  rotary::events::SubscriptionOptions wants;
+  wants.detail = {"prediction"};
+  EXPECT_FALSE(hub.wants_detail("prediction")) << "nobody subscribed yet";
+  auto detailed = hub.subscribe(wants);
+  auto compact = hub.subscribe(100);
+  EXPECT_TRUE(hub.wants_detail("prediction"));
+  EXPECT_FALSE(hub.wants_detail("point"));
+  const auto curves = std::make_shared<const std::string>(R"({"modes":[],"curves":{}})");
+  hub.publish("prediction", R"({"modes":[]})", curves);
+  hub.publish("point", R"({"i":1})", std::make_shared<const std::string>(R"({"i":1,"more":true})"));
+  std::vector<Event> got;
+  detailed->take(got);
+  ASSERT_EQ(got.size(), 2u);
+  EXPECT_EQ(got[0].text(), *curves);
+  EXPECT_EQ(got[0].detail.get(), curves.get()) << "shared, not copied";
+  EXPECT_EQ(got[1].text(), R"({"i":1})") << "detail of a type it did not ask for";
+  got.clear();
+  compact->take(got);
+  ASSERT_EQ(got.size(), 2u);
+  EXPECT_EQ(got[0].text(), R"({"modes":[]})");
+  EXPECT_EQ(got[0].detail, nullptr);
+  // A reconnecting client gets the compact form of what it missed.
+  auto replayed = hub.subscribe(wants, 0);
+  got.clear();
+  replayed->take(got);
+  ASSERT_EQ(got.size(), 2u);
+  EXPECT_EQ(got[0].text(), R"({"modes":[]})");
+  detailed.reset();
+  replayed.reset();
+  EXPECT_FALSE(hub.wants_detail("prediction")) << "once its subscribers are gone";
+}
+
+TEST(EventHub, ASubscriberIsDroppedWhenItsQueuedBytesPassTheLimit) {
+  EventHub hub;
+  rotary::events::SubscriptionOptions opts;
+  opts.max_queue = 1000;
+  opts.max_queue_bytes = 250'000;
+  opts.detail = {"prediction"};
+  auto s = hub.subscribe(opts);
+  const auto big = std::make_shared<const std::string>(100'000, 'x');
+  for (int i = 0; i < 3; ++i) hub.publish("prediction", "{}", big);
+  std::vector<Event> got;
+  EXPECT_FALSE(s->take(got)) << "the third 100 kB event is past 250 kB";
+  EXPECT_TRUE(s->dropped());
+  EXPECT_EQ(got.size(), 2u);
+  // Taking empties the queue: a subscriber that keeps up is never dropped.
+  auto kept = hub.subscribe(opts);
+  for (int i = 0; i < 10; ++i) {
+    hub.publish("prediction", "{}", big);
+    got.clear();
+    EXPECT_TRUE(kept->take(got));
+  }
+  EXPECT_FALSE(kept->dropped());
+}

@@ -71,6 +71,9 @@ TEST_F(PredictionRoutes, AnInlineMassCaseMovesTheModes) {
 
 TEST_F(PredictionRoutes, StoredPointsAreFollowedByAnAnnouncedPrediction) {
   auto sub = hub_.subscribe(100'000);
+  events::SubscriptionOptions with_curves;
+  with_curves.detail = {"prediction"};
+  auto detailed = hub_.subscribe(with_curves);
   predictions_.start();
   const auto dataset = import_neutral();
   bool announced = false;
@@ -79,7 +82,9 @@ TEST_F(PredictionRoutes, StoredPointsAreFollowedByAnAnnouncedPrediction) {
     sub->take(got);
     for (const auto& e : got) {
       if (e.type != "prediction") continue;
+      EXPECT_EQ(e.detail, nullptr) << "a compact subscriber gets no curves";
       const auto v = boost::json::parse(e.data);
+      EXPECT_FALSE(v.as_object().contains("curves"));
       announced = v.at("dataset_id").as_int64() == dataset && v.at("points_used").as_int64() == 4347;
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
@@ -91,6 +96,17 @@ TEST_F(PredictionRoutes, StoredPointsAreFollowedByAnAnnouncedPrediction) {
   EXPECT_EQ(live.at("source").as_string(), "live");
   EXPECT_EQ(live.at("point_count").as_int64(), 4347);
   EXPECT_TRUE(live.at("computed_at").is_string());
+  // A subscriber that asked for the detail got that same answer with the event:
+  // nothing left to fetch.
+  std::vector<events::Event> got;
+  detailed->take(got);
+  const events::Event* last = nullptr;
+  for (const auto& e : got) {
+    if (e.type == "prediction") last = &e;
+  }
+  ASSERT_NE(last, nullptr);
+  ASSERT_NE(last->detail, nullptr);
+  EXPECT_EQ(boost::json::parse(last->text()), live);
   predictions_.stop();
   // A hundred changes before the worker gets to them are one computation, not a
   // queue of a hundred.

@@ -184,3 +184,26 @@ TEST_F(RunRoutes, TheEventStreamIsAFeedOfServerSentEvents) {
   text.clear();
   EXPECT_FALSE(r.events->next(text)) << "a closed feed ends";
 }
+
+TEST_F(RunRoutes, AClientCanAskForPredictionsInDetail) {
+  auto detailed = get("/api/v1/events?detail=prediction");
+  auto compact = get("/api/v1/events");
+  ASSERT_NE(detailed.events, nullptr);
+  ASSERT_NE(compact.events, nullptr);
+  EXPECT_TRUE(hub_.wants_detail("prediction"));
+  hub_.publish("prediction", R"({"modes":[]})", std::make_shared<const std::string>(R"({"modes":[],"curves":{}})"));
+  std::string text;
+  detailed.events->next(text);
+  EXPECT_EQ(text, "id: 1\nevent: prediction\ndata: {\"modes\":[],\"curves\":{}}\n\n");
+  text.clear();
+  compact.events->next(text);
+  EXPECT_EQ(text, "id: 1\nevent: prediction\ndata: {\"modes\":[]}\n\n");
+  for (const auto* bad :
+       {"/api/v1/events?detail=point", "/api/v1/events?detail=prediction,", "/api/v1/events?detail="}) {
+    const auto r = get(bad);
+    expect_problem(r, 400);
+    EXPECT_EQ(json_of(r).at("field").as_string(), "detail") << bad;
+  }
+  detailed.events->close();
+  compact.events->close();
+}

@@ -6,7 +6,7 @@
 import uPlot from 'uplot';
 import 'uplot/dist/uPlot.min.css';
 
-import { plottedPoints } from '../transforms.js';
+import { plottedPoints, sameValues } from '../transforms.js';
 import { el } from './dom.js';
 import { errorBarHook, rangeWithBars } from './error_bars.js';
 import { seriesOptions } from './series_style.js';
@@ -85,9 +85,15 @@ export function createChart({ testid, title, xLabel, yLabel: initialYLabel, lege
     // Draws `plot` ({series, data, bars?, yLabel?}); resolves once the chart has
     // drawn it. A new y label, like new series, needs a new chart.
     update(plot) {
+      const key = JSON.stringify([plot.yLabel ?? yLabel, ...plot.series.map((s) => [s.label, s.shape, s.hue])]);
+      // Most events change a few figures only (a point at one α leaves the others'
+      // curves as they were): a figure whose series and values are the ones drawn
+      // costs nothing. The test attributes keep counting real redraws.
+      if (chart && key === seriesKey && sameValues(plot.data, chart.data) && sameValues(plot.bars ?? null, bars)) {
+        return Promise.resolve();
+      }
       bars = plot.bars ?? null;
       const done = new Promise((resolve) => waiting.push(resolve));
-      const key = JSON.stringify([plot.yLabel ?? yLabel, ...plot.series.map((s) => [s.label, s.shape, s.hue])]);
       if (chart && key === seriesKey) {
         // batch() commits now instead of on the next microtask: the redraw is over
         // when this returns, so its time is measured where it happens.

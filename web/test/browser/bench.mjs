@@ -10,6 +10,8 @@
 // It fails (exit 1) only when it cannot measure; a missed goal is reported, not fatal.
 //   BENCH_REPEAT=1        fast runs streamed one after another into the dataset
 //   BENCH_REVOLUTIONS=8   revolutions per point (the run's length: 540 points)
+//   BENCH_PROFILE=1       also sample the page's main thread during the run (CDP
+//                         Profiler) and print the functions with the most self time
 import {
   openWorld, loadGtm, runBody, startRun, runTare, waitFor, waitForRunCompleted, screenshot, desktop, gtmNeutralRows,
   tid, signIn, showPanel, waitForFinalPrediction,
@@ -19,6 +21,22 @@ const goalP99Ms = 50;
 const goalPageBytes = 200 * 1000; // "200 kB": kilo as 1000, the stricter reading is 204 800
 const repeat = Number(process.env.BENCH_REPEAT ?? 1);
 const revolutions = Number(process.env.BENCH_REVOLUTIONS ?? 8);
+const profile = process.env.BENCH_PROFILE === '1';
+
+/** The functions of a CDP CPU profile with the most self time, as printable lines. */
+function topSelfTime(cpuProfile, n = 15) {
+  const byNode = new Map(cpuProfile.nodes.map((node) => [node.id, node]));
+  const selfMs = new Map();
+  const dt = cpuProfile.timeDeltas;
+  for (let i = 0; i < cpuProfile.samples.length; i += 1) {
+    const f = byNode.get(cpuProfile.samples[i]).callFrame;
+    const key = `${f.functionName || '(anonymous)'} ${f.url.split('/').pop()}:${f.lineNumber + 1}`;
+    selfMs.set(key, (selfMs.get(key) ?? 0) + (dt[i + 1] ?? 0) / 1000);
+  }
+  const total = [...selfMs.values()].reduce((a, b) => a + b, 0);
+  return [...selfMs.entries()].sort((a, b) => b[1] - a[1]).slice(0, n)
+    .map(([k, ms]) => `    ${fmt(ms).padStart(8)} ms ${fmt((100 * ms) / total).padStart(5)}%  ${k}`);
+}
 
 /** Nearest-rank quantile of sorted values: the smallest value ≥ q of them. */
 function quantile(sorted, q) {
@@ -101,8 +119,9 @@ async function main() {
     const page = await context.newPage();
     const pageErrors = [];
     page.on('pageerror', (e) => pageErrors.push(e.message));
-    // What the page waits for in a prediction redraw: it re-fetches the curves
-    // (GET /datasets/{id}/prediction) while rotaryd is busy predicting the next points.
+    // Predictions come with their curves (?detail=prediction): the page fetches
+    // GET /datasets/{id}/prediction only for an event without them (after a
+    // reconnection). Counted, to show whether any redraw waited on one.
     let measuring = false;
     const predictionFetchMs = [];
     page.on('requestfinished', (req) => {
@@ -141,6 +160,12 @@ async function main() {
     const longFrom = await page.evaluate(() => ({ n: window.__benchLongTasks.length, t: performance.now() }));
     if (from < 0) throw new Error('window.__rotary.redraws is not there');
 
+    const cdp = profile ? await context.newCDPSession(page) : null;
+    if (cdp) {
+      await cdp.send('Profiler.enable');
+      await cdp.send('Profiler.setSamplingInterval', { interval: 200 });
+      await cdp.send('Profiler.start');
+    }
     measuring = true;
     const runs = [];
     for (let i = 0; i < repeat; i += 1) {
@@ -159,6 +184,7 @@ async function main() {
       return rows.length === final.modes.length
         && final.modes.every((m) => rows.some((a) => Math.abs(a - m.alpha_deg) <= 1e-6 * Math.abs(m.alpha_deg)));
     }, { timeoutMs: 30_000 });
+    const cpuProfile = cdp ? (await cdp.send('Profiler.stop')).profile : null;
     await screenshot(page, 'bench-full-dataset');
     const entries = await page.evaluate((n) => window.__rotary.redraws.slice(n), from);
     const longTasks = await page.evaluate(({ n, t }) => ({
@@ -184,6 +210,10 @@ async function main() {
     const sortedLong = longTasks.list.sort((a, b) => a - b);
     console.log(`  main-thread tasks > 50 ms meanwhile: ${sortedLong.length}, median ${fmt(quantile(sortedLong, 0.5))} ms, `
       + `max ${fmt(sortedLong.at(-1))} ms, ${fmt((100 * busy) / longTasks.span)}% of the ${fmt(longTasks.span / 1000)} s`);
+    if (cpuProfile) {
+      console.log('  main thread during the run, by self time (BENCH_PROFILE):');
+      for (const line of topSelfTime(cpuProfile)) console.log(line);
+    }
     if (point.count === 0 || prediction.count === 0) {
       failed = true;
       console.error(`  cannot measure: ${point.count} point and ${prediction.count} prediction redraws recorded`);

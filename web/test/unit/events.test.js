@@ -4,9 +4,10 @@ import assert from 'node:assert/strict';
 import { test } from 'node:test';
 import { SseParser, backoffMs, openEvents } from '../../src/events.js';
 
+// The events without their arrival time (`at`, tested on its own below).
 function parseAll(pieces) {
   const events = [];
-  const p = new SseParser((e) => events.push(e));
+  const p = new SseParser(({ at, ...e }) => events.push(e));
   for (const piece of pieces) p.push(piece);
   return { events, parser: p };
 }
@@ -59,6 +60,21 @@ test('the type does not carry over to the next event, the last id does', () => {
 test('a line without a colon is a field with an empty value; unknown fields are ignored', () => {
   const { events } = parseAll(['data\nfoo: bar\nretry: 2500\n\n']);
   assert.deepEqual(events, [{ type: 'message', data: '', id: '' }]);
+});
+
+test('an event split over pieces is timed from the piece its first field came in', () => {
+  const times = [];
+  const p = new SseParser((e) => times.push([e.data, e.at]));
+  p.push(': keep-alive\n\nid: 1\nevent: prediction\nda', 10);
+  p.push('ta: {"curves":', 20);
+  p.push('{}}\n\nid: 2\nevent: point\ndata: x\n', 30);
+  p.push('\n', 40);
+  p.push('data: y\n\n');
+  assert.deepEqual(times, [
+    ['{"curves":{}}', 10],
+    ['x', 30],
+    ['y', null],
+  ]);
 });
 
 test('an event not yet ended by a blank line waits for it', () => {

@@ -13,6 +13,8 @@ import {
   equilibriumPlot,
   errorBarExtents,
   eventPoint,
+  olderPrediction,
+  sameValues,
   fig2Plot,
   fig3Plot,
   fig4Plot,
@@ -329,4 +331,31 @@ test('inputOfField maps a problem field back to its input', () => {
   assert.equal(inputOfField('iyy_kg_m2'), 'mc-iyy');
   assert.equal(inputOfField('mass_case.altitude_m'), 'mc-altitude-m');
   assert.equal(inputOfField('name'), null);
+});
+
+test('olderPrediction orders by computed_at and knows nothing without both times', () => {
+  const at = (t) => ({ computed_at: t, modes: [] });
+  assert.equal(olderPrediction(at('2026-12-15T18:30:12.123Z'), at('2026-12-15T18:30:12.124Z')), true);
+  assert.equal(olderPrediction(at('2026-12-15T18:30:12.124Z'), at('2026-12-15T18:30:12.123Z')), false);
+  assert.equal(olderPrediction(at('2026-12-15T18:30:12.123Z'), at('2026-12-15T18:30:12.123Z')), false, 'the same one');
+  assert.equal(olderPrediction(at('2026-12-15T09:59:59.999Z'), at('2026-12-15T10:00:00.000Z')), true, 'across an hour');
+  assert.equal(olderPrediction(at('2026-12-15T18:30:12.123Z'), null), false, 'nothing shown yet');
+  assert.equal(olderPrediction({ modes: [] }, at('2026-12-15T18:30:12.123Z')), false);
+});
+
+test('sameValues compares plot data and bars member by member', () => {
+  const data = [[0, 0.1, 0.2], [1, null, 3], [NaN, 2, 4]];
+  assert.equal(sameValues(data, data.map((s) => [...s])), true, 'a copy');
+  assert.equal(sameValues(data, [[0, 0.1, 0.2], [1, null, 3], [NaN, 2, 4.000000000000001]]), false, 'one ulp');
+  assert.equal(sameValues(data, [[0, 0.1, 0.2], [1, undefined, 3], [NaN, 2, 4]]), false, 'null is not undefined');
+  assert.equal(sameValues(data, data.slice(0, 2)), false, 'a series fewer');
+  assert.equal(sameValues([[0, 1]], [[0, 1, 2]]), false, 'a point more');
+  assert.equal(sameValues([0], [-0]), false);
+  const bars = [{ lo: [1, null], hi: [2, null] }, null];
+  assert.equal(sameValues(bars, [{ lo: [1, null], hi: [2, null] }, null]), true);
+  assert.equal(sameValues(bars, [{ lo: [1, null], hi: [2, 0] }, null]), false);
+  assert.equal(sameValues(bars, [{ lo: [1, null] }, null]), false, 'a member missing');
+  assert.equal(sameValues(null, null), true);
+  assert.equal(sameValues(null, []), false);
+  assert.equal(sameValues({ a: [1] }, [[1]]), false, 'an object is not an array');
 });
