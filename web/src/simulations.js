@@ -50,6 +50,21 @@ export function simulationRequest(v) {
   body.duration_s = number(v.duration_s, 'duration_s', 'the duration in s', true);
   const recovery = number(v.recovery_at_s, 'recovery_at_s', 'the recovery time in s', false);
   if (recovery !== undefined) body.recovery_at_s = recovery;
+  if (v.aero_model === 'datasets') {
+    const aero = {
+      model: 'datasets',
+      configuration_id: id(v.aero_configuration_id, 'aero.configuration_id', 'the configuration whose datasets to fly on'),
+    };
+    const tables = v.oscillation_table_ids ?? [];
+    if (tables.length) aero.oscillation_table_ids = tables.map(Number);
+    if (v.oscillation_offsets) aero.oscillation_offsets = v.oscillation_offsets;
+    body.aero = aero;
+  }
+  if (v.stepper) body.stepper = v.stepper;
+  const step = number(v.step_s ?? '', 'step_s', 'the RK4 step in s', false);
+  if (step !== undefined) body.step_s = step;
+  const output = number(v.output_interval_s ?? '', 'output_interval_s', 'the output interval in s', false);
+  if (output !== undefined) body.output_interval_s = output;
   if (v.controls.trim() !== '') {
     try {
       body.controls = controlKnots(v.controls);
@@ -340,25 +355,44 @@ export function mountSimulations(root, { api, events, role }) {
 
     function showKind() {
       for (const el of form.querySelectorAll('[data-when]')) el.hidden = el.dataset.when !== f['initial.kind'].value;
+      for (const el of form.querySelectorAll('[data-when-aero]')) el.hidden = el.dataset.whenAero !== f['aero.model'].value;
+      // DOPRI5 chooses its own steps: the RK4 step would be ignored.
+      f.step_s.disabled = f.stepper.value !== 'rk4';
     }
-    f['initial.kind'].addEventListener('change', showKind);
+    for (const name of ['initial.kind', 'aero.model', 'stepper']) f[name].addEventListener('change', showKind);
     showKind();
 
     async function fillAircraft() {
       const id = f.aircraft_id.value;
-      f.mass_case_id.replaceChildren();
-      f['initial.dataset_id'].replaceChildren();
+      for (const name of ['mass_case_id', 'initial.dataset_id', 'aero.configuration_id', 'aero.oscillation_table_ids']) {
+        f[name].replaceChildren();
+      }
       if (!id) return;
       try {
-        const [aircraft, { datasets }] = await Promise.all([
+        const [aircraft, { datasets }, { oscillation_tables: tables }] = await Promise.all([
           api.get(`/api/v1/aircraft/${id}`),
           api.get(`/api/v1/datasets?aircraft=${id}`),
+          api.get(`/api/v1/aircraft/${id}/oscillation-tables`),
         ]);
         for (const m of aircraft.mass_cases) f.mass_case_id.add(new Option(`${m.name} (${fmt(m.mass_kg, 2)} kg)`, m.id));
         for (const d of datasets) {
           const c = d.controls;
           f['initial.dataset_id'].add(new Option(
             `dataset ${d.id}: ${d.configuration}, δe ${c.de_deg} δa ${c.da_deg} δr ${c.dr_deg}, ${d.points} points`, d.id));
+        }
+        // A configuration flies on all its datasets with points (one per control
+        // setting), as the server takes configuration_id.
+        const settings = new Map();
+        for (const d of datasets.filter((x) => x.points > 0)) {
+          settings.set(d.configuration_id, [...(settings.get(d.configuration_id) ?? []), d]);
+        }
+        for (const [cid, ds] of settings) {
+          f['aero.configuration_id'].add(new Option(`${ds[0].configuration}: ${ds.length} control setting${ds.length === 1 ? '' : 's'}`, cid));
+        }
+        // Without forced-oscillation damping the tunnel's rotary data alone let the
+        // GTM tumble within seconds: every table is chosen unless taken out.
+        for (const t of tables) {
+          f['aero.oscillation_table_ids'].add(new Option(`${t.name} (${t.rate}: ${t.outputs.join(', ')})`, t.id, true, true));
         }
       } catch (e) {
         placeError(form, { field: 'aircraft_id', detail: `aircraft ${id} could not be read: ${e.message}` });
@@ -388,6 +422,13 @@ export function mountSimulations(root, { api, events, role }) {
         duration_s: f.duration_s.value,
         recovery_at_s: f.recovery_at_s.value,
         controls: f.controls.value,
+        aero_model: f['aero.model'].value,
+        aero_configuration_id: f['aero.configuration_id'].value,
+        oscillation_table_ids: [...f['aero.oscillation_table_ids'].selectedOptions].map((o) => o.value),
+        oscillation_offsets: f['aero.oscillation_offsets'].value,
+        stepper: f.stepper.value,
+        step_s: f.step_s.disabled ? '' : f.step_s.value,
+        output_interval_s: f.output_interval_s.value,
       };
       const { body, errors } = simulationRequest(values);
       for (const err of errors) placeError(form, err);

@@ -223,11 +223,42 @@ test('the simulation form becomes the POST /api/v1/simulations body; empty optio
   });
 });
 
+test('the aerodynamics and integration fields: the datasets of a configuration, chosen tables, stepper, step, output', () => {
+  const { body, errors } = simulationRequest({
+    ...simForm,
+    aero_model: 'datasets',
+    aero_configuration_id: '2',
+    oscillation_table_ids: ['4', '5'],
+    oscillation_offsets: 'as_tabulated',
+    stepper: 'rk4',
+    step_s: '0.005',
+    output_interval_s: '0.1',
+  });
+  assert.deepEqual(errors, []);
+  assert.deepEqual(body.aero, {
+    model: 'datasets', configuration_id: 2, oscillation_table_ids: [4, 5], oscillation_offsets: 'as_tabulated',
+  });
+  assert.equal(body.stepper, 'rk4');
+  assert.equal(body.step_s, 0.005);
+  assert.equal(body.output_interval_s, 0.1);
+  // The GTM database is the server's default: no aero member; no tables chosen
+  // means none (the server then flies on the rotary data alone).
+  assert.equal(simulationRequest({ ...simForm, aero_model: 'gtm-t2' }).body.aero, undefined);
+  const bare = simulationRequest({ ...simForm, aero_model: 'datasets', aero_configuration_id: '2', oscillation_table_ids: [] });
+  assert.deepEqual(bare.body.aero, { model: 'datasets', configuration_id: 2 });
+  const dopri = simulationRequest({ ...simForm, stepper: 'dopri5', step_s: '', output_interval_s: '' });
+  assert.equal(dopri.body.stepper, 'dopri5');
+  assert.equal('step_s' in dopri.body, false);
+  assert.equal('output_interval_s' in dopri.body, false);
+});
+
 test('every field the simulation form cannot send is named', () => {
   const { errors } = simulationRequest({ ...simForm, dataset_id: '', duration_s: '', controls: '1:2' });
   assert.deepEqual(errors.map((e) => e.field), ['initial.dataset_id', 'duration_s', 'controls']);
   const trim = simulationRequest({ ...simForm, kind: 'trim', velocity_m_s: '' });
   assert.deepEqual(trim.errors.map((e) => e.field), ['initial.velocity_m_s']);
+  const aero = simulationRequest({ ...simForm, aero_model: 'datasets', aero_configuration_id: '', step_s: 'x', output_interval_s: '1e' });
+  assert.deepEqual(aero.errors.map((e) => e.field), ['aero.configuration_id', 'step_s', 'output_interval_s']);
 });
 
 test('a history of columns and rows becomes one array per column, nulls kept', () => {
