@@ -7,12 +7,15 @@
 # the full GTM T2 neutral table (4347 points, so each prediction covers 4347+), and
 # a fresh dataset that grows from nothing.
 #   POINTS_PER_S=50  SAMPLE_RATE=2000  REVOLUTIONS=2
+#   DETAIL=prediction  the listener asks for predictions with their curves, as the
+#                      dashboard does (the worker then also writes ~50 kB per event)
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 build=${BUILD_DIR:-build/default}
 pps=${POINTS_PER_S:-50}
 rate=${SAMPLE_RATE:-2000}
 revs=${REVOLUTIONS:-2}
+detail=${DETAIL:-}
 cmake --build "$build" --target rotaryd rotaryctl rotary-rig-sim -- --no-print-directory >/dev/null
 
 tmp=$(mktemp -d)
@@ -42,7 +45,7 @@ cat > "$tmp/listen.py" <<'PY'
 import http.client, json, sys, time
 port, token, out = int(sys.argv[1]), sys.argv[2], open(sys.argv[3], "w", buffering=1)
 c = http.client.HTTPConnection("127.0.0.1", port)
-c.request("GET", "/api/v1/events", headers={"Authorization": "Bearer " + token, "Accept": "text/event-stream"})
+c.request("GET", "/api/v1/events" + (f"?detail={sys.argv[5]}" if sys.argv[5] else ""), headers={"Authorization": "Bearer " + token, "Accept": "text/event-stream"})
 r = c.getresponse()
 assert r.status == 200, r.status
 event = None
@@ -66,7 +69,7 @@ token=$(python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["enginee
 measure() {  # label configuration
   local label=$1 config=$2
   rm -f "$tmp/acks" "$tmp/events" "$tmp/connected"
-  python3 "$tmp/listen.py" "$port" "$token" "$tmp/events" "$tmp/connected" &
+  python3 "$tmp/listen.py" "$port" "$token" "$tmp/events" "$tmp/connected" "$detail" &
   listener=$!
   while [ ! -e "$tmp/connected" ]; do sleep 0.02; done
   local id
