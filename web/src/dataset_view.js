@@ -179,7 +179,8 @@ export function mountDatasetView(root, { api, events }) {
     const pushed = c?.pushed;
     if (!pushed) return;
     c.pushed = null;
-    if (c.inline || olderPrediction(pushed.p, c.stored)) return;
+    // The mass case may have been changed while a drawing was going on.
+    if (c.inline || pushed.p.mass_case_id !== c.massCaseId || olderPrediction(pushed.p, c.stored)) return;
     await adopt(c, pushed.p, sourceText(pushed.p, c));
     recordRedraw('prediction', pushed.since);
   });
