@@ -14,10 +14,10 @@ namespace {
 // reconnect with Last-Event-ID and get what the hub still keeps).
 constexpr std::size_t client_queue_events = 1024;
 // ... or this many bytes of event text: a client that asked for predictions with
-// their curves (~100 kB each) is dropped long before 1024 of them pile up.
+// their curves (~50 kB each for the GTM) is dropped long before 1024 pile up.
 constexpr std::size_t client_queue_bytes = 16U << 20U;
 
-// The event types that have a detailed form, and what it adds.
+// The event types that have a detailed form (a prediction: with its curves).
 constexpr std::array detailed_types{std::string_view{"prediction"}};
 
 std::set<std::string, std::less<>> detail_of(const RouteContext& ctx) {

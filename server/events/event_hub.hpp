@@ -5,9 +5,9 @@
 // Recent events are kept for a while, so that a client reconnecting with the id of
 // the last event it saw gets what it missed.
 // An event may carry a detailed form besides its compact one (a prediction with the
-// curves behind its figures, ~100 kB): it goes only to subscribers that asked for
+// curves behind its figures, ~50 kB for the GTM): it goes only to subscribers that asked for
 // that type's detail, is shared between them rather than copied, and is not kept
-// for replay, where 100 kB times the kept events would be too much memory.
+// for replay, where 50 kB times the kept events would be too much memory.
 #include <cstdint>
 #include <deque>
 #include <functional>

@@ -102,7 +102,7 @@ boost::json::object to_json(const PredictionService::Computation& comp, const Pr
 }
 
 void PredictionService::publish(const Computation& comp) {
-  // The curves only if a subscriber reads them: ~100 kB of JSON per mass case.
+  // The curves only if a subscriber reads them: ~50 kB of JSON per mass case.
   const bool detailed = events_.wants_detail("prediction");
   for (const auto& r : comp.results) {
     boost::json::array modes;
