@@ -111,6 +111,7 @@ export function placeError(form, error) {
   if (!line) {
     line = document.createElement('p');
     line.className = 'field-error';
+    line.dataset.testid = 'field-error';
     line.id = `${best.el.id || best.name.replace(/\W/g, '-')}-error`;
     line.dataset.errorFor = best.name;
     holder.append(line);

@@ -333,6 +333,8 @@ export function mountSimulations(root, { api, events, role }) {
     const file = cardInput.files[0];
     const id = shown;
     if (!file || id === null) return;
+    // The verdict shown is the previous card's: gone while this one is checked.
+    delete cardBox.dataset.passed;
     cardBox.textContent = `Checking ${file.name} against simulation ${id}…`;
     try {
       const result = await api.postText(`/api/v1/simulations/${id}/card`, await file.text(), 'application/json');

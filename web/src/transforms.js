@@ -168,6 +168,9 @@ export function uncertaintyOf(p, coef, alphaDeg = p.alpha_deg, betaDeg = p.beta_
   return Math.hypot(...terms);
 }
 
+// How many bars a plot's `bars` (per series {lo, hi} or null) draws.
+export const barCount = (bars) => (bars ?? []).reduce((n, b) => n + (b ? b.lo.filter((v) => v != null).length : 0), 0);
+
 // Bars from value − u to value + u; no bar where there is no uncertainty.
 export function errorBarExtents(values, uncertainties) {
   const lo = values.map((v, i) => (v == null || uncertainties[i] == null ? null : v - uncertainties[i]));

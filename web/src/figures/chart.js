@@ -6,7 +6,7 @@
 import uPlot from 'uplot';
 import 'uplot/dist/uPlot.min.css';
 
-import { plottedPoints, sameValues } from '../transforms.js';
+import { barCount, plottedPoints, sameValues } from '../transforms.js';
 import { el } from './dom.js';
 import { errorBarHook, rangeWithBars } from './error_bars.js';
 import { seriesOptions } from './series_style.js';
@@ -22,7 +22,7 @@ export function createChart({ testid, title, xLabel, yLabel: initialYLabel, lege
   const note = el('p', { class: 'dv-fig-note' });
   const root = el(
     'figure',
-    { class: 'dv-figure', 'data-testid': testid, 'data-series': '[]', 'data-points': 0, 'data-redraws': 0 },
+    { class: 'dv-figure', 'data-testid': testid, 'data-series': '[]', 'data-points': 0, 'data-bars': 0, 'data-redraws': 0 },
     titleEl,
     controls,
     plotEl,
@@ -42,6 +42,7 @@ export function createChart({ testid, title, xLabel, yLabel: initialYLabel, lege
     redraws += 1;
     root.dataset.series = JSON.stringify(u.series.map((s) => s.label));
     root.dataset.points = String(plottedPoints(u.data));
+    root.dataset.bars = String(barCount(bars));
     root.dataset.redraws = String(redraws);
     const done = waiting;
     waiting = [];

@@ -45,7 +45,7 @@ function direction(d) {
     { class: 'dv-recovery-direction' },
     el(
       'p',
-      { 'data-testid': 'recovery-verdict', 'data-direction': d.direction, class: 'dv-verdict' },
+      { 'data-testid': 'recovery-verdict', 'data-direction': d.direction, 'data-verdict': d.verdict, class: 'dv-verdict' },
       `${d.direction} spin: ${d.verdict}`,
     ),
     el(

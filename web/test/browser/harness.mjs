@@ -383,3 +383,90 @@ export async function screenshot(page, name) {
   mkdirSync(screenshotDir, { recursive: true });
   await page.screenshot({ path: path.join(screenshotDir, `${name}.png`), fullPage: true });
 }
+
+// ---- Helpers of panels.mjs (the dataset view's other panels, the 6-DOF panel) ----
+
+export const gtmDir = path.join(repoRoot, 'data/gtm-t2');
+export const trainerAircraftJson = path.join(repoRoot, 'data/trainer/aircraft.json');
+
+/** The attributes a figure container carries after each redraw (web/README.md's contract). */
+export async function figureState(p, testid) {
+  const s = await p.locator(tid(testid)).evaluate((el) => ({
+    series: el.getAttribute('data-series'),
+    points: el.getAttribute('data-points'),
+    redraws: el.getAttribute('data-redraws'),
+  }));
+  return {
+    series: s.series === null ? null : JSON.parse(s.series),
+    points: Number(s.points),
+    redraws: Number(s.redraws),
+  };
+}
+
+/**
+ * The GTM T2 with rotary-balance tables of one configuration at several control
+ * settings, imported through the API as tools/demo.sh's `rotaryctl load` does. By
+ * default the neutral, pro-spin-right (δe −20, δr −30) and recovery-right (δe 20,
+ * δr 30) tables: their rows all name config "complete", so the three datasets are
+ * of one configuration, which is what GET /configurations/{id}/recovery compares.
+ * Returns the aircraft, its mass case, the configuration and a dataset id per table.
+ */
+export async function loadGtmControlTables(op, tables = ['rb_neutral', 'rb_prospin_right', 'rb_recovery_right']) {
+  const aircraft = await op.post('/api/v1/aircraft', JSON.parse(readFileSync(gtmAircraftJson, 'utf8')));
+  const datasets = {};
+  let configurationId = null;
+  for (const name of tables) {
+    const imported = await op.postCsv(`/api/v1/aircraft/${aircraft.id}/import`,
+      readFileSync(path.join(gtmDir, `${name}.csv`), 'utf8'));
+    if (imported.datasets.length !== 1) throw new Error(`${name}.csv imported as ${imported.datasets.length} datasets, not one`);
+    if (configurationId !== null && imported.configuration_id !== configurationId) {
+      throw new Error(`${name}.csv went to configuration ${imported.configuration_id}, not ${configurationId}`);
+    }
+    configurationId = imported.configuration_id;
+    datasets[name] = imported.datasets[0].id;
+  }
+  const detail = await op.get(`/api/v1/aircraft/${aircraft.id}`);
+  return { aircraftId: aircraft.id, massCaseId: detail.mass_cases[0].id, configurationId, datasets };
+}
+
+/**
+ * A component build-up of the trainer (data/trainer/README.md): configurations B,
+ * BW, BWH and BWHV, each a tare run and a wind-on run on the simulated rig with the
+ * analytic trainer as truth, on tools/demo.sh's build-up matrix (36 points a run,
+ * ~0.2 s each at fast pace). `lastExtraRates` adds rates to the last
+ * configuration's runs only: conditions measured on one configuration, which the
+ * build-up leaves out. `extra` (a matrix) is measured on every configuration
+ * after the main matrix, by a tare and a wind-on run of its own whose points join
+ * the same dataset: conditions some α, β have and others not.
+ * Returns {aircraftId, byName: {B: {id, datasetId, runIds}, …}}.
+ */
+export async function loadTrainerBuildup(op, {
+  names = ['B', 'BW', 'BWH', 'BWHV'],
+  matrix = { alpha_deg: [0, 10, 20, 30, 40, 50], beta_deg: [0, 5], omega_b_2v: [-0.3, 0, 0.3] },
+  lastExtraRates = [],
+  extra = null,
+  seed = 200,
+} = {}) {
+  const aircraft = await op.post('/api/v1/aircraft', JSON.parse(readFileSync(trainerAircraftJson, 'utf8')));
+  const byName = {};
+  for (const [i, name] of names.entries()) {
+    const configuration = await op.post(`/api/v1/aircraft/${aircraft.id}/configurations`, { name, components: [...name] });
+    const main = i === names.length - 1 ? { ...matrix, omega_b_2v: [...matrix.omega_b_2v, ...lastExtraRates] } : matrix;
+    const runIds = [];
+    let datasetId = null;
+    for (const m of extra ? [main, extra] : [main]) {
+      const common = { configuration_id: configuration.id, matrix: m, revolutions: 8, pace: 'fast' };
+      const tare = await startRun(op, { ...common, kind: 'tare', seed: seed++ });
+      await waitForRunCompleted(op, tare.id, { timeoutMs: 30_000 });
+      const windOn = await startRun(op, { ...common, kind: 'wind_on', truth: { model: 'trainer' }, seed: seed++ });
+      const done = await waitForRunCompleted(op, windOn.id, { timeoutMs: 30_000 });
+      if (datasetId !== null && done.dataset_id !== datasetId) {
+        throw new Error(`run ${done.id} of ${name} went to dataset ${done.dataset_id}, not ${datasetId}`);
+      }
+      datasetId = done.dataset_id;
+      runIds.push(done.id);
+    }
+    byName[name] = { id: configuration.id, datasetId, runIds };
+  }
+  return { aircraftId: aircraft.id, byName };
+}

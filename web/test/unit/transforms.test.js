@@ -11,6 +11,7 @@ import {
   curveAlphas,
   directionsOf,
   equilibriumPlot,
+  barCount,
   errorBarExtents,
   eventPoint,
   olderPrediction,
@@ -358,4 +359,11 @@ test('sameValues compares plot data and bars member by member', () => {
   assert.equal(sameValues(null, null), true);
   assert.equal(sameValues(null, []), false);
   assert.equal(sameValues({ a: [1] }, [[1]]), false, 'an object is not an array');
+});
+
+test('barCount counts the bars a plot draws: points with an uncertainty, over every series', () => {
+  assert.equal(barCount(null), 0);
+  assert.equal(barCount([null, null]), 0);
+  const bars = [errorBarExtents([1, 2, null], [0.5, null, 1]), null, errorBarExtents([3, 4], [0.1, 0.2])];
+  assert.equal(barCount(bars), 3);
 });
