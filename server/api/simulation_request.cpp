@@ -141,12 +141,18 @@ simulations::PreparedSimulation prepare_simulation(store::Connection& c, const b
   in.mass_case = mass_case_of(c, r, aircraft->id);
   in.aero = aero_of(c, r, aircraft->id);
   in.duration_s = bounded(r, "duration_s", 30.0, 0.01, max_duration_s, "from 0.01 to 600 s");
-  in.step_s = bounded(r, "step_s", 1.0 / 120.0, 1e-4, 0.1, "from 0.0001 to 0.1 s");
-  in.output_interval_s = bounded(r, "output_interval_s", 0.05, in.step_s, in.duration_s, "from step_s to duration_s");
-  in.filter_time_constant_s = bounded(r, "filter_time_constant_s", 0.5, 1e-3, 10.0, "from 0.001 to 10 s");
   const std::string stepper = r.optional_string("stepper").value_or("rk4");
   if (stepper != "rk4" && stepper != "dopri5") throw invalid_field("stepper", "must be rk4 or dopri5");
   in.stepper = stepper == "rk4" ? analysis::Stepper::rk4 : analysis::Stepper::dopri5;
+  in.step_s = bounded(r, "step_s", 1.0 / 120.0, 1e-4, 0.1, "from 0.0001 to 0.1 s");
+  // RK4 records whole steps, so no finer than its step; DOPRI5's dense output can be
+  // read anywhere, and its steps are its own (step_s does not apply to it).
+  if (in.stepper == analysis::Stepper::rk4) {
+    in.output_interval_s = bounded(r, "output_interval_s", 0.05, in.step_s, in.duration_s, "from step_s to duration_s");
+  } else {
+    in.output_interval_s = bounded(r, "output_interval_s", 0.05, 1e-4, in.duration_s, "from 0.0001 s to duration_s");
+  }
+  in.filter_time_constant_s = bounded(r, "filter_time_constant_s", 0.5, 1e-3, 10.0, "from 0.001 to 10 s");
   // RK4 records every n-th step, n = round(output / step): that is the interval to count rows by.
   const double effective_output_s = in.stepper == analysis::Stepper::rk4
                                         ? std::max(1.0, std::round(in.output_interval_s / in.step_s)) * in.step_s

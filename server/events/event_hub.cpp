@@ -43,19 +43,32 @@ void Subscription::push(const Event& e) {
     std::lock_guard lock(mutex_);
     if (ended_) return;
     const bool detailed = e.detail && options_.detail.contains(e.type);
+    if (detailed && !e.detail_key.empty()) make_compact(e.detail_key);
     const std::size_t bytes = detailed ? e.detail->size() : e.data.size();
-    if (queue_.size() >= options_.max_queue || queued_bytes_ + bytes > options_.max_queue_bytes) {
+    // The byte cap counts only with events queued before: one event larger than the
+    // cap on its own is sent, not a reason to drop a client that keeps up.
+    if (queue_.size() >= options_.max_queue || (!queue_.empty() && queued_bytes_ + bytes > options_.max_queue_bytes)) {
       // Falling behind: the client gets what is queued, then the stream ends; it
       // can reconnect with Last-Event-ID.
       ended_ = true;
       dropped_ = true;
     } else {
-      queue_.push_back(detailed ? e : Event{e.id, e.type, e.data, nullptr});
+      queue_.push_back(detailed ? e : Event{e.id, e.type, e.data, nullptr, {}});
       queued_bytes_ += bytes;
     }
     w = waker_;
   }
   if (w) w();
+}
+
+void Subscription::make_compact(const std::string& key) {
+  // Only the one queued detail of this key can be there: each push leaves one.
+  for (auto it = queue_.rbegin(); it != queue_.rend(); ++it) {
+    if (!it->detail || it->detail_key != key) continue;
+    queued_bytes_ = queued_bytes_ - it->detail->size() + it->data.size();
+    it->detail.reset();
+    return;
+  }
 }
 
 std::shared_ptr<Subscription> EventHub::subscribe(std::size_t max_queue, std::optional<std::uint64_t> last_seen) {
@@ -77,9 +90,10 @@ std::shared_ptr<Subscription> EventHub::subscribe(SubscriptionOptions options, s
   return s;
 }
 
-void EventHub::publish(std::string type, std::string data, std::shared_ptr<const std::string> detail) {
+void EventHub::publish(std::string type, std::string data, std::shared_ptr<const std::string> detail,
+                       std::string detail_key) {
   std::lock_guard lock(mutex_);
-  Event e{next_id_++, std::move(type), std::move(data), std::move(detail)};
+  Event e{next_id_++, std::move(type), std::move(data), std::move(detail), std::move(detail_key)};
   std::erase_if(subscribers_, [&](const std::weak_ptr<Subscription>& w) {
     auto s = w.lock();
     if (!s) return true;
@@ -91,6 +105,7 @@ void EventHub::publish(std::string type, std::string data, std::shared_ptr<const
     return false;
   });
   e.detail.reset();  // replayed compact only
+  e.detail_key.clear();
   history_.push_back(std::move(e));
   if (history_.size() > history_limit_) history_.pop_front();
 }

@@ -7,7 +7,9 @@
 // An event may carry a detailed form besides its compact one (a prediction with the
 // curves behind its figures, ~50 kB for the GTM): it goes only to subscribers that asked for
 // that type's detail, is shared between them rather than copied, and is not kept
-// for replay, where 50 kB times the kept events would be too much memory.
+// for replay, where 50 kB times the kept events would be too much memory. A
+// subscriber behind on its queue keeps only the newest detail of each thing (the
+// older ones go compact), so a slow link receives fewer curves, not stale ones.
 #include <cstdint>
 #include <deque>
 #include <functional>
@@ -28,6 +30,10 @@ struct Event {
   // The detailed form, one JSON object on one line, for subscribers that asked for
   // it; null when there is none (or it was not asked for).
   std::shared_ptr<const std::string> detail;
+  // What the detail is the latest state of ("prediction 3 1": a dataset's prediction
+  // for a mass case): a newer detailed event with the same key makes a queued one's
+  // detail stale, and it is sent compact. Empty: every detail is kept.
+  std::string detail_key;
 
   [[nodiscard]] const std::string& text() const { return detail ? *detail : data; }
 };
@@ -55,7 +61,8 @@ class Subscription {
  private:
   friend class EventHub;
   explicit Subscription(SubscriptionOptions options) : options_(std::move(options)) {}
-  void push(const Event& e);  // hub's mutex held
+  void push(const Event& e);                  // hub's mutex held
+  void make_compact(const std::string& key);  // the queued detail of `key`, if any; mutex_ held
 
   mutable std::mutex mutex_;
   std::deque<Event> queue_;
@@ -73,7 +80,8 @@ class EventHub {
   // A new subscriber; with `last_seen`, the kept events after it are queued first.
   std::shared_ptr<Subscription> subscribe(SubscriptionOptions options, std::optional<std::uint64_t> last_seen = {});
   std::shared_ptr<Subscription> subscribe(std::size_t max_queue, std::optional<std::uint64_t> last_seen = {});
-  void publish(std::string type, std::string data, std::shared_ptr<const std::string> detail = nullptr);
+  void publish(std::string type, std::string data, std::shared_ptr<const std::string> detail = nullptr,
+               std::string detail_key = {});
   // Whether a subscriber now wants `type` in detail: a publisher can skip building
   // a detailed form nobody reads.
   [[nodiscard]] bool wants_detail(std::string_view type) const;

@@ -10,9 +10,10 @@ namespace {
 namespace json = boost::json;
 
 // The curves are drawn, not computed from (the modes carry the full precision):
-// six significant digits are a relative 5e-7, far below a balance's resolution,
-// and make the ~85 kB of a GTM prediction's curves ~50 kB, which is most of what
-// the dashboard parses per prediction event.
+// six significant digits are at most 5e-6 relative, far below a balance's
+// resolution, and make the ~85 kB of a GTM prediction's curves ~50 kB, which is
+// most of what the dashboard parses per prediction event. Stored predictions keep
+// the curves so too.
 double drawn_value(double v) {
   if (!std::isfinite(v) || v == 0.0) return v;
   std::array<char, 32> buf{};
@@ -49,11 +50,11 @@ json::object curves_json(const analysis::SpinCurves& c) {
                     {"cl_inertial", numbers(f.cl_inertial)}});
   }
   for (const auto& e : c.equilibria) {
-    eq.push_back({{"alpha_deg", e.alpha_deg},
-                  {"beta_deg", e.beta_deg},
-                  {"omega_b_2v", e.omega_b_2v},
-                  {"cn_aero", e.cn_aero},
-                  {"cn_inertial", e.cn_inertial}});
+    eq.push_back({{"alpha_deg", drawn_value(e.alpha_deg)},
+                  {"beta_deg", drawn_value(e.beta_deg)},
+                  {"omega_b_2v", drawn_value(e.omega_b_2v)},
+                  {"cn_aero", drawn_value(e.cn_aero)},
+                  {"cn_inertial", drawn_value(e.cn_inertial)}});
   }
   // Figs. 5, 6 and 7 are the equilibria read along α: β_eq, Ω̄_eq, and Cn both ways.
   return {

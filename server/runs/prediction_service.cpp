@@ -91,13 +91,20 @@ PredictionService::Computation PredictionService::predict(store::Id dataset_id) 
   return out;
 }
 
+namespace {
+
+// What a live computation's prediction is of: in its compact event and its whole JSON alike.
+boost::json::object live_identity(const PredictionService::Computation& comp, const PredictionService::Result& r) {
+  return {{"dataset_id", comp.dataset_id},           {"mass_case_id", r.mass_case_id},
+          {"points_used", r.prediction.points_used}, {"point_count", comp.point_count},
+          {"computed_at", comp.computed_at},         {"source", "live"}};
+}
+
+}  // namespace
+
 boost::json::object to_json(const PredictionService::Computation& comp, const PredictionService::Result& r) {
   auto v = to_json(r.prediction);
-  v["dataset_id"] = comp.dataset_id;
-  v["mass_case_id"] = r.mass_case_id;
-  v["point_count"] = comp.point_count;
-  v["computed_at"] = comp.computed_at;
-  v["source"] = "live";
+  for (auto& [key, value] : live_identity(comp, r)) v[key] = std::move(value);
   return v;
 }
 
@@ -105,18 +112,15 @@ void PredictionService::publish(const Computation& comp) {
   // The curves only if a subscriber reads them: ~50 kB of JSON per mass case.
   const bool detailed = events_.wants_detail("prediction");
   for (const auto& r : comp.results) {
+    auto compact = live_identity(comp, r);
     boost::json::array modes;
     for (const auto& m : r.prediction.modes) modes.push_back(to_json(m));
+    compact["modes"] = std::move(modes);
     std::shared_ptr<const std::string> detail;
     if (detailed) detail = std::make_shared<const std::string>(json::to_json_text(to_json(comp, r)));
-    events_.publish("prediction",
-                    json::to_json_text(boost::json::object{{"dataset_id", comp.dataset_id},
-                                                           {"mass_case_id", r.mass_case_id},
-                                                           {"points_used", r.prediction.points_used},
-                                                           {"point_count", comp.point_count},
-                                                           {"computed_at", comp.computed_at},
-                                                           {"modes", std::move(modes)}}),
-                    std::move(detail));
+    // Keyed by what it predicts: a client behind on its queue gets only the newest curves.
+    events_.publish("prediction", json::to_json_text(compact), std::move(detail),
+                    "prediction " + std::to_string(comp.dataset_id) + " " + std::to_string(r.mass_case_id));
   }
 }
 

@@ -96,17 +96,17 @@ TEST_F(PredictionRoutes, StoredPointsAreFollowedByAnAnnouncedPrediction) {
   EXPECT_EQ(live.at("source").as_string(), "live");
   EXPECT_EQ(live.at("point_count").as_int64(), 4347);
   EXPECT_TRUE(live.at("computed_at").is_string());
-  // A subscriber that asked for the detail got that same answer with the event:
-  // nothing left to fetch.
+  // A subscriber that asked for the detail got that same answer with the event of
+  // that computation: nothing left to fetch.
   std::vector<events::Event> got;
   detailed->take(got);
-  const events::Event* last = nullptr;
+  const events::Event* same = nullptr;
   for (const auto& e : got) {
-    if (e.type == "prediction") last = &e;
+    if (e.type != "prediction" || !e.detail) continue;
+    if (boost::json::parse(e.data).at("computed_at") == live.at("computed_at")) same = &e;
   }
-  ASSERT_NE(last, nullptr);
-  ASSERT_NE(last->detail, nullptr);
-  EXPECT_EQ(boost::json::parse(last->text()), live);
+  ASSERT_NE(same, nullptr) << "no detailed event of the computation GET answered";
+  EXPECT_EQ(boost::json::parse(same->text()), live);
   predictions_.stop();
   // A hundred changes before the worker gets to them are one computation, not a
   // queue of a hundred.

@@ -198,8 +198,12 @@ TEST_F(RunRoutes, AClientCanAskForPredictionsInDetail) {
   text.clear();
   compact.events->next(text);
   EXPECT_EQ(text, "id: 1\nevent: prediction\ndata: {\"modes\":[]}\n\n");
-  for (const auto* bad :
-       {"/api/v1/events?detail=point", "/api/v1/events?detail=prediction,", "/api/v1/events?detail="}) {
+  // Naming a type twice is asking once.
+  auto twice = get("/api/v1/events?detail=prediction,prediction");
+  ASSERT_NE(twice.events, nullptr);
+  twice.events->close();
+  for (const auto* bad : {"/api/v1/events?detail=point", "/api/v1/events?detail=prediction,",
+                          "/api/v1/events?detail=", "/api/v1/events?detail=Prediction"}) {
     const auto r = get(bad);
     expect_problem(r, 400);
     EXPECT_EQ(json_of(r).at("field").as_string(), "detail") << bad;

@@ -97,6 +97,14 @@ TEST_F(SimulationRoutes, BadRequestsNameTheField) {
             "controls[1].t_s");
   EXPECT_EQ(field_of(a + R"(,"initial":{"kind":"trim","velocity_m_s":40},"duration_s":3600})"), "duration_s");
   EXPECT_EQ(field_of(a + R"(,"initial":{"kind":"trim","velocity_m_s":40},"stepper":"euler"})"), "stepper");
+  // RK4 records whole steps: an output finer than its step is refused; DOPRI5's
+  // dense output is not bound to a step, and takes it.
+  const std::string fine = R"(,"initial":{"kind":"trim","velocity_m_s":40},"duration_s":0.1,"output_interval_s":0.001)";
+  EXPECT_EQ(field_of(a + fine + "}"), "output_interval_s");
+  EXPECT_EQ(post_json("/api/v1/simulations", a + fine + R"(,"stepper":"dopri5"})", store::Role::engineer).status, 202);
+  EXPECT_EQ(field_of(a + R"(,"initial":{"kind":"trim","velocity_m_s":40},"duration_s":0.1,"output_interval_s":1e-5,)"
+                         R"("stepper":"dopri5"})"),
+            "output_interval_s");
   EXPECT_EQ(field_of(a + R"(,"initial":{"kind":"trim","velocity_m_s":40},"aero":{"model":"f16"}})"), "aero.model");
   EXPECT_EQ(field_of(a + R"(,"initial":{"kind":"trim","velocity_m_s":40,"gear":"down"}})"), "initial.gear");
   expect_problem(
