@@ -5,20 +5,20 @@
 // figure; `prediction` events come with their curves (the stream is opened with
 // ?detail=prediction) and redraw the modes and Figs. 2–7 at once. One without
 // curves (replayed after a reconnection, or from a stream opened without the
-// detail) shows its modes and re-fetches the curves, each fetch coalesced so that
-// a burst of events costs one fetch in flight and one after.
+// detail) shows its modes and re-fetches the curves (figures/prediction_feed.js).
 import './dataset_view.css';
 
 import { createBuildupFigure } from './figures/buildup_figure.js';
 import { createCoefficientFigure } from './figures/coefficient_figure.js';
 import { describeError, el, fmt, setOptions } from './figures/dom.js';
 import { coalesced, recordRedraw } from './figures/live.js';
+import { createPredictionFeed } from './figures/prediction_feed.js';
 import { createMassCaseEditor } from './figures/mass_case_editor.js';
 import { createModesTable } from './figures/modes_table.js';
 import { createPointTables } from './figures/point_tables.js';
 import { createRecoveryPanel } from './figures/recovery_panel.js';
 import { createSpinFigures } from './figures/spin_figures.js';
-import { eventPoint, inputOfField, olderPrediction } from './transforms.js';
+import { eventPoint, inputOfField } from './transforms.js';
 
 const finished = new Set(['completed', 'aborted', 'failed', 'interrupted']);
 const controlsText = (c) => `δe ${fmt(c.de_deg, 0)} δa ${fmt(c.da_deg, 0)} δr ${fmt(c.dr_deg, 0)}`;
@@ -69,8 +69,8 @@ export function mountDatasetView(root, { api, events }) {
 
   let datasets = [];
   let aircraftNames = new Map();
-  // The dataset shown: {id, dataset, aircraft, massCaseId, stored, inline,
-  // waiting, pushed}. Async answers for a dataset no longer shown are dropped by comparing
+  // The dataset shown: {id, dataset, aircraft, massCaseId, inline}; its stored
+  // prediction is the feed's. Async answers for a dataset no longer shown are dropped by comparing
   // with it.
   let current = null;
   let inlineSeq = 0;
@@ -79,7 +79,7 @@ export function mountDatasetView(root, { api, events }) {
   const datasetOf = (id) => datasets.find((d) => d.id === id);
   const shortLabel = (d) => `#${d.id} ${d.configuration} · ${controlsText(d.controls)}`;
   const labelOf = (d) => `${shortLabel(d)} · ${aircraftNames.get(d.aircraft_id) ?? `aircraft ${d.aircraft_id}`} · ${d.points} points`;
-  const spinAlpha = () => (current?.inline ?? current?.stored)?.modes.find((m) => m.stable)?.alpha_deg;
+  const spinAlpha = () => (current?.inline ?? feed.shown())?.modes.find((m) => m.stable)?.alpha_deg;
 
   function save(path, name) {
     if (!current) return;
@@ -123,66 +123,21 @@ export function mountDatasetView(root, { api, events }) {
     return spin.show(p);
   }
 
-  // Prediction events waiting for their redraw: {since (the first's arrival),
-  // pointsUsed (the most any announced)}. rotaryd announces a prediction before it
-  // stores it (so as not to keep the engineer waiting on its commit): a GET made
-  // at once may answer the one before, which has fewer points; then it is made
-  // again shortly and the events wait on.
-  const retryMs = 20;
-  const waitFor = (w, since, pointsUsed) =>
-    w ? { since: Math.min(w.since, since), pointsUsed: Math.max(w.pointsUsed, pointsUsed) } : { since, pointsUsed };
-
-  const sourceText = (p, c) => `${p?.source === 'live' ? 'live' : 'stored'} prediction, mass case ${c.massCaseId}`;
-
-  // Makes p the shown stored prediction of c and draws it.
-  async function adopt(c, p, source) {
-    const first = c.stored === null;
-    c.stored = p;
-    await showPrediction(p, source);
-    // The other figures look at the spin's α until the user picks one.
-    if (first) {
-      drawData();
-      buildup.hintAlpha(spinAlpha());
-    }
-  }
-
-  const fetchPrediction = coalesced(async () => {
-    const c = current;
-    if (!c || c.inline || c.massCaseId == null) return;
-    const covered = c.waiting;
-    c.waiting = null;
-    let p = null;
-    let source = '';
-    try {
-      p = await api.get(`/api/v1/datasets/${c.id}/prediction?mass_case=${c.massCaseId}`);
-      source = sourceText(p, c);
-    } catch (e) {
-      if (e.status !== 404) message.textContent = describeError(`The prediction of dataset ${c.id} could not be read`, e);
-      source = e.status === 404 ? `dataset ${c.id} has no prediction yet` : 'no prediction';
-    }
-    if (c !== current || c.inline) return;
-    // A pushed prediction drawn while this was on its way is newer: keep it.
-    if (p && olderPrediction(p, c.stored)) return;
-    await adopt(c, p, source);
-    if (covered && p && p.points_used < covered.pointsUsed) {
-      c.waiting = waitFor(c.waiting, covered.since, covered.pointsUsed);
-      setTimeout(fetchPrediction, retryMs);
-    } else if (covered) {
-      recordRedraw('prediction', covered.since);
-    }
-  });
-
-  // Predictions that came with their curves: the latest is drawn, timed from the
-  // first that arrived since the last drawing.
-  const drawPushed = coalesced(async () => {
-    const c = current;
-    const pushed = c?.pushed;
-    if (!pushed) return;
-    c.pushed = null;
-    // The mass case may have been changed while a drawing was going on.
-    if (c.inline || pushed.p.mass_case_id !== c.massCaseId || olderPrediction(pushed.p, c.stored)) return;
-    await adopt(c, pushed.p, sourceText(pushed.p, c));
-    recordRedraw('prediction', pushed.since);
+  const feed = createPredictionFeed({
+    load: (datasetId, massCaseId) => api.get(`/api/v1/datasets/${datasetId}/prediction?mass_case=${massCaseId}`),
+    async show(p, source, first) {
+      await showPrediction(p, source);
+      // The other figures look at the spin's α until the user picks one.
+      if (first) {
+        drawData();
+        buildup.hintAlpha(spinAlpha());
+      }
+    },
+    showModes: (list, source) => modes.show(list, source),
+    onError(e, t) {
+      if (e.status !== 404) message.textContent = describeError(`The prediction of dataset ${t.datasetId} could not be read`, e);
+    },
+    record: recordRedraw,
   });
 
   async function predictInline(body) {
@@ -194,7 +149,7 @@ export function mountDatasetView(root, { api, events }) {
       const p = await api.post(`/api/v1/datasets/${c.id}/predict`, body);
       if (seq !== inlineSeq || c !== current) return;
       c.inline = p;
-      c.waiting = null;
+      feed.hold();
       editor.setStatus('inline');
       editor.setMessage(`Predicted inline for ${body.name}; stored predictions arriving meanwhile are not shown.`);
       await showPrediction(p, 'inline mass case');
@@ -209,12 +164,17 @@ export function mountDatasetView(root, { api, events }) {
     current.inline = null;
     editor.setStatus('stored');
     editor.setMessage('');
-    fetchPrediction();
+    feed.release();
   }
 
   function selectMassCase(id) {
     current.massCaseId = id;
-    backToStored();
+    inlineSeq += 1;
+    current.inline = null;
+    editor.setStatus('stored');
+    editor.setMessage('');
+    showPrediction(null, 'loading');
+    feed.follow(current.id, id);
     loadRecovery(current);
   }
 
@@ -243,7 +203,8 @@ export function mountDatasetView(root, { api, events }) {
     const dataset = datasetOf(id);
     if (!dataset) return;
     inlineSeq += 1;
-    const c = { id, dataset, aircraft: null, massCaseId: null, stored: null, inline: null, waiting: null, pushed: null };
+    const c = { id, dataset, aircraft: null, massCaseId: null, inline: null };
+    feed.follow(id, null);
     current = c;
     renderDatasets();
     message.textContent = '';
@@ -266,7 +227,7 @@ export function mountDatasetView(root, { api, events }) {
       recovery.showMessage('No mass case: no recovery verdict.');
       return;
     }
-    fetchPrediction();
+    feed.follow(id, c.massCaseId);
     loadRecovery(c);
   }
 
@@ -301,16 +262,7 @@ export function mountDatasetView(root, { api, events }) {
     const c = current;
     if (!c) return;
     if (datasetOf(data.dataset_id)?.configuration_id === c.dataset.configuration_id) recovery.loadSoon();
-    if (data.dataset_id !== c.id || data.mass_case_id !== c.massCaseId || c.inline) return;
-    if (data.curves) {
-      c.pushed = { p: data, since: c.pushed?.since ?? at };
-      drawPushed();
-      return;
-    }
-    // The modes come with the event: shown at once; the curves are fetched.
-    c.waiting = waitFor(c.waiting, at, data.points_used);
-    modes.show(data.modes, `stored prediction, mass case ${c.massCaseId}`);
-    fetchPrediction();
+    feed.event(data, at);
   });
 
   events.on('run', (data) => {
@@ -327,7 +279,7 @@ export function mountDatasetView(root, { api, events }) {
     if (!current) return;
     tables.clear();
     loadTables();
-    fetchPrediction();
+    feed.refresh();
   });
 
   select.addEventListener('change', () => selectDataset(Number(select.value)));

@@ -35,7 +35,7 @@ export class SseParser {
     if (this.afterCr && text.startsWith('\n')) start = 1;
     this.afterCr = false;
     // The line ends are found by the regular expression engine, not a loop over
-    // characters in script: a prediction with its curves is ~100 kB on one line.
+    // characters in script: a prediction with its curves is ~50 kB on one line.
     const lineEnd = /\r\n?|\n/g;
     lineEnd.lastIndex = start;
     for (let m = lineEnd.exec(text); m; m = lineEnd.exec(text)) {

@@ -322,15 +322,6 @@ export function inputOfField(field) {
   return hit ? hit[0] : null;
 }
 
-// Whether prediction a was computed before b (both as GET …/prediction answers or a
-// detailed `prediction` event carries them). computed_at is ISO 8601 UTC to the
-// millisecond, so its text orders like its time; without b, or without either
-// time, nothing is known to be older.
-export function olderPrediction(a, b) {
-  if (!a?.computed_at || !b?.computed_at) return false;
-  return a.computed_at < b.computed_at;
-}
-
 // Whether two plots' values are the same: arrays and plain objects compared member
 // by member, numbers with Object.is (so NaN is NaN, and 0 is not -0, which draws
 // the same but is a different value), null and undefined as themselves.

@@ -4,7 +4,8 @@ import assert from 'node:assert/strict';
 import { afterEach, test } from 'node:test';
 import { ApiError, createApi } from '../../src/api.js';
 import { matrixSize, numberList, presets, runRequest } from '../../src/runs.js';
-import { controlKnots, historyColumns, simulationRequest } from '../../src/simulations.js';
+import { controlKnots, newestPerRate, simulationRequest } from '../../src/simulation_form.js';
+import { historyColumns } from '../../src/simulations.js';
 
 const realFetch = globalThis.fetch;
 afterEach(() => {
@@ -250,6 +251,14 @@ test('the aerodynamics and integration fields: the datasets of a configuration, 
   assert.equal(dopri.body.stepper, 'dopri5');
   assert.equal('step_s' in dopri.body, false);
   assert.equal('output_interval_s' in dopri.body, false);
+});
+
+test('of forced-oscillation tables the form chooses the newest of each rate', () => {
+  const tables = [
+    { id: 1, rate: 'q_hat' }, { id: 2, rate: 'p_hat' }, { id: 3, rate: 'r_hat' }, { id: 7, rate: 'q_hat' }, { id: 5, rate: 'q_hat' },
+  ];
+  assert.deepEqual(newestPerRate(tables).map((t) => t.id).sort((a, b) => a - b), [2, 3, 7]);
+  assert.deepEqual(newestPerRate([]), []);
 });
 
 test('every field the simulation form cannot send is named', () => {

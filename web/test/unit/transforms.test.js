@@ -14,7 +14,6 @@ import {
   barCount,
   errorBarExtents,
   eventPoint,
-  olderPrediction,
   sameValues,
   fig2Plot,
   fig3Plot,
@@ -332,16 +331,6 @@ test('inputOfField maps a problem field back to its input', () => {
   assert.equal(inputOfField('iyy_kg_m2'), 'mc-iyy');
   assert.equal(inputOfField('mass_case.altitude_m'), 'mc-altitude-m');
   assert.equal(inputOfField('name'), null);
-});
-
-test('olderPrediction orders by computed_at and knows nothing without both times', () => {
-  const at = (t) => ({ computed_at: t, modes: [] });
-  assert.equal(olderPrediction(at('2026-12-15T18:30:12.123Z'), at('2026-12-15T18:30:12.124Z')), true);
-  assert.equal(olderPrediction(at('2026-12-15T18:30:12.124Z'), at('2026-12-15T18:30:12.123Z')), false);
-  assert.equal(olderPrediction(at('2026-12-15T18:30:12.123Z'), at('2026-12-15T18:30:12.123Z')), false, 'the same one');
-  assert.equal(olderPrediction(at('2026-12-15T09:59:59.999Z'), at('2026-12-15T10:00:00.000Z')), true, 'across an hour');
-  assert.equal(olderPrediction(at('2026-12-15T18:30:12.123Z'), null), false, 'nothing shown yet');
-  assert.equal(olderPrediction({ modes: [] }, at('2026-12-15T18:30:12.123Z')), false);
 });
 
 test('sameValues compares plot data and bars member by member', () => {
