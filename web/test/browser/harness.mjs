@@ -2,8 +2,9 @@
 // directory, serving web/dist, the GTM T2 loaded through the public API, runs on
 // rotaryd's own simulated rig, and Debian's Chromium driven by playwright-core.
 // Nothing here downloads a browser: the executable is /usr/bin/chromium.
+import assert from 'node:assert/strict';
 import { spawn, execFileSync } from 'node:child_process';
-import { mkdtempSync, mkdirSync, readFileSync, rmSync, statSync, openSync, closeSync } from 'node:fs';
+import { existsSync, mkdtempSync, mkdirSync, readFileSync, rmSync, statSync, openSync, closeSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
@@ -384,12 +385,12 @@ export async function screenshot(page, name) {
   await page.screenshot({ path: path.join(screenshotDir, `${name}.png`), fullPage: true });
 }
 
-// ---- Helpers of panels.mjs (the dataset view's other panels, the 6-DOF panel) ----
+// ---- Helpers of panels.mjs (the dataset view's other panels) and sim_panel.mjs (the 6-DOF panel) ----
 
 export const gtmDir = path.join(repoRoot, 'data/gtm-t2');
 export const trainerAircraftJson = path.join(repoRoot, 'data/trainer/aircraft.json');
 
-/** The attributes a figure container carries after each redraw (web/README.md's contract). */
+/** The attributes a figure container carries after each redraw (web/README.md's contract; run.mjs uses it too). */
 export async function figureState(p, testid) {
   const s = await p.locator(tid(testid)).evaluate((el) => ({
     series: el.getAttribute('data-series'),
@@ -469,4 +470,74 @@ export async function loadTrainerBuildup(op, {
     byName[name] = { id: configuration.id, datasetId, runIds };
   }
   return { aircraftId: aircraft.id, byName };
+}
+
+// How long the page may take to show what the API already has: a fetch or two
+// from a local rotaryd (the largest, a GTM table's points, ~1.5 MB of JSON) and a
+// redraw, ~100-300 ms when idle; 10 s leaves room for a loaded 2-core machine.
+export const PAGE_MS = 10_000;
+
+/** Fail the test unless this rotaryd serves the page and web/dist has been built. */
+export function requirePage(daemon) {
+  assert.ok(daemon.servesWeb, 'this rotaryd has no --web-dir option: rebuild it with the lead\'s web serving');
+  assert.ok(existsSync(path.join(distDir, 'index.html')), `${distDir}/index.html is missing: run npm run build first`);
+}
+
+/**
+ * A record of the pages' uncaught errors and console errors: `watch(p, name)`
+ * records page `p`'s, prefixed by `name`, in `errors`. `refusalsExpected` holds the
+ * requests ({path, status}) a test makes the page send knowing the API refuses
+ * them: Chromium logs each refused response as a console error, which is then
+ * expected.
+ */
+export function pageErrorLog() {
+  const errors = [];
+  const refusalsExpected = [];
+  function watch(p, name) {
+    p.on('pageerror', (e) => errors.push(`${name}: ${e.message}`));
+    p.on('console', (m) => {
+      if (m.type() !== 'error') return;
+      const status = Number(/^Failed to load resource: the server responded with a status of (\d+)/.exec(m.text())?.[1]);
+      const at = m.location()?.url ? new URL(m.location().url).pathname : null;
+      if (refusalsExpected.some((r) => r.path === at && r.status === status)) return;
+      errors.push(`${name} console: ${m.text()}${at ? ` (${at})` : ''}`);
+    });
+  }
+  return { errors, refusalsExpected, watch };
+}
+
+/** Page `page`, signed in to `daemon` as an engineer (once; later calls find it so). */
+export async function engineerPage(page, daemon) {
+  requirePage(daemon);
+  const role = page.locator(tid('role'));
+  if (page.url().startsWith(daemon.baseUrl) && (await role.isVisible()) && (await role.textContent())?.trim() === 'engineer') {
+    return page;
+  }
+  await page.goto(daemon.baseUrl + '/');
+  await signIn(page, daemon.tokens.engineer, 'engineer');
+  return page;
+}
+
+/** The values of a select's options. */
+export const optionValues = (select) => select.locator('option').evaluateAll((os) => os.map((o) => o.value));
+
+/** Wait until a select offers `value`, then choose it. */
+export async function choose(select, value, what) {
+  await waitFor(`${what} to offer ${value}`, async () => {
+    const values = await optionValues(select);
+    if (!values.includes(String(value))) throw new Error(`offered [${values}]`);
+    return true;
+  }, { timeoutMs: PAGE_MS });
+  await select.selectOption(String(value));
+}
+
+/** Wait for a figure's state to satisfy `ok`, failing with the last state seen. */
+export async function waitForFigure(p, testid, what, ok) {
+  let last = null;
+  return waitFor(`${testid}: ${what}`, async () => {
+    last = await figureState(p, testid);
+    return ok(last) ? last : null;
+  }, { timeoutMs: PAGE_MS }).catch((e) => {
+    throw new Error(`${e.message}; last ${testid} state: ${JSON.stringify(last)}`);
+  });
 }

@@ -12,6 +12,7 @@ import path from 'node:path';
 import {
   openWorld, loadGtm, runBody, startRun, runTare, waitFor, waitForRunCompleted, screenshot,
   desktop, tablet, distDir, repoRoot, finishedStates, tid, signIn, showPanel, waitForFinalPrediction,
+  figureState, requirePage,
 } from './harness.mjs';
 
 const figures = ['fig-2', 'fig-3', 'fig-4', 'fig-5', 'fig-6', 'fig-7'];
@@ -53,24 +54,6 @@ before(async () => {
 after(async () => {
   await world?.close();
 });
-
-function requirePage() {
-  assert.ok(world.daemon.servesWeb, 'this rotaryd has no --web-dir option: rebuild it with the lead\'s web serving');
-  assert.ok(existsSync(path.join(distDir, 'index.html')), `${distDir}/index.html is missing: run npm run build first`);
-}
-
-/** The attributes a figure container carries after each redraw (README contract). */
-async function figureState(p, testid) {
-  return p.locator(tid(testid)).evaluate((el) => ({
-    series: el.getAttribute('data-series'),
-    points: el.getAttribute('data-points'),
-    redraws: el.getAttribute('data-redraws'),
-  })).then((s) => ({
-    series: s.series === null ? null : JSON.parse(s.series),
-    points: Number(s.points),
-    redraws: Number(s.redraws),
-  }));
-}
 
 async function modeRows(p) {
   return p.locator(tid('mode-row')).evaluateAll((rows) => rows.map((r) => ({
@@ -127,7 +110,7 @@ async function progressOf(p, runId) {
 }
 
 test('the static files: html, hashed assets cached for ever, gzip, nothing outside web/dist', async () => {
-  requirePage();
+  requirePage(world.daemon);
   const index = await rawGet('/');
   assert.equal(index.status, 200);
   assert.match(index.headers['content-type'] ?? '', /^text\/html/);
@@ -181,7 +164,7 @@ test('the static files: html, hashed assets cached for ever, gzip, nothing outsi
 });
 
 test('an operator signs in through the page and gets the run controls', async () => {
-  requirePage();
+  requirePage(world.daemon);
   await page.goto(world.daemon.baseUrl + '/');
   await screenshot(page, '01-signed-out');
   await signIn(page, world.daemon.tokens.operator, 'operator');
@@ -192,7 +175,7 @@ test('an operator signs in through the page and gets the run controls', async ()
 });
 
 test('a fast run started from the form appears and its progress advances live', async () => {
-  requirePage();
+  requirePage(world.daemon);
   const sameDocument = await markDocument(page);
   const controls = page.locator(tid('run-controls'));
   await waitFor(`configuration ${gtm.configurationId} (BWHV-rotary) among run-configuration's options`, async () =>
@@ -260,7 +243,7 @@ test('a fast run started from the form appears and its progress advances live', 
 });
 
 test('the run\'s dataset: Figs. 2–7 redraw live, those along α grow, and a stable mode appears while the run is going', async () => {
-  requirePage();
+  requirePage(world.daemon);
   assert.ok(formRun, 'no run from the form (the previous test failed)');
   const sameDocument = await markDocument(page);
   const datasetId = formRun.dataset_id;
@@ -342,7 +325,7 @@ function sameModes(rows, modes) {
 }
 
 test('editing the mass case re-predicts inline and moves the stable mode as the API does', async () => {
-  requirePage();
+  requirePage(world.daemon);
   assert.ok(formRun, 'no run from the form (an earlier test failed)');
   const datasetId = formRun.dataset_id;
   const editor = page.locator(tid('mass-case-editor'));
@@ -404,7 +387,7 @@ test('editing the mass case re-predicts inline and moves the stable mode as the 
 });
 
 test('an operator can abort a run from its row, and resume it', async () => {
-  requirePage();
+  requirePage(world.daemon);
   await waitForRunCompleted(op, formRun.id); // one rig: this run would queue behind it
   // Long enough that it is still going when the button is pressed; at pro-spin
   // controls, so its points go to another dataset than the one tested above.
@@ -434,7 +417,7 @@ test('an operator can abort a run from its row, and resume it', async () => {
 });
 
 test('an engineer sees the figures but no run controls, abort or resume', async () => {
-  requirePage();
+  requirePage(world.daemon);
   await signOut(page);
   await signIn(page, world.daemon.tokens.engineer, 'engineer');
   await showPanel(page, 'runs', 'runs-table');
@@ -464,7 +447,7 @@ test('an engineer sees the figures but no run controls, abort or resume', async 
 });
 
 test('the page raised no uncaught errors', () => {
-  requirePage();
+  requirePage(world.daemon);
   assert.deepEqual(pageErrors, []);
 });
 
