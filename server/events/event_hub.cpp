@@ -43,7 +43,7 @@ void Subscription::push(const Event& e) {
     std::lock_guard lock(mutex_);
     if (ended_) return;
     const bool detailed = e.detail && options_.detail.contains(e.type);
-    if (detailed && !e.detail_key.empty()) make_compact(e.detail_key);
+    if (detailed && !e.detail_key.empty()) supersede(e.detail_key);
     const std::size_t bytes = detailed ? e.detail->size() : e.data.size();
     // The byte cap counts only with events queued before: one event larger than the
     // cap on its own is sent, not a reason to drop a client that keeps up.
@@ -61,12 +61,12 @@ void Subscription::push(const Event& e) {
   if (w) w();
 }
 
-void Subscription::make_compact(const std::string& key) {
+void Subscription::supersede(const std::string& key) {
   // Only the one queued detail of this key can be there: each push leaves one.
-  for (auto it = queue_.rbegin(); it != queue_.rend(); ++it) {
+  for (auto it = queue_.begin(); it != queue_.end(); ++it) {
     if (!it->detail || it->detail_key != key) continue;
-    queued_bytes_ = queued_bytes_ - it->detail->size() + it->data.size();
-    it->detail.reset();
+    queued_bytes_ -= it->detail->size();
+    queue_.erase(it);
     return;
   }
 }

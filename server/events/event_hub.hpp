@@ -8,8 +8,9 @@
 // curves behind its figures, ~50 kB for the GTM): it goes only to subscribers that asked for
 // that type's detail, is shared between them rather than copied, and is not kept
 // for replay, where 50 kB times the kept events would be too much memory. A
-// subscriber behind on its queue keeps only the newest detail of each thing (the
-// older ones go compact), so a slow link receives fewer curves, not stale ones.
+// subscriber behind on its queue keeps only the newest detailed event of each thing
+// (a market-data feed's conflation), so a slow link receives fewer curves, not
+// stale ones, and a client never re-fetches what a queued newer event brings.
 #include <cstdint>
 #include <deque>
 #include <functional>
@@ -31,8 +32,8 @@ struct Event {
   // it; null when there is none (or it was not asked for).
   std::shared_ptr<const std::string> detail;
   // What the detail is the latest state of ("prediction 3 1": a dataset's prediction
-  // for a mass case): a newer detailed event with the same key makes a queued one's
-  // detail stale, and it is sent compact. Empty: every detail is kept.
+  // for a mass case): a detailed event still queued when a newer one with the same
+  // key comes is dropped, since it says nothing the newer does not. Empty: none is.
   std::string detail_key;
 
   [[nodiscard]] const std::string& text() const { return detail ? *detail : data; }
@@ -61,8 +62,8 @@ class Subscription {
  private:
   friend class EventHub;
   explicit Subscription(SubscriptionOptions options) : options_(std::move(options)) {}
-  void push(const Event& e);                  // hub's mutex held
-  void make_compact(const std::string& key);  // the queued detail of `key`, if any; mutex_ held
+  void push(const Event& e);               // hub's mutex held
+  void supersede(const std::string& key);  // drops the queued detail of `key`, if any; mutex_ held
 
   mutable std::mutex mutex_;
   std::deque<Event> queue_;

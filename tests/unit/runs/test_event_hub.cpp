@@ -157,6 +157,7 @@ TEST(EventHub, ABehindSubscriberKeepsOnlyTheNewestDetailOfEachKey) {
   rotary::events::SubscriptionOptions opts;
   opts.detail = {"prediction"};
   auto s = hub.subscribe(opts);
+  auto compact = hub.subscribe(100);
   const auto detail = [](int i) { return std::make_shared<const std::string>(1000, static_cast<char>('a' + i)); };
   // Dataset 3's prediction three times and dataset 4's once, none taken meanwhile.
   hub.publish("prediction", R"({"n":0})", detail(0), "prediction 3 1");
@@ -165,11 +166,14 @@ TEST(EventHub, ABehindSubscriberKeepsOnlyTheNewestDetailOfEachKey) {
   hub.publish("prediction", R"({"n":3})", detail(3), "prediction 3 1");
   std::vector<Event> got;
   EXPECT_TRUE(s->take(got));
-  ASSERT_EQ(got.size(), 4u) << "every event still arrives, in order";
-  EXPECT_EQ(got[0].text(), R"({"n":0})") << "stale: sent compact";
-  EXPECT_EQ(got[1].text(), *detail(1)) << "another key keeps its detail";
-  EXPECT_EQ(got[2].text(), R"({"n":2})");
-  EXPECT_EQ(got[3].text(), *detail(3)) << "the newest";
+  ASSERT_EQ(got.size(), 2u) << "dataset 3's older two are superseded";
+  EXPECT_EQ(got[0].text(), *detail(1)) << "another key keeps its own, in order";
+  EXPECT_EQ(got[1].text(), *detail(3)) << "the newest";
+  EXPECT_EQ(got[1].id, 4u);
+  // A compact subscriber gets every event: it asked for no detail to conflate.
+  got.clear();
+  compact->take(got);
+  EXPECT_EQ(got.size(), 4u);
   // With the queue taken, the next detail of the same key has nothing to replace.
   hub.publish("prediction", R"({"n":4})", detail(4), "prediction 3 1");
   got.clear();
@@ -178,7 +182,7 @@ TEST(EventHub, ABehindSubscriberKeepsOnlyTheNewestDetailOfEachKey) {
   EXPECT_EQ(got[0].text(), *detail(4));
 }
 
-TEST(EventHub, TheByteCapKeepsBackLagAndIsBookedRightWhenDetailGoesCompact) {
+TEST(EventHub, TheByteCapCountsBacklogAndIsBookedRightWhenADetailIsSuperseded) {
   EventHub hub;
   rotary::events::SubscriptionOptions opts;
   opts.max_queue_bytes = 2500;
@@ -194,7 +198,7 @@ TEST(EventHub, TheByteCapKeepsBackLagAndIsBookedRightWhenDetailGoesCompact) {
   // queued bytes stay ~1000 and 100 of them never reach the 2500 cap.
   const auto kb = std::make_shared<const std::string>(1000, 'y');
   for (int i = 0; i < 100; ++i) hub.publish("prediction", "{}", kb, "k");
-  EXPECT_FALSE(s->dropped()) << "compacted details must be unbooked";
+  EXPECT_FALSE(s->dropped()) << "superseded details must be unbooked";
   // Details of distinct keys do add up: the third passes 2500 bytes.
   auto t = hub.subscribe(opts);
   for (int i = 0; i < 3; ++i) hub.publish("prediction", "{}", kb, "k" + std::to_string(i));
