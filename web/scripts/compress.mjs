@@ -1,11 +1,12 @@
 // Writes a .gz beside every text file of dist/ (rotaryd sends it to clients that
 // accept gzip) and prints the page weight, raw and gzipped.
 import { readdir, readFile, writeFile } from 'node:fs/promises';
-import { join, relative } from 'node:path';
+import { join, relative, resolve } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { gzipSync, constants } from 'node:zlib';
 
-const dist = fileURLToPath(new URL('../dist/', import.meta.url));
+// WEB_DIST: another output directory (as vite build --outDir), as the browser tests take it.
+const dist = process.env.WEB_DIST ? resolve(process.env.WEB_DIST) : fileURLToPath(new URL('../dist/', import.meta.url));
 const compressible = /\.(js|css|html|svg|json)$/;
 
 async function filesUnder(dir) {
