@@ -155,112 +155,43 @@ function cardView(result) {
 
 const FINISHED = new Set(['completed', 'failed']);
 
-export function mountSimulations(root, { api, events, role }) {
-  const canStart = role === 'engineer' || role === 'admin';
-  const q = (testid) => root.querySelector(`[data-testid=${testid}]`);
-  const status = q('sim-status');
-  const select = q('sim-select');
-  const metricsBox = q('sim-metrics');
-  const cardInput = q('sim-card-file');
-  const cardBox = q('sim-card-result');
-  const plots = FIGURES.map((spec) => timePlot(q(spec.testid), spec));
-  const simulations = new Map(); // id → the latest record (state, metrics when read)
-  let shown = null; // id whose results are on the page
-  let loadedFor = null; // id whose results are loaded (or loading)
+const label = (s) => {
+  const kind = s.metrics?.kind ?? s.kind;
+  return `Simulation ${s.id}: ${s.state}${kind ? `, ${kind} spin` : ''}`;
+};
 
-  function label(s) {
-    const kind = s.metrics?.kind ?? s.kind;
-    return `Simulation ${s.id}: ${s.state}${kind ? `, ${kind} spin` : ''}`;
-  }
+function describe(s) {
+  if (s.state === 'failed') return `Simulation ${s.id} failed: ${s.error ?? 'no reason given'}`;
+  if (s.state === 'completed') return `Simulation ${s.id} completed: ${s.rows} rows.`;
+  return `Simulation ${s.id}: ${s.state}…`;
+}
 
-  function remember(s) {
-    const known = simulations.get(s.id) ?? {};
-    const merged = { ...known, ...s };
-    simulations.set(s.id, merged);
-    let option = [...select.options].find((o) => o.value === String(s.id));
-    if (!option) {
-      option = new Option('', s.id);
-      const before = [...select.options].find((o) => Number(o.value) < s.id);
-      select.add(option, before ?? null);
-    }
-    option.textContent = label(merged);
-    return merged;
-  }
+// The simulations known to the page, newest first in `select`: remember(s) merges
+// what an answer or an event says of one and relabels its option.
+function simulationList(select) {
+  const known = new Map(); // id → the latest record (state, metrics when read)
+  return {
+    get: (id) => known.get(id),
+    remember(s) {
+      const merged = { ...(known.get(s.id) ?? {}), ...s };
+      known.set(s.id, merged);
+      let option = [...select.options].find((o) => o.value === String(s.id));
+      if (!option) {
+        option = new Option('', s.id);
+        const before = [...select.options].find((o) => Number(o.value) < s.id);
+        select.add(option, before ?? null);
+      }
+      option.textContent = label(merged);
+      return merged;
+    },
+  };
+}
 
-  function describe(s) {
-    if (s.state === 'failed') return `Simulation ${s.id} failed: ${s.error ?? 'no reason given'}`;
-    if (s.state === 'completed') return `Simulation ${s.id} completed: ${s.rows} rows.`;
-    return `Simulation ${s.id}: ${s.state}…`;
-  }
-
-  function clearResults() {
-    loadedFor = null;
-    metricsBox.replaceChildren();
-    cardBox.replaceChildren();
-    delete cardBox.dataset.passed;
-    cardInput.disabled = true;
-    for (const draw of plots) draw({ t_s: [] });
-  }
-
-  // Answers can come back out of order (a state read, then the `completed` event's
-  // read): only the latest call may change the page.
-  let latest = 0;
-  async function show(id) {
-    const ticket = ++latest;
-    shown = id;
-    select.value = String(id);
-    const s = remember(await api.get(`/api/v1/simulations/${id}`));
-    if (ticket !== latest) return;
-    status.textContent = describe(s);
-    if (s.state !== 'completed') {
-      clearResults();
-      return;
-    }
-    if (loadedFor === id) return;
-    clearResults();
-    loadedFor = id;
-    try {
-      metricsBox.replaceChildren(...metricsView(s.metrics));
-      cardInput.disabled = false;
-      const columns = historyColumns(await api.get(`/api/v1/simulations/${id}/history?format=json`));
-      if (ticket === latest) for (const draw of plots) draw(columns);
-    } catch (e) {
-      loadedFor = null;
-      throw e;
-    }
-  }
-
-  const showing = (id) =>
-    show(id).catch((e) => {
-      status.textContent = `Simulation ${id} could not be read: ${e.message}`;
-    });
-
-  async function loadList() {
-    try {
-      const { simulations: list } = await api.get('/api/v1/simulations');
-      for (const s of list) remember(s);
-      if (shown === null && list.length > 0) await showing(list[0].id);
-      else if (shown !== null && !FINISHED.has(simulations.get(shown)?.state)) await showing(shown);
-      if (list.length === 0) status.textContent = 'No simulations yet.';
-    } catch (e) {
-      status.textContent = `The simulations could not be listed: ${e.message}`;
-    }
-  }
-
-  select.addEventListener('change', () => showing(Number(select.value)));
-  events.on('simulation', (e) => {
-    remember(e);
-    if (e.id === shown) {
-      status.textContent = describe(simulations.get(e.id));
-      if (FINISHED.has(e.state)) showing(e.id);
-    }
-  });
-  events.on('open', loadList);
-  loadList();
-
+// A test card file checked against the shown simulation (POST …/card).
+function watchCardChecks(api, cardInput, cardBox, shownId) {
   cardInput.addEventListener('change', async () => {
     const file = cardInput.files[0];
-    const id = shown;
+    const id = shownId();
     if (!file || id === null) return;
     // The verdict shown is the previous card's: gone while this one is checked.
     delete cardBox.dataset.passed;
@@ -276,7 +207,91 @@ export function mountSimulations(root, { api, events, role }) {
       cardInput.value = '';
     }
   });
-
-  if (canStart) mountSimulationForm(root.querySelector('[data-slot=sim-form]'), { api, remember, showing });
 }
 
+// One simulation's results on the page: show(id) reads its state, and once it is
+// completed its metrics and history. Answers can come back out of order (a state
+// read, then the `completed` event's read): only the latest call may change the page.
+function resultsView({ api, q, list }) {
+  const status = q('sim-status');
+  const metricsBox = q('sim-metrics');
+  const cardInput = q('sim-card-file');
+  const cardBox = q('sim-card-result');
+  const plots = FIGURES.map((spec) => timePlot(q(spec.testid), spec));
+  let loadedFor = null; // id whose results are loaded (or loading)
+  let latest = 0;
+
+  function clear() {
+    loadedFor = null;
+    metricsBox.replaceChildren();
+    cardBox.replaceChildren();
+    delete cardBox.dataset.passed;
+    cardInput.disabled = true;
+    for (const draw of plots) draw({ t_s: [] });
+  }
+
+  async function show(id) {
+    const ticket = ++latest;
+    q('sim-select').value = String(id);
+    const s = list.remember(await api.get(`/api/v1/simulations/${id}`));
+    if (ticket !== latest) return;
+    status.textContent = describe(s);
+    if (s.state !== 'completed') return clear();
+    if (loadedFor === id) return;
+    clear();
+    loadedFor = id;
+    try {
+      metricsBox.replaceChildren(...metricsView(s.metrics));
+      cardInput.disabled = false;
+      const columns = historyColumns(await api.get(`/api/v1/simulations/${id}/history?format=json`));
+      if (ticket === latest) for (const draw of plots) draw(columns);
+    } catch (e) {
+      loadedFor = null;
+      throw e;
+    }
+  }
+  return { show, status };
+}
+
+export function mountSimulations(root, { api, events, role }) {
+  const canStart = role === 'engineer' || role === 'admin';
+  const q = (testid) => root.querySelector(`[data-testid=${testid}]`);
+  const select = q('sim-select');
+  const list = simulationList(select);
+  const results = resultsView({ api, q, list });
+  const { status } = results;
+  let shown = null; // id whose results are on the page
+
+  const showing = (id) => {
+    shown = id;
+    return results.show(id).catch((e) => {
+      status.textContent = `Simulation ${id} could not be read: ${e.message}`;
+    });
+  };
+
+  async function loadList() {
+    try {
+      const { simulations: all } = await api.get('/api/v1/simulations');
+      for (const s of all) list.remember(s);
+      if (shown === null && all.length > 0) await showing(all[0].id);
+      else if (shown !== null && !FINISHED.has(list.get(shown)?.state)) await showing(shown);
+      if (all.length === 0) status.textContent = 'No simulations yet.';
+    } catch (e) {
+      status.textContent = `The simulations could not be listed: ${e.message}`;
+    }
+  }
+
+  select.addEventListener('change', () => showing(Number(select.value)));
+  events.on('simulation', (e) => {
+    list.remember(e);
+    if (e.id === shown) {
+      status.textContent = describe(list.get(e.id));
+      if (FINISHED.has(e.state)) showing(e.id);
+    }
+  });
+  events.on('open', loadList);
+  loadList();
+  watchCardChecks(api, q('sim-card-file'), q('sim-card-result'), () => shown);
+
+  if (canStart) mountSimulationForm(root.querySelector('[data-slot=sim-form]'), { api, remember: list.remember, showing });
+}

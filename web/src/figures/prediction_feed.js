@@ -13,84 +13,89 @@ import { coalesced } from './live.js';
 const waitingFor = (w, since, pointsUsed) =>
   w ? { since: Math.min(w.since, since), pointsUsed: Math.max(w.pointsUsed, pointsUsed) } : { since, pointsUsed };
 
+const sourceOf = (p, t) => `${p?.source === 'live' ? 'live' : 'stored'} prediction, mass case ${t.massCaseId}`;
+
+async function adopt(deps, t, p, source) {
+  t.drawn += 1;
+  const first = t.shown === null;
+  t.shown = p;
+  await deps.show(p, source, first);
+}
+
+// One fetch of the current target's prediction, then its drawing, unless something
+// newer was drawn (or the target changed) while it was on its way.
+async function fetchOnce(state, deps, again) {
+  const t = state.target;
+  if (!t || t.held) return;
+  const covered = t.waiting;
+  t.waiting = null;
+  const drawnBefore = t.drawn;
+  let p = null;
+  let source;
+  try {
+    p = await deps.load(t.datasetId, t.massCaseId);
+    source = sourceOf(p, t);
+  } catch (e) {
+    deps.onError(e, t);
+    source = e.status === 404 ? `dataset ${t.datasetId} has no prediction yet` : 'no prediction';
+  }
+  // Another target, an inline prediction shown meanwhile, or a pushed one drawn
+  // while this was on its way (the next event brings a newer one anyway).
+  if (t !== state.target || t.held || t.drawn !== drawnBefore) return;
+  await adopt(deps, t, p, source);
+  if (covered && p && p.points_used < covered.pointsUsed) {
+    t.waiting = waitingFor(t.waiting, covered.since, covered.pointsUsed);
+    deps.setTimer(again, deps.retryMs);
+  } else if (covered) {
+    deps.record('prediction', covered.since);
+  }
+}
+
+// The latest pushed prediction of the current target, timed from the first that
+// arrived since the last drawing.
+async function drawLatestPushed(state, deps) {
+  const t = state.target;
+  const pushed = t?.pushed;
+  if (!pushed || t.held) return;
+  t.pushed = null;
+  await adopt(deps, t, pushed.p, sourceOf(pushed.p, t));
+  deps.record('prediction', pushed.since);
+}
+
 // load(datasetId, massCaseId) → the GET …/prediction answer; show(p, source, first)
 // draws it (first: the first drawn for this target); showModes(modes, source) for
 // the modes a compact event carries; onError(e, target) for a failed load;
 // record(kind, since) times an event-driven redraw. retryMs: how soon to fetch
 // again when the answer covers fewer points than an event announced.
 export function createPredictionFeed({ load, show, showModes, onError = () => {}, record, retryMs = 20, setTimer = setTimeout }) {
-  // {datasetId, massCaseId, shown, drawn (a count), waiting, pushed, held}
-  let target = null;
-
-  const sourceOf = (p, t) => `${p?.source === 'live' ? 'live' : 'stored'} prediction, mass case ${t.massCaseId}`;
-
-  async function adopt(t, p, source) {
-    t.drawn += 1;
-    const first = t.shown === null;
-    t.shown = p;
-    await show(p, source, first);
-  }
-
-  const fetchNow = coalesced(async () => {
-    const t = target;
-    if (!t || t.held) return;
-    const covered = t.waiting;
-    t.waiting = null;
-    const drawnBefore = t.drawn;
-    let p = null;
-    let source;
-    try {
-      p = await load(t.datasetId, t.massCaseId);
-      source = sourceOf(p, t);
-    } catch (e) {
-      onError(e, t);
-      source = e.status === 404 ? `dataset ${t.datasetId} has no prediction yet` : 'no prediction';
-    }
-    // Another target, an inline prediction shown meanwhile, or a pushed one drawn
-    // while this was on its way (the next event brings a newer one anyway).
-    if (t !== target || t.held || t.drawn !== drawnBefore) return;
-    await adopt(t, p, source);
-    if (covered && p && p.points_used < covered.pointsUsed) {
-      t.waiting = waitingFor(t.waiting, covered.since, covered.pointsUsed);
-      setTimer(fetchNow, retryMs);
-    } else if (covered) {
-      record('prediction', covered.since);
-    }
-  });
-
-  // The latest pushed prediction of the current target, timed from the first that
-  // arrived since the last drawing.
-  const drawPushed = coalesced(async () => {
-    const t = target;
-    const pushed = t?.pushed;
-    if (!pushed || t.held) return;
-    t.pushed = null;
-    await adopt(t, pushed.p, sourceOf(pushed.p, t));
-    record('prediction', pushed.since);
-  });
+  const deps = { load, show, onError, record, retryMs, setTimer };
+  // target: {datasetId, massCaseId, shown, drawn (a count), waiting, pushed, held}
+  const state = { target: null };
+  const fetchNow = coalesced(() => fetchOnce(state, deps, fetchNow));
+  const drawPushed = coalesced(() => drawLatestPushed(state, deps));
 
   return {
     // Follows a dataset's prediction for a mass case from now on (null: nothing).
     follow(datasetId, massCaseId) {
-      target = massCaseId == null ? null : { datasetId, massCaseId, shown: null, drawn: 0, waiting: null, pushed: null, held: false };
+      state.target =
+        massCaseId == null ? null : { datasetId, massCaseId, shown: null, drawn: 0, waiting: null, pushed: null, held: false };
       fetchNow();
     },
     // While an inline prediction is shown, events are not drawn; release fetches.
     hold() {
-      if (target) target.held = true;
+      if (state.target) state.target.held = true;
     },
     release() {
-      if (!target) return;
-      target.held = false;
-      target.waiting = null;
-      target.pushed = null;
+      const t = state.target;
+      if (!t) return;
+      Object.assign(t, { held: false, waiting: null, pushed: null });
       fetchNow();
     },
     // After a reconnection: what was announced meanwhile may have been missed.
     refresh: () => fetchNow(),
     // A `prediction` event; true if it is the followed one's.
     event(data, at) {
-      const t = target;
+      const t = state.target;
       if (!t || t.held || data.dataset_id !== t.datasetId || data.mass_case_id !== t.massCaseId) return false;
       if (data.curves) {
         t.pushed = { p: data, since: t.pushed?.since ?? at };
@@ -103,6 +108,6 @@ export function createPredictionFeed({ load, show, showModes, onError = () => {}
       return true;
     },
     // The prediction drawn for the current target (null before one).
-    shown: () => target?.shown ?? null,
+    shown: () => state.target?.shown ?? null,
   };
 }
