@@ -85,6 +85,89 @@ function parsed(data) {
   }
 }
 
+// The listeners of each type; emit calls them all, one that throws does not keep
+// the others from their event.
+function createListeners(handlers) {
+  const listeners = new Map();
+  const on = (type, fn) => {
+    if (!listeners.has(type)) listeners.set(type, new Set());
+    listeners.get(type).add(fn);
+    return () => listeners.get(type).delete(fn);
+  };
+  for (const [type, fn] of Object.entries(handlers)) on(type, fn);
+
+  const emit = (type, data, arrivedAt, meta) => {
+    for (const fn of listeners.get(type) ?? []) {
+      try {
+        fn(data, arrivedAt, meta);
+      } catch (e) {
+        console.error(`a handler of "${type}" events failed:`, e);
+      }
+    }
+  };
+  return { on, emit };
+}
+
+// The connection's state, `conn` below: openEvents' options, api, emit, and
+// closed, controller, retryTimer, watchdog, attempt, lastEventId.
+
+function feedWatchdog(conn) {
+  clearTimeout(conn.watchdog);
+  conn.watchdog = setTimeout(() => conn.controller.abort(new Error(`no data for ${conn.idleMs / 1000} s`)), conn.idleMs);
+}
+
+// Reads an open stream until it ends, each piece timed as it reaches the page.
+async function readEvents(conn, body) {
+  const parser = new SseParser((e) => {
+    conn.lastEventId = e.id || conn.lastEventId;
+    conn.emit(e.type, parsed(e.data), e.at, { type: e.type, id: e.id });
+  });
+  const reader = body.pipeThrough(new TextDecoderStream()).getReader();
+  for (;;) {
+    const { value, done } = await reader.read();
+    if (done) break;
+    feedWatchdog(conn);
+    parser.push(value, performance.now());
+  }
+}
+
+function retryLater(conn, why) {
+  const delay = backoffMs(conn.attempt++, conn.minDelayMs, conn.maxDelayMs);
+  conn.onStatus('retrying', `${why}; connecting again in ${Math.round(delay / 100) / 10} s`);
+  conn.retryTimer = setTimeout(() => connect(conn), delay);
+}
+
+async function connect(conn) {
+  conn.controller = new AbortController();
+  const headers = conn.api.headers({ Accept: 'text/event-stream' });
+  if (conn.lastEventId) headers['Last-Event-ID'] = conn.lastEventId;
+  let why = 'the stream ended';
+  conn.onStatus('connecting');
+  try {
+    feedWatchdog(conn);
+    const response = await conn.fetchImpl(conn.path, { headers, signal: conn.controller.signal, cache: 'no-store' });
+    if (response.status === 401 || response.status === 403) {
+      clearTimeout(conn.watchdog);
+      conn.closed = true;
+      conn.onStatus('failed', `${conn.path} answered ${response.status}: the token is not accepted`);
+      return;
+    }
+    if (!response.ok || !response.body) throw new Error(`${conn.path} answered ${response.status}`);
+    conn.attempt = 0;
+    conn.onStatus('open');
+    conn.emit('open', null, performance.now(), { type: 'open', id: conn.lastEventId });
+    await readEvents(conn, response.body);
+  } catch (e) {
+    const { signal } = conn.controller;
+    // An abort of ours (the watchdog, close) says why better than the error it raises.
+    why = signal.aborted && signal.reason ? String(signal.reason.message) : e.message;
+  } finally {
+    clearTimeout(conn.watchdog);
+  }
+  if (conn.closed) return;
+  retryLater(conn, why);
+}
+
 // openEvents(api, handlers): handlers is {type: fn}; more can be added with
 // on(type, fn), which returns a function that removes it. A handler is called as
 // fn(data, arrivedAt, {type, id}) with data parsed from JSON and arrivedAt the
@@ -104,84 +187,25 @@ export function openEvents(api, handlers = {}, options = {}) {
     idleMs = 45000,
     path = '/api/v1/events',
   } = options;
-  const listeners = new Map();
-  const on = (type, fn) => {
-    if (!listeners.has(type)) listeners.set(type, new Set());
-    listeners.get(type).add(fn);
-    return () => listeners.get(type).delete(fn);
-  };
-  for (const [type, fn] of Object.entries(handlers)) on(type, fn);
-
-  const emit = (type, data, arrivedAt, meta) => {
-    for (const fn of listeners.get(type) ?? []) {
-      try {
-        fn(data, arrivedAt, meta);
-      } catch (e) {
-        console.error(`a handler of "${type}" events failed:`, e);
-      }
-    }
+  const { on, emit } = createListeners(handlers);
+  const conn = {
+    api, emit, onStatus, fetchImpl, minDelayMs, maxDelayMs, idleMs, path,
+    closed: false,
+    controller: null,
+    retryTimer: null,
+    watchdog: null,
+    attempt: 0,
+    lastEventId: '',
   };
 
-  let closed = false;
-  let controller = null;
-  let retryTimer = null;
-  let watchdog = null;
-  let attempt = 0;
-  let lastEventId = '';
-
-  async function connect() {
-    controller = new AbortController();
-    const headers = api.headers({ Accept: 'text/event-stream' });
-    if (lastEventId) headers['Last-Event-ID'] = lastEventId;
-    const feedWatchdog = () => {
-      clearTimeout(watchdog);
-      watchdog = setTimeout(() => controller.abort(new Error(`no data for ${idleMs / 1000} s`)), idleMs);
-    };
-    let why = 'the stream ended';
-    onStatus('connecting');
-    try {
-      feedWatchdog();
-      const response = await fetchImpl(path, { headers, signal: controller.signal, cache: 'no-store' });
-      if (response.status === 401 || response.status === 403) {
-        clearTimeout(watchdog);
-        closed = true;
-        onStatus('failed', `${path} answered ${response.status}: the token is not accepted`);
-        return;
-      }
-      if (!response.ok || !response.body) throw new Error(`${path} answered ${response.status}`);
-      attempt = 0;
-      onStatus('open');
-      emit('open', null, performance.now(), { type: 'open', id: lastEventId });
-      const parser = new SseParser((e) => {
-        lastEventId = e.id || lastEventId;
-        emit(e.type, parsed(e.data), e.at, { type: e.type, id: e.id });
-      });
-      const reader = response.body.pipeThrough(new TextDecoderStream()).getReader();
-      for (;;) {
-        const { value, done } = await reader.read();
-        if (done) break;
-        feedWatchdog();
-        parser.push(value, performance.now());
-      }
-    } catch (e) {
-      why = controller.signal.aborted && controller.signal.reason ? String(controller.signal.reason.message) : e.message;
-    } finally {
-      clearTimeout(watchdog);
-    }
-    if (closed) return;
-    const delay = backoffMs(attempt++, minDelayMs, maxDelayMs);
-    onStatus('retrying', `${why}; connecting again in ${Math.round(delay / 100) / 10} s`);
-    retryTimer = setTimeout(connect, delay);
-  }
-
-  connect();
+  connect(conn);
   return {
     on,
     close() {
-      closed = true;
-      clearTimeout(retryTimer);
-      clearTimeout(watchdog);
-      controller?.abort(new Error('closed'));
+      conn.closed = true;
+      clearTimeout(conn.retryTimer);
+      clearTimeout(conn.watchdog);
+      conn.controller?.abort(new Error('closed'));
       onStatus('closed');
     },
   };

@@ -13,21 +13,56 @@ import { seriesOptions } from './series_style.js';
 
 const fallbackWidth = 640;
 
+function figureShell(testid, title) {
+  const parts = {
+    title: el('h3', { class: 'dv-fig-title' }, title),
+    controls: el('div', { class: 'dv-fig-controls' }),
+    plot: el('div', { class: 'dv-fig-plot' }),
+    note: el('p', { class: 'dv-fig-note' }),
+  };
+  parts.root = el(
+    'figure',
+    { class: 'dv-figure', 'data-testid': testid, 'data-series': '[]', 'data-points': 0, 'data-bars': 0, 'data-redraws': 0 },
+    parts.title,
+    parts.controls,
+    parts.plot,
+    parts.note,
+  );
+  return parts;
+}
+
+// The browser tests read what was drawn from these, never from the canvas.
+function markDrawn(root, u, bars, redraws) {
+  root.dataset.series = JSON.stringify(u.series.map((s) => s.label));
+  root.dataset.points = String(plottedPoints(u.data));
+  root.dataset.bars = String(barCount(bars));
+  root.dataset.redraws = String(redraws);
+}
+
+// bars() is read at each draw, not when the chart is made: setData keeps the
+// chart and its hooks but brings new bars.
+function chartOptions({ width, height, legend, xLabel, yLabel, series, bars, drawn }) {
+  return {
+    width,
+    height,
+    legend: { show: legend, live: false },
+    scales: { x: { time: false }, y: { range: rangeWithBars(bars) } },
+    axes: [
+      { label: xLabel, labelSize: 22 },
+      { label: yLabel, labelSize: 22, size: 62 },
+    ],
+    series: series.map((s, i) => (i === 0 ? { label: s.label } : seriesOptions(s, { symbols: legend }))),
+    hooks: { draw: [errorBarHook(bars), drawn] },
+  };
+}
+
+// Two plots with the same key can share a chart: only their values differ.
+const seriesKeyOf = (plot, yLabel) => JSON.stringify([plot.yLabel ?? yLabel, ...plot.series.map((s) => [s.label, s.shape, s.hue])]);
+
 // `legend: false` for a family of many curves (Fig. 3's β's): then the note says
 // what the colours are, and the curves are drawn without their point symbols.
 export function createChart({ testid, title, xLabel, yLabel: initialYLabel, legend = true, height = 300 }) {
-  const titleEl = el('h3', { class: 'dv-fig-title' }, title);
-  const controls = el('div', { class: 'dv-fig-controls' });
-  const plotEl = el('div', { class: 'dv-fig-plot' });
-  const note = el('p', { class: 'dv-fig-note' });
-  const root = el(
-    'figure',
-    { class: 'dv-figure', 'data-testid': testid, 'data-series': '[]', 'data-points': 0, 'data-bars': 0, 'data-redraws': 0 },
-    titleEl,
-    controls,
-    plotEl,
-    note,
-  );
+  const fig = figureShell(testid, title);
 
   let chart = null;
   let yLabel = initialYLabel;
@@ -36,14 +71,11 @@ export function createChart({ testid, title, xLabel, yLabel: initialYLabel, lege
   let redraws = 0;
   let waiting = [];
 
-  const width = () => plotEl.clientWidth || fallbackWidth;
+  const width = () => fig.plot.clientWidth || fallbackWidth;
 
   function drawn(u) {
     redraws += 1;
-    root.dataset.series = JSON.stringify(u.series.map((s) => s.label));
-    root.dataset.points = String(plottedPoints(u.data));
-    root.dataset.bars = String(barCount(bars));
-    root.dataset.redraws = String(redraws);
+    markDrawn(fig.root, u, bars, redraws);
     const done = waiting;
     waiting = [];
     for (const resolve of done) resolve();
@@ -52,41 +84,27 @@ export function createChart({ testid, title, xLabel, yLabel: initialYLabel, lege
   function build(plot) {
     chart?.destroy();
     if (plot.yLabel) yLabel = plot.yLabel;
-    chart = new uPlot(
-      {
-        width: width(),
-        height,
-        legend: { show: legend, live: false },
-        scales: { x: { time: false }, y: { range: rangeWithBars(() => bars) } },
-        axes: [
-          { label: xLabel, labelSize: 22 },
-          { label: yLabel, labelSize: 22, size: 62 },
-        ],
-        series: plot.series.map((s, i) => (i === 0 ? { label: s.label } : seriesOptions(s, { symbols: legend }))),
-        hooks: { draw: [errorBarHook(() => bars), drawn] },
-      },
-      plot.data,
-      plotEl,
-    );
+    const options = chartOptions({ width: width(), height, legend, xLabel, yLabel, series: plot.series, bars: () => bars, drawn });
+    chart = new uPlot(options, plot.data, fig.plot);
   }
 
   new ResizeObserver(() => {
     if (chart && Math.abs(chart.width - width()) > 1) chart.setSize({ width: width(), height });
-  }).observe(plotEl);
+  }).observe(fig.plot);
 
   return {
-    root,
-    controls,
+    root: fig.root,
+    controls: fig.controls,
     setTitle(text) {
-      titleEl.textContent = text;
+      fig.title.textContent = text;
     },
     setNote(text) {
-      note.textContent = text;
+      fig.note.textContent = text;
     },
     // Draws `plot` ({series, data, bars?, yLabel?}); resolves once the chart has
     // drawn it. A new y label, like new series, needs a new chart.
     update(plot) {
-      const key = JSON.stringify([plot.yLabel ?? yLabel, ...plot.series.map((s) => [s.label, s.shape, s.hue])]);
+      const key = seriesKeyOf(plot, yLabel);
       // Most events change a few figures only (a point at one α leaves the others'
       // curves as they were): a figure whose series and values are the ones drawn
       // costs nothing. The test attributes keep counting real redraws.
