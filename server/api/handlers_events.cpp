@@ -46,7 +46,10 @@ class SseFeed final : public EventFeed {
     batch_.clear();
     const bool live = sub_->take(batch_);
     for (const auto& e : batch_) {
-      out += "id: " + std::to_string(e.id) + "\nevent: " + e.type + "\ndata: " + e.text() + "\n\n";
+      // Appended piece by piece: a detailed event (~50 kB) is copied once, not
+      // through a temporary string first.
+      out.append("id: ").append(std::to_string(e.id)).append("\nevent: ").append(e.type);
+      out.append("\ndata: ").append(e.text()).append("\n\n");
     }
     if (!live && sub_->dropped()) out += "event: dropped\ndata: {\"reason\":\"the client fell behind\"}\n\n";
     return live;

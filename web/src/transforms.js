@@ -61,23 +61,30 @@ export function curveAlphas(prediction, directions, fig) {
   return uniqueSorted(directions.flatMap((d) => prediction.curves[d][fig].map((f) => f.alpha_deg)));
 }
 
-// Fig. 2: Cm aerodynamic and inertial against Ω̄ at one α (β nearest 0).
-export function fig2Plot(prediction, directions, alphaDeg) {
+// A moment's aerodynamic and inertial curves at one α, the slice `fig` of the
+// curves keeps per α: Fig. 2 (Cm against Ω̄, β nearest 0) and Fig. 4 (Cl against β
+// on the pitch equilibrium).
+function momentSlicePlot(prediction, directions, alphaDeg, { fig, xLabel, xKey, name, aeroKey, inertialKey }) {
   return plotOf(
-    'Ω̄',
+    xLabel,
     directions.flatMap((d) => {
-      const f = prediction.curves[d].fig2.find((c) => near(c.alpha_deg, alphaDeg));
-      const x = f ? f.omega_b_2v : [];
+      const f = prediction.curves[d][fig].find((c) => near(c.alpha_deg, alphaDeg));
+      const x = f ? f[xKey] : [];
       return [
-        { series: { label: `Cm aero ${d}`, shape: 'line', direction: d }, curve: { x, y: f ? f.cm_aero : [] } },
+        { series: { label: `${name} aero ${d}`, shape: 'line', direction: d }, curve: { x, y: f ? f[aeroKey] : [] } },
         {
-          series: { label: `Cm inertial ${d}`, shape: 'line', direction: d, dashed: true },
-          curve: { x, y: f ? f.cm_inertial : [] },
+          series: { label: `${name} inertial ${d}`, shape: 'line', direction: d, dashed: true },
+          curve: { x, y: f ? f[inertialKey] : [] },
         },
       ];
     }),
   );
 }
+
+// Fig. 2: Cm aerodynamic and inertial against Ω̄ at one α (β nearest 0).
+export const fig2Plot = (prediction, directions, alphaDeg) =>
+  momentSlicePlot(prediction, directions, alphaDeg,
+    { fig: 'fig2', xLabel: 'Ω̄', xKey: 'omega_b_2v', name: 'Cm', aeroKey: 'cm_aero', inertialKey: 'cm_inertial' });
 
 // Fig. 3: Ω̄ of pitch equilibrium against α, one curve per β (colour by β, left dashed).
 export function fig3Plot(prediction, directions) {
@@ -95,22 +102,9 @@ export function fig3Plot(prediction, directions) {
 }
 
 // Fig. 4: Cl aerodynamic and inertial against β at one α, on the pitch equilibrium.
-export function fig4Plot(prediction, directions, alphaDeg) {
-  return plotOf(
-    'β',
-    directions.flatMap((d) => {
-      const f = prediction.curves[d].fig4.find((c) => near(c.alpha_deg, alphaDeg));
-      const x = f ? f.beta_deg : [];
-      return [
-        { series: { label: `Cl aero ${d}`, shape: 'line', direction: d }, curve: { x, y: f ? f.cl_aero : [] } },
-        {
-          series: { label: `Cl inertial ${d}`, shape: 'line', direction: d, dashed: true },
-          curve: { x, y: f ? f.cl_inertial : [] },
-        },
-      ];
-    }),
-  );
-}
+export const fig4Plot = (prediction, directions, alphaDeg) =>
+  momentSlicePlot(prediction, directions, alphaDeg,
+    { fig: 'fig4', xLabel: 'β', xKey: 'beta_deg', name: 'Cl', aeroKey: 'cl_aero', inertialKey: 'cl_inertial' });
 
 const byAlpha = (eq) => [...eq].sort((a, b) => a.alpha_deg - b.alpha_deg);
 

@@ -1,14 +1,13 @@
 // The component build-up at the shown dataset's control setting: each base
 // configuration's total and what each component adds to its base (W = BW − B, …),
 // one coefficient against Ω̄ at one α and β.
-import { COEFFICIENTS, buildupPlot, conditionAlphas, conditionBetas } from '../transforms.js';
+import { buildupPlot, conditionAlphas, conditionBetas } from '../transforms.js';
 import { createChart } from './chart.js';
-import { anglePicker, deg, describeError, el } from './dom.js';
+import { OMEGA_AXIS, coefficientPickers, deg, describeError, inWindAxes } from './dom.js';
 import { coalesced } from './live.js';
 
-const OMEGA = 'Ω̄ = Ωb/2V (non-dimensional)';
 // Shorter than the coefficient figure's: the plot is as tall and the label longer.
-const axis = (c) => `${c} and Δ${c} (${c === 'CL' || c === 'CD' ? 'wind axes' : 'body axes, MRC'})`;
+const axis = (c) => `${c} and Δ${c} (${inWindAxes(c) ? 'wind axes' : 'body axes, MRC'})`;
 
 function members(buildup) {
   return buildup.control_settings
@@ -22,12 +21,11 @@ function members(buildup) {
 const afterRunMs = 3000;
 
 export function createBuildupFigure({ api }) {
-  const chart = createChart({ testid: 'fig-buildup', title: 'Component build-up', xLabel: OMEGA, yLabel: axis('Cn') });
-  const coef = el('select', { 'data-testid': 'buildup-coef' }, ...COEFFICIENTS.map((c) => el('option', { value: c }, c)));
-  coef.value = 'Cn';
-  const alpha = anglePicker('buildup-alpha', 'α');
-  const beta = anglePicker('buildup-beta', 'β');
-  chart.controls.append(el('label', {}, 'coefficient ', coef), alpha.label, beta.label);
+  const chart = createChart({ testid: 'fig-buildup', title: 'Component build-up', xLabel: OMEGA_AXIS, yLabel: axis('Cn') });
+  const { coef, alpha, beta, labels } = coefficientPickers(
+    { coefTestid: 'buildup-coef', alphaTestid: 'buildup-alpha', betaTestid: 'buildup-beta' },
+  );
+  chart.controls.append(...labels);
 
   let buildup = null;
   let preferredAlpha = null;

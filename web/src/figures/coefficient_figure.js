@@ -1,28 +1,19 @@
 // The standard rotary-balance presentation: one coefficient against Ω̄ at one α
 // and β, with ±1σ bars where the points carry uncertainties, the shown dataset
 // overlaid with others (other control settings or configurations).
-import { COEFFICIENTS, coefficientPlot, conditionAlphas, conditionBetas } from '../transforms.js';
+import { coefficientPlot, conditionAlphas, conditionBetas } from '../transforms.js';
 import { createChart } from './chart.js';
-import { anglePicker, deg, el, setOptions } from './dom.js';
+import { OMEGA_AXIS, coefficientPickers, deg, el, inWindAxes, setOptions } from './dom.js';
 
-const OMEGA = 'Ω̄ = Ωb/2V (non-dimensional)';
-
-const coefficientAxis = (coef) =>
-  coef === 'CL' || coef === 'CD' ? `${coef} (wind axes)` : `${coef} (body axes, about the MRC)`;
+const coefficientAxis = (coef) => (inWindAxes(coef) ? `${coef} (wind axes)` : `${coef} (body axes, about the MRC)`);
 
 export function createCoefficientFigure({ onOverlayChange }) {
-  const chart = createChart({ testid: 'fig-coefficient', title: 'Coefficient vs Ω̄', xLabel: OMEGA, yLabel: coefficientAxis('Cn') });
-  const coef = el('select', { 'data-testid': 'coef-select' }, ...COEFFICIENTS.map((c) => el('option', { value: c }, c)));
-  coef.value = 'Cn';
-  const alpha = anglePicker('coef-alpha', 'α');
-  const beta = anglePicker('coef-beta', 'β');
-  const overlay = el('select', { 'data-testid': 'coef-overlay', multiple: true, size: 4 });
-  chart.controls.append(
-    el('label', {}, 'coefficient ', coef),
-    alpha.label,
-    beta.label,
-    el('label', { class: 'dv-overlay' }, 'overlay datasets ', overlay),
+  const chart = createChart({ testid: 'fig-coefficient', title: 'Coefficient vs Ω̄', xLabel: OMEGA_AXIS, yLabel: coefficientAxis('Cn') });
+  const { coef, alpha, beta, labels } = coefficientPickers(
+    { coefTestid: 'coef-select', alphaTestid: 'coef-alpha', betaTestid: 'coef-beta' },
   );
+  const overlay = el('select', { 'data-testid': 'coef-overlay', multiple: true, size: 4 });
+  chart.controls.append(...labels, el('label', { class: 'dv-overlay' }, 'overlay datasets ', overlay));
 
   let tables = [];
   let preferredAlpha = null;

@@ -1,4 +1,5 @@
 // The few DOM helpers the dataset view's panels share.
+import { COEFFICIENTS } from '../transforms.js';
 
 // el('div', {class: 'x', 'data-testid': 'y'}, child, 'text', ...)
 export function el(tag, attrs = {}, ...children) {
@@ -68,6 +69,22 @@ export function anglePicker(testid, name) {
       return Number(select.value);
     },
   };
+}
+
+// The x label of every figure against the rate.
+export const OMEGA_AXIS = 'Ω̄ = Ωb/2V (non-dimensional)';
+
+// CL and CD are in wind axes; the rest are body axes about the moment reference.
+export const inWindAxes = (coef) => coef === 'CL' || coef === 'CD';
+
+// A figure's coefficient select (Cn shown first) and its α and β pickers, with the
+// given test ids; `labels` go in the figure's controls row.
+export function coefficientPickers({ coefTestid, alphaTestid, betaTestid }) {
+  const coef = el('select', { 'data-testid': coefTestid }, ...COEFFICIENTS.map((c) => el('option', { value: c }, c)));
+  coef.value = 'Cn';
+  const alpha = anglePicker(alphaTestid, 'α');
+  const beta = anglePicker(betaTestid, 'β');
+  return { coef, alpha, beta, labels: [el('label', {}, 'coefficient ', coef), alpha.label, beta.label] };
 }
 
 // An API failure as a sentence naming what failed and why (ApiError carries the

@@ -9,9 +9,8 @@ import {
   fig4Plot,
 } from '../transforms.js';
 import { createChart } from './chart.js';
-import { anglePicker, deg, el, fmt } from './dom.js';
+import { OMEGA_AXIS as OMEGA, anglePicker, deg, el, fmt } from './dom.js';
 
-const OMEGA = 'Ω̄ = Ωb/2V (non-dimensional)';
 const ALPHA = 'α (deg)';
 const BETA = 'β (deg)';
 
