@@ -5,8 +5,8 @@
 // model about the freestream direction, which is vertical and passes through the MRC.
 #include <Eigen/Dense>
 
-#include "analysis/aircraft.hpp"
-#include "analysis/coefficients.hpp"
+#include "analysis/aircraft/aircraft.hpp"
+#include "analysis/aircraft/coefficients.hpp"
 
 namespace rotary::acquisition {
 

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "analysis/coefficients.hpp"
+#include "analysis/aircraft/coefficients.hpp"
 
 namespace rotary::acquisition {
 namespace {

@@ -12,7 +12,7 @@
 
 #include "acquisition/balance.hpp"
 #include "acquisition/protocol.hpp"
-#include "analysis/aircraft.hpp"
+#include "analysis/aircraft/aircraft.hpp"
 
 namespace rotary::acquisition {
 

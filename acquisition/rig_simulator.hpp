@@ -12,7 +12,7 @@
 
 #include "acquisition/balance.hpp"
 #include "acquisition/protocol.hpp"
-#include "analysis/aero_model.hpp"
+#include "analysis/aero/aero_model.hpp"
 
 namespace rotary::acquisition {
 

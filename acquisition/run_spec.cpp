@@ -5,9 +5,9 @@
 #include <set>
 #include <stdexcept>
 
-#include "analysis/analytic_aircraft.hpp"
-#include "analysis/buildup_model.hpp"
-#include "analysis/gtm_t2_model.hpp"
+#include "analysis/aero/analytic_aircraft.hpp"
+#include "analysis/aero/buildup_model.hpp"
+#include "analysis/aero/gtm_t2_model.hpp"
 #include "data/gtm_t2.hpp"
 
 namespace rotary::acquisition {

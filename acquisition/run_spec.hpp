@@ -13,7 +13,7 @@
 
 #include "acquisition/balance.hpp"
 #include "acquisition/rig_simulator.hpp"
-#include "analysis/aero_model.hpp"
+#include "analysis/aero/aero_model.hpp"
 
 namespace rotary::acquisition {
 

@@ -1,27 +1,28 @@
-# Pure numerics and the interchange formats' text: no files, no logging, no SQLite.
-add_library(rotary_analysis
-  analytic_aircraft.cpp
-  atmosphere.cpp
-  buildup.cpp
-  buildup_model.cpp
-  coefficients.cpp
-  coefficient_table.cpp
-  control_interpolation.cpp
-  csv_reader.cpp
-  dataset_aero_model.cpp
-  glide_trim.cpp
-  grid_table.cpp
-  gtm_t2_model.cpp
-  number_text.cpp
-  oscillation_table.cpp
-  sixdof.cpp
-  sixdof_dynamics.cpp
-  spin_grid.cpp
-  spin_metrics.cpp
-  spin_prediction.cpp
-  spin_test_card.cpp
-  validation.cpp)
+# Pure numerics and the interchange formats' text: no files, no logging, no SQLite,
+# no sockets. One library per folder; the arrows between them are the only
+# dependencies allowed, and `rotary::analysis` is all of them for the layers above.
+#
+#   text/        CSV reading, numbers to and from text
+#   aircraft/    reference geometry, mass cases, test points, coefficients, checks,
+#                the coefficient-table CSV                              -> text
+#   atmosphere/  the ISA
+#   aero/        aerodynamic tables and models: grid tables, build-up models, the
+#                GTM database, dataset models, control interpolation   -> aircraft, text
+#   buildup/     component build-up increments of configurations       -> aircraft
+#   prediction/  the steady-spin predictor, its sensitivity, the recovery
+#                verdict                                               -> aircraft, atmosphere, text
+#   simulation/  6-DOF time histories, glide trim, spin metrics, test
+#                cards                                                 -> aero, prediction, atmosphere
+add_subdirectory(text)
+add_subdirectory(aircraft)
+add_subdirectory(atmosphere)
+add_subdirectory(aero)
+add_subdirectory(buildup)
+add_subdirectory(prediction)
+add_subdirectory(simulation)
+
+add_library(rotary_analysis INTERFACE)
 add_library(rotary::analysis ALIAS rotary_analysis)
-target_include_directories(rotary_analysis PUBLIC "${PROJECT_SOURCE_DIR}")
-target_link_libraries(rotary_analysis PUBLIC Eigen3::Eigen Boost::headers)
-rotary_configure_target(rotary_analysis)
+target_link_libraries(rotary_analysis INTERFACE
+  rotary::analysis_text rotary::analysis_aircraft rotary::analysis_atmosphere rotary::analysis_aero
+  rotary::analysis_buildup rotary::analysis_prediction rotary::analysis_simulation)

@@ -1,47 +1,101 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# Numerics and formats: no I/O beyond reading the committed data files.
-add_executable(rotary_analysis_tests
-  unit/analysis/test_buildup.cpp
-  unit/analysis/test_coefficient_table.cpp
-  unit/analysis/test_coefficients.cpp
-  unit/analysis/test_control_interpolation.cpp
-  unit/analysis/test_csv_reader.cpp
-  unit/analysis/test_dataset_aero_model.cpp
-  unit/analysis/test_grid_and_buildup.cpp
-  unit/analysis/test_sixdof.cpp
-  unit/analysis/test_sixdof_gtm.cpp
-  unit/analysis/test_sixdof_spin.cpp
-  unit/analysis/test_spin_metrics.cpp
-  unit/analysis/test_spin_prediction.cpp
-  unit/analysis/test_spin_test_card.cpp
-  unit/analysis/test_validation.cpp)
-target_link_libraries(rotary_analysis_tests PRIVATE rotary::analysis GTest::gtest_main)
-target_compile_definitions(rotary_analysis_tests PRIVATE ROTARY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-rotary_configure_test_target(rotary_analysis_tests)
-gtest_discover_tests(rotary_analysis_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+# One unit-test executable per layer, named after the folder its tests are in.
+function(rotary_unit_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBRARIES" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBRARIES} GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE ROTARY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  rotary_configure_test_target(${name})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+endfunction()
 
-# Storage, request handling through the router (no sockets), options.
-add_executable(rotary_server_tests
-  unit/server/test_auth.cpp
-  unit/server/test_buildup_export.cpp
-  unit/server/test_card_json.cpp
-  unit/server/test_handlers.cpp
-  unit/server/test_options.cpp
-  unit/server/test_oscillation_routes.cpp
-  unit/server/test_prediction_routes.cpp
-  unit/server/test_route_table.cpp
-  unit/server/test_run_handlers.cpp
-  unit/server/test_simulation_routes.cpp
-  unit/server/test_sqlite_migrations.cpp
-  unit/server/test_store.cpp
-  unit/server/test_url_json.cpp
-  unit/server/test_web_routes.cpp)
-target_link_libraries(rotary_server_tests PRIVATE rotary::api rotary::daemon SQLite::SQLite3 GTest::gtest_main)
-target_compile_definitions(rotary_server_tests PRIVATE ROTARY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-rotary_configure_test_target(rotary_server_tests)
-gtest_discover_tests(rotary_server_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+# Numerics and formats: no I/O beyond reading the committed data files.
+rotary_unit_test(rotary_analysis_tests
+  SOURCES
+    unit/analysis/test_buildup.cpp
+    unit/analysis/test_coefficient_table.cpp
+    unit/analysis/test_coefficients.cpp
+    unit/analysis/test_control_interpolation.cpp
+    unit/analysis/test_csv_reader.cpp
+    unit/analysis/test_dataset_aero_model.cpp
+    unit/analysis/test_grid_and_buildup.cpp
+    unit/analysis/test_recovery.cpp
+    unit/analysis/test_sensitivity.cpp
+    unit/analysis/test_sixdof.cpp
+    unit/analysis/test_sixdof_gtm.cpp
+    unit/analysis/test_sixdof_spin.cpp
+    unit/analysis/test_spin_metrics.cpp
+    unit/analysis/test_spin_prediction.cpp
+    unit/analysis/test_spin_test_card.cpp
+    unit/analysis/test_validation.cpp
+  LIBRARIES rotary::analysis)
+
+# The rig, the wire protocol and the reduction.
+rotary_unit_test(rotary_acquisition_tests
+  SOURCES
+    unit/acquisition/test_protocol.cpp
+    unit/acquisition/test_rig_reduction.cpp
+  LIBRARIES rotary::acquisition)
+
+# JSON input and output.
+rotary_unit_test(rotary_json_tests
+  SOURCES unit/json/test_field_reader.cpp
+  LIBRARIES rotary::json)
+
+# SQLite: the wrappers, migrations, repositories, the writer and the readers.
+rotary_unit_test(rotary_store_tests
+  SOURCES
+    unit/store/test_sqlite_migrations.cpp
+    unit/store/test_store.cpp
+  LIBRARIES rotary::store SQLite::SQLite3)
+
+# Runs: event hub, ingest of rig streams, admission, the run manager on an
+# in-memory store, predictions and their JSON.
+rotary_unit_test(rotary_runs_tests
+  SOURCES
+    unit/runs/test_admission.cpp
+    unit/runs/test_event_hub.cpp
+    unit/runs/test_ingest_session.cpp
+    unit/runs/test_point_cache.cpp
+    unit/runs/test_prediction_json.cpp
+    unit/runs/test_run_manager.cpp
+  LIBRARIES rotary::runs)
+
+# Simulations as a service: requests made ready, cards, histories, the worker pool.
+rotary_unit_test(rotary_simulations_tests
+  SOURCES
+    unit/simulations/test_card_json.cpp
+    unit/simulations/test_simulation_service.cpp
+  LIBRARIES rotary::simulations)
+
+# Request handling through the router, no sockets.
+rotary_unit_test(rotary_api_tests
+  SOURCES
+    unit/api/test_auth.cpp
+    unit/api/test_buildup_export.cpp
+    unit/api/test_handlers.cpp
+    unit/api/test_oscillation_routes.cpp
+    unit/api/test_prediction_routes.cpp
+    unit/api/test_route_table.cpp
+    unit/api/test_run_handlers.cpp
+    unit/api/test_simulation_routes.cpp
+    unit/api/test_url.cpp
+    unit/api/test_web_routes.cpp
+  LIBRARIES rotary::api)
+
+# The socket front ends on loopback: the shared listener, HTTP sessions, rig connections.
+rotary_unit_test(rotary_net_tests
+  SOURCES
+    unit/net/test_http_server.cpp
+    unit/net/test_acquisition_server.cpp
+  LIBRARIES rotary::net)
+
+# rotaryd's options and data directory.
+rotary_unit_test(rotary_daemon_tests
+  SOURCES unit/daemon/test_options.cpp
+  LIBRARIES rotary::daemon)
 
 # Shared by the integration tests and benchmarks: rotaryd as a child process.
 add_library(rotary_test_support STATIC support/daemon_process.cpp)
@@ -69,23 +123,3 @@ gtest_discover_tests(rotary_integration_tests DISCOVERY_TIMEOUT 60 PROPERTIES LA
 if(ROTARY_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()
-
-# The rig, the wire protocol and the reduction.
-add_executable(rotary_acquisition_tests
-  unit/acquisition/test_protocol.cpp
-  unit/acquisition/test_rig_reduction.cpp)
-target_link_libraries(rotary_acquisition_tests PRIVATE rotary::acquisition GTest::gtest_main)
-target_compile_definitions(rotary_acquisition_tests PRIVATE ROTARY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-rotary_configure_test_target(rotary_acquisition_tests)
-gtest_discover_tests(rotary_acquisition_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
-
-# Runs: event hub, ingest of rig streams, the run manager on an in-memory store.
-add_executable(rotary_runs_tests
-  unit/runs/test_event_hub.cpp
-  unit/runs/test_prediction_json.cpp
-  unit/runs/test_ingest_session.cpp
-  unit/runs/test_point_cache.cpp
-  unit/runs/test_run_manager.cpp)
-target_link_libraries(rotary_runs_tests PRIVATE rotary::runs GTest::gtest_main)
-rotary_configure_test_target(rotary_runs_tests)
-gtest_discover_tests(rotary_runs_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)

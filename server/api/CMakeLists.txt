@@ -7,11 +7,9 @@ rotary_embed_files(rotary_api_assets
     openapi.json)
 
 add_library(rotary_api
-  aero_request.cpp
   assets.cpp
   auth.cpp
   buildup_export.cpp
-  card_json.cpp
   handlers_admin.cpp
   handlers_aircraft.cpp
   handlers_datasets.cpp
@@ -31,12 +29,11 @@ add_library(rotary_api
   problem.cpp
   router.cpp
   routes.cpp
-  simulation_request.cpp
   url.cpp
   web_root.cpp)
 add_library(rotary::api ALIAS rotary_api)
 target_include_directories(rotary_api PUBLIC "${PROJECT_SOURCE_DIR}")
 target_link_libraries(rotary_api
-  PUBLIC rotary::json_text rotary::store rotary::runs rotary::simulations rotary::events rotary::analysis Boost::json spdlog::spdlog
+  PUBLIC rotary::json rotary::store rotary::runs rotary::simulations rotary::events rotary::analysis Boost::json spdlog::spdlog
   PRIVATE rotary_api_assets OpenSSL::Crypto)
 rotary_configure_target(rotary_api)

@@ -4,8 +4,8 @@
 #include <boost/json/serialize.hpp>
 
 #include "acquisition/reduction.hpp"
-#include "analysis/coefficient_table.hpp"
-#include "analysis/number_text.hpp"
+#include "analysis/aircraft/coefficient_table.hpp"
+#include "analysis/text/number_text.hpp"
 #include "server/api/json_codec.hpp"
 #include "server/json/json_text.hpp"
 #include "server/runs/run_json.hpp"
@@ -141,13 +141,13 @@ void BuildupExport::write_begin(std::string& out) const {
       }
       members.push_back(std::move(m));
     }
-    settings.push_back({{"controls", to_json(controls)}, {"configurations", std::move(members)}});
+    settings.push_back({{"controls", json::to_json(controls)}, {"configurations", std::move(members)}});
   }
   const boost::json::object matching{{"alpha_beta_step_deg", 1.0 / store::alpha_beta_steps_per_deg},
                                      {"omega_b_2v_step", 1.0 / store::omega_steps_per_unit}};
-  out += "{\"aircraft\":" + to_json_text(to_json(a)) + ",\"matching\":" + to_json_text(matching) +
-         ",\"configurations\":" + to_json_text(configs) + ",\"control_settings\":" + to_json_text(settings) +
-         ",\"conditions\":[";
+  out += "{\"aircraft\":" + json::to_json_text(to_json(a)) + ",\"matching\":" + json::to_json_text(matching) +
+         ",\"configurations\":" + json::to_json_text(configs) +
+         ",\"control_settings\":" + json::to_json_text(settings) + ",\"conditions\":[";
 }
 
 void BuildupExport::write_condition(const store::BuildupCondition& c, const Plan& plan, std::string& out) {
@@ -209,13 +209,13 @@ void BuildupExport::write_condition(const store::BuildupCondition& c, const Plan
     rows.push_back(std::move(o));
   }
   if (csv) return;
-  const boost::json::object cond{{"controls", to_json(c.controls)},
+  const boost::json::object cond{{"controls", json::to_json(c.controls)},
                                  {"alpha_deg", c.alpha_deg},
                                  {"beta_deg", c.beta_deg},
                                  {"omega_b_2v", c.omega_b_2v},
                                  {"configurations", std::move(rows)}};
   if (exported_ > 0) out += ',';
-  out += to_json_text(cond);
+  out += json::to_json_text(cond);
 }
 
 void BuildupExport::write_end(std::string& out) const {

@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "analysis/buildup.hpp"
+#include "analysis/buildup/buildup.hpp"
 #include "server/store/buildup_cursor.hpp"
 #include "server/store/records.hpp"
 

@@ -10,6 +10,7 @@
 #include "server/api/problem.hpp"
 #include "server/api/router.hpp"
 #include "server/store/records.hpp"
+#include "server/store/require.hpp"
 
 namespace rotary::api {
 
@@ -27,7 +28,7 @@ inline store::AuditEntry audit_entry(const RouteContext& ctx, std::string action
   }
   e.action = std::move(action);
   e.target = std::move(target);
-  e.detail_json = to_json_text(detail);
+  e.detail_json = json::to_json_text(detail);
   return e;
 }
 

@@ -25,12 +25,12 @@ Response list_tokens(Services& s, const RouteContext&) {
 
 Response create_token(Services& s, const RouteContext& ctx) {
   const auto body = parse_json_body(ctx.http);
-  FieldReader r(body, "");
+  json::FieldReader r(body, "");
   const std::string role_text = r.string("role");
   const auto role = store::role_from_name(role_text);
-  if (!role) throw invalid_field("role", "must be admin, operator or engineer");
+  if (!role) throw json::FieldError("role", "must be admin, operator or engineer");
   const std::string name = r.optional_string("name").value_or(role_text);
-  if (name.size() > 200) throw invalid_field("name", "is longer than 200 characters");
+  if (name.size() > 200) throw json::FieldError("name", "is longer than 200 characters");
   r.finish();
   const std::string token = generate_token();
   const Id id = s.store.write([&](Connection& c) {
@@ -66,7 +66,7 @@ Response list_audit(Services& s, const RouteContext& ctx) {
   if (const auto v = ctx.query("limit")) {
     const auto res = std::from_chars(v->data(), v->data() + v->size(), limit);
     if (res.ec != std::errc{} || res.ptr != v->data() + v->size() || limit == 0 || limit > 10000) {
-      throw invalid_field("limit", "must be an integer from 1 to 10000");
+      throw json::FieldError("limit", "must be an integer from 1 to 10000");
     }
   }
   return s.store.read([&](Connection& c) {
@@ -75,7 +75,7 @@ Response list_audit(Services& s, const RouteContext& ctx) {
       boost::json::object o{{"id", a.id}, {"at", a.at}, {"action", a.entry.action}, {"target", a.entry.target}};
       o["token_id"] = a.entry.token_id ? boost::json::value(*a.entry.token_id) : boost::json::value(nullptr);
       o["role"] = a.entry.role ? boost::json::value(store::role_name(*a.entry.role)) : boost::json::value(nullptr);
-      o["detail"] = parse_json_text(a.entry.detail_json);
+      o["detail"] = json::parse_json_text(a.entry.detail_json);
       items.push_back(std::move(o));
     }
     return json_response(200, boost::json::object{{"entries", std::move(items)}});

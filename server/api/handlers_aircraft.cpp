@@ -16,10 +16,6 @@ namespace {
 using store::Connection;
 using store::Id;
 
-void require_aircraft(Connection& c, Id id) {
-  if (!store::find_aircraft(c, id)) throw not_found("aircraft " + std::to_string(id) + " does not exist");
-}
-
 Response create_aircraft(Services& s, const RouteContext& ctx) {
   const AircraftInput in = read_aircraft(parse_json_body(ctx.http));
   const auto [id, mass_case_ids] = s.store.write([&](Connection& c) {
@@ -44,9 +40,7 @@ Response list_aircraft(Services& s, const RouteContext&) {
 Response get_aircraft(Services& s, const RouteContext& ctx) {
   const Id id = ctx.id("id");
   return s.store.read([&](Connection& c) {
-    const auto a = store::find_aircraft(c, id);
-    if (!a) throw not_found("aircraft " + std::to_string(id) + " does not exist");
-    boost::json::object o = to_json(*a);
+    boost::json::object o = to_json(store::require(store::find_aircraft(c, id), "aircraft", id));
     boost::json::array mcs;
     for (const auto& m : store::list_mass_cases(c, id)) mcs.push_back(to_json(m));
     boost::json::array cfgs;
@@ -65,9 +59,9 @@ Response get_aircraft(Services& s, const RouteContext& ctx) {
 Response create_mass_case(Services& s, const RouteContext& ctx) {
   const Id aircraft_id = ctx.id("id");
   const auto body = parse_json_body(ctx.http);
-  const analysis::MassCase mc = read_mass_case(FieldReader(body, ""));
+  const analysis::MassCase mc = json::read_mass_case(json::FieldReader(body, ""));
   const Id id = s.store.write([&](Connection& c) {
-    require_aircraft(c, aircraft_id);
+    store::require(store::find_aircraft(c, aircraft_id), "aircraft", aircraft_id);
     const Id mc_id = store::insert_mass_case(c, aircraft_id, mc);
     store::append_audit(c, audit_entry(ctx, "mass_case.create", "mass-cases/" + std::to_string(mc_id),
                                        {{"aircraft_id", aircraft_id}, {"name", mc.name}}));
@@ -79,16 +73,15 @@ Response create_mass_case(Services& s, const RouteContext& ctx) {
 Response get_mass_case(Services& s, const RouteContext& ctx) {
   const Id id = ctx.id("id");
   const auto mc = s.store.read([&](Connection& c) { return store::find_mass_case(c, id); });
-  if (!mc) throw not_found("mass case " + std::to_string(id) + " does not exist");
-  return json_response(200, to_json(*mc));
+  return json_response(200, to_json(store::require(mc, "mass case", id)));
 }
 
 Response put_mass_case(Services& s, const RouteContext& ctx) {
   const Id id = ctx.id("id");
   const auto body = parse_json_body(ctx.http);
-  const analysis::MassCase mc = read_mass_case(FieldReader(body, ""));
+  const analysis::MassCase mc = json::read_mass_case(json::FieldReader(body, ""));
   const auto stored = s.store.write([&](Connection& c) {
-    if (!store::update_mass_case(c, id, mc)) throw not_found("mass case " + std::to_string(id) + " does not exist");
+    store::require(store::update_mass_case(c, id, mc), "mass case", id);
     store::append_audit(c,
                         audit_entry(ctx, "mass_case.update", "mass-cases/" + std::to_string(id), {{"name", mc.name}}));
     return *store::find_mass_case(c, id);
@@ -99,31 +92,31 @@ Response put_mass_case(Services& s, const RouteContext& ctx) {
 Response delete_mass_case(Services& s, const RouteContext& ctx) {
   const Id id = ctx.id("id");
   s.store.write([&](Connection& c) {
-    if (!store::delete_mass_case(c, id)) throw not_found("mass case " + std::to_string(id) + " does not exist");
+    store::require(store::delete_mass_case(c, id), "mass case", id);
     store::append_audit(c, audit_entry(ctx, "mass_case.delete", "mass-cases/" + std::to_string(id)));
   });
   return no_content();
 }
 
-double positive(FieldReader& r, std::string_view key, double fallback) {
+double positive(json::FieldReader& r, std::string_view key, double fallback) {
   if (!r.has(key)) return fallback;
   const double v = r.number(key);
-  if (v <= 0.0) throw invalid_field(r.path_of(key), "must be positive");
+  if (v <= 0.0) throw json::FieldError(r.path_of(key), "must be positive");
   return v;
 }
 
-acquisition::Vector3 position(FieldReader& r, std::string_view key, const acquisition::Vector3& fallback) {
+acquisition::Vector3 position(json::FieldReader& r, std::string_view key, const acquisition::Vector3& fallback) {
   const auto* v = r.optional_value(key);
   if (v == nullptr) return fallback;
   const auto p = r.number_array(key, 3);
-  if (p.size() != 3) throw invalid_field(r.path_of(key), "must be [x, y, z] in metres");
+  if (p.size() != 3) throw json::FieldError(r.path_of(key), "must be [x, y, z] in metres");
   const acquisition::Vector3 out(p[0], p[1], p[2]);
-  if (out.norm() > 10.0) throw invalid_field(r.path_of(key), "is more than 10 m from the MRC");
+  if (out.norm() > 10.0) throw json::FieldError(r.path_of(key), "is more than 10 m from the MRC");
   return out;
 }
 
 // Model-scale geometry: each member given replaces the default for the aircraft.
-acquisition::ModelGeometry read_model(FieldReader r, const analysis::ReferenceGeometry& aircraft) {
+acquisition::ModelGeometry read_model(json::FieldReader r, const analysis::ReferenceGeometry& aircraft) {
   acquisition::ModelGeometry g = acquisition::default_model_geometry(aircraft);
   g.span_m = positive(r, "span_m", g.span_m);
   g.area_m2 = positive(r, "area_m2", g.area_m2);
@@ -133,7 +126,7 @@ acquisition::ModelGeometry read_model(FieldReader r, const analysis::ReferenceGe
   g.mass_kg = positive(r, "mass_kg", g.mass_kg);
   g.cg_m = position(r, "cg_m", g.cg_m);
   if (r.has("inertia_kg_m2")) {
-    FieldReader i = r.object("inertia_kg_m2");
+    json::FieldReader i = r.object("inertia_kg_m2");
     g.inertia_kg_m2(0, 0) = positive(i, "ixx", g.inertia_kg_m2(0, 0));
     g.inertia_kg_m2(1, 1) = positive(i, "iyy", g.inertia_kg_m2(1, 1));
     g.inertia_kg_m2(2, 2) = positive(i, "izz", g.inertia_kg_m2(2, 2));
@@ -141,7 +134,7 @@ acquisition::ModelGeometry read_model(FieldReader r, const analysis::ReferenceGe
     i.finish();
     const double ixx = g.inertia_kg_m2(0, 0), iyy = g.inertia_kg_m2(1, 1), izz = g.inertia_kg_m2(2, 2);
     if (ixx + iyy < izz || iyy + izz < ixx || ixx + izz < iyy) {
-      throw invalid_field("model.inertia_kg_m2", "violates the triangle inequality of a rigid body");
+      throw json::FieldError("model.inertia_kg_m2", "violates the triangle inequality of a rigid body");
     }
   }
   r.finish();
@@ -156,13 +149,12 @@ Response create_configuration(Services& s, const RouteContext& ctx) {
   if (model) rest.as_object().erase("model");
   const ConfigurationInput in = read_configuration(rest);
   const Id id = s.store.write([&](Connection& c) {
-    const auto aircraft = store::find_aircraft(c, aircraft_id);
-    if (!aircraft) throw not_found("aircraft " + std::to_string(aircraft_id) + " does not exist");
+    const auto aircraft = store::require(store::find_aircraft(c, aircraft_id), "aircraft", aircraft_id);
     std::optional<std::string> model_json;
     if (model) {
       const boost::json::value wrapped{{"model", *model}};
-      FieldReader top(wrapped, "");
-      model_json = boost::json::serialize(acquisition::to_json(read_model(top.object("model"), aircraft->reference)));
+      json::FieldReader top(wrapped, "");
+      model_json = boost::json::serialize(acquisition::to_json(read_model(top.object("model"), aircraft.reference)));
     }
     if (const auto existing = store::find_configuration_by_name(c, aircraft_id, in.name)) {
       throw conflict("aircraft " + std::to_string(aircraft_id) + " already has a configuration named '" + in.name + "'",
@@ -179,14 +171,13 @@ Response create_configuration(Services& s, const RouteContext& ctx) {
 Response get_configuration(Services& s, const RouteContext& ctx) {
   const Id id = ctx.id("id");
   return s.store.read([&](Connection& c) {
-    const auto cfg = store::find_configuration(c, id);
-    if (!cfg) throw not_found("configuration " + std::to_string(id) + " does not exist");
-    boost::json::object o = to_json(*cfg);
-    const auto aircraft = store::find_aircraft(c, cfg->aircraft_id);
-    o["model"] = acquisition::to_json(runs::model_geometry_of(cfg->model_json, aircraft->reference));
-    o["model_is_default"] = !cfg->model_json.has_value();
+    const auto cfg = store::require(store::find_configuration(c, id), "configuration", id);
+    boost::json::object o = to_json(cfg);
+    const auto aircraft = store::find_aircraft(c, cfg.aircraft_id);
+    o["model"] = acquisition::to_json(runs::model_geometry_of(cfg.model_json, aircraft->reference));
+    o["model_is_default"] = !cfg.model_json.has_value();
     boost::json::array datasets;
-    for (const auto& d : store::list_datasets(c, cfg->aircraft_id)) {
+    for (const auto& d : store::list_datasets(c, cfg.aircraft_id)) {
       if (d.configuration_id == id) datasets.push_back(to_json(d));
     }
     o["datasets"] = std::move(datasets);

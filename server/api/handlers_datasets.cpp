@@ -17,7 +17,7 @@ std::optional<Id> optional_id_query(const RouteContext& ctx, std::string_view na
   Id id = 0;
   const auto res = std::from_chars(v->data(), v->data() + v->size(), id);
   if (res.ec != std::errc{} || res.ptr != v->data() + v->size() || id <= 0) {
-    throw invalid_field(std::string(name), "must be a positive integer id");
+    throw json::FieldError(std::string(name), "must be a positive integer id");
   }
   return id;
 }
@@ -31,15 +31,11 @@ Response list_datasets(Services& s, const RouteContext& ctx) {
   });
 }
 
-store::DatasetRecord require_dataset(Connection& c, Id id) {
-  auto d = store::find_dataset(c, id);
-  if (!d) throw not_found("dataset " + std::to_string(id) + " does not exist");
-  return *d;
-}
-
 Response get_dataset(Services& s, const RouteContext& ctx) {
   const Id id = ctx.id("id");
-  return s.store.read([&](Connection& c) { return json_response(200, to_json(require_dataset(c, id))); });
+  return s.store.read([&](Connection& c) {
+    return json_response(200, to_json(store::require(store::find_dataset(c, id), "dataset", id)));
+  });
 }
 
 }  // namespace

@@ -5,8 +5,8 @@
 #include <cmath>
 #include <memory>
 
-#include "analysis/coefficient_table.hpp"
-#include "analysis/number_text.hpp"
+#include "analysis/aircraft/coefficient_table.hpp"
+#include "analysis/text/number_text.hpp"
 #include "server/api/buildup_export.hpp"
 #include "server/api/handler_support.hpp"
 #include "server/api/services.hpp"
@@ -25,7 +25,8 @@ std::optional<double> control_query(const RouteContext& ctx, std::string_view na
   if (!v) return std::nullopt;
   const auto d = analysis::parse_double(*v);
   if (!d || !std::isfinite(*d) || std::abs(*d) > 90.0) {
-    throw invalid_field(std::string(name), "must be a deflection in degrees within ±90, not '" + std::string(*v) + "'");
+    throw json::FieldError(std::string(name),
+                           "must be a deflection in degrees within ±90, not '" + std::string(*v) + "'");
   }
   return d;
 }
@@ -41,8 +42,8 @@ std::vector<Id> configurations_query(const RouteContext& ctx) {
     Id id = 0;
     const auto res = std::from_chars(item.data(), item.data() + item.size(), id);
     if (res.ec != std::errc{} || res.ptr != item.data() + item.size() || id <= 0) {
-      throw invalid_field("configurations[" + std::to_string(i) + "]",
-                          "must be a configuration id, not '" + std::string(item) + "'");
+      throw json::FieldError("configurations[" + std::to_string(i) + "]",
+                             "must be a configuration id, not '" + std::string(item) + "'");
     }
     ids.push_back(id);
     if (comma == std::string_view::npos) break;
@@ -54,7 +55,7 @@ std::vector<Id> configurations_query(const RouteContext& ctx) {
 Response get_buildup(Services& s, const RouteContext& ctx) {
   const Id aircraft_id = ctx.id("id");
   const std::string format(ctx.query("format").value_or("csv"));
-  if (format != "json" && format != "csv") throw invalid_field("format", "must be csv or json");
+  if (format != "json" && format != "csv") throw json::FieldError("format", "must be csv or json");
   store::BuildupFilter filter;
   filter.aircraft_id = aircraft_id;
   filter.de_deg = control_query(ctx, "de_deg");
@@ -67,9 +68,7 @@ Response get_buildup(Services& s, const RouteContext& ctx) {
   conn->exec("BEGIN");
   BuildupExportSetup setup;
   setup.format = format == "csv" ? ExportFormat::csv : ExportFormat::json;
-  const auto aircraft = store::find_aircraft(*conn, aircraft_id);
-  if (!aircraft) throw not_found("aircraft " + std::to_string(aircraft_id) + " does not exist");
-  setup.aircraft = *aircraft;
+  setup.aircraft = store::require(store::find_aircraft(*conn, aircraft_id), "aircraft", aircraft_id);
   const auto all = store::list_configurations(*conn, aircraft_id);
   if (filter.configurations.empty()) {
     setup.configurations = all;
@@ -78,7 +77,7 @@ Response get_buildup(Services& s, const RouteContext& ctx) {
       const Id id = filter.configurations[i];
       const auto it = std::find_if(all.begin(), all.end(), [id](const auto& c) { return c.id == id; });
       if (it == all.end()) {
-        throw invalid_field(
+        throw json::FieldError(
             "configurations[" + std::to_string(i) + "]",
             "configuration " + std::to_string(id) + " is not one of aircraft " + std::to_string(aircraft_id));
       }
@@ -112,7 +111,7 @@ class DatasetExport {
                ", exported by rotaryd; body axes about the MRC\n";
         analysis::append_table_header(out, with_u_);
       } else {
-        out += "{\"dataset\":" + to_json_text(to_json(dataset_)) + ",\"points\":[";
+        out += "{\"dataset\":" + json::to_json_text(to_json(dataset_)) + ",\"points\":[";
       }
     }
     const std::size_t limit = out.size() + 64 * 1024;
@@ -127,7 +126,7 @@ class DatasetExport {
         analysis::append_table_row(out, dataset_.configuration_name, point_.point, with_u_);
       } else {
         if (written_ > 0) out += ',';
-        out += to_json_text(to_json(point_));
+        out += json::to_json_text(to_json(point_));
       }
       ++written_;
     }
@@ -147,15 +146,14 @@ class DatasetExport {
 Response get_points(Services& s, const RouteContext& ctx) {
   const Id id = ctx.id("id");
   const std::string format(ctx.query("format").value_or("json"));
-  if (format != "json" && format != "csv") throw invalid_field("format", "must be json or csv");
+  if (format != "json" && format != "csv") throw json::FieldError("format", "must be json or csv");
   auto conn = s.store.open_reader();
   conn->exec("BEGIN");  // the header and every point from one snapshot
-  const auto d = store::find_dataset(*conn, id);
-  if (!d) throw not_found("dataset " + std::to_string(id) + " does not exist");
+  const auto d = store::require(store::find_dataset(*conn, id), "dataset", id);
   const bool csv = format == "csv";
   const bool with_u = csv && store::dataset_has_uncertainty(*conn, id);
   auto exporter =
-      std::make_shared<DatasetExport>(*d, csv, with_u, std::make_unique<store::PointCursor>(std::move(conn), id));
+      std::make_shared<DatasetExport>(d, csv, with_u, std::make_unique<store::PointCursor>(std::move(conn), id));
   Response r;
   r.content_type = csv ? "text/csv; charset=utf-8" : "application/json";
   r.stream = [exporter](std::string& out) { return exporter->next(out); };

@@ -2,7 +2,7 @@
 // (configuration, control setting).
 #include <map>
 
-#include "analysis/coefficient_table.hpp"
+#include "analysis/aircraft/coefficient_table.hpp"
 #include "server/api/handler_support.hpp"
 #include "server/runs/prediction_service.hpp"
 #include "server/store/aircraft_repository.hpp"
@@ -50,7 +50,7 @@ Response import_table(Services& s, const RouteContext& ctx) {
   require_content_type(ctx.http, "text/csv");
   const std::string config_param(ctx.query("config").value_or(""));
   const std::string label(ctx.query("label").value_or(""));
-  if (config_param.size() > 100) throw invalid_field("config", "is longer than 100 characters");
+  if (config_param.size() > 100) throw json::FieldError("config", "is longer than 100 characters");
 
   analysis::CoefficientTable table;
   try {
@@ -61,8 +61,8 @@ Response import_table(Services& s, const RouteContext& ctx) {
   if (config_param.empty()) {
     for (const auto& row : table.rows) {
       if (row.config.empty()) {
-        throw invalid_field("config",
-                            "give ?config=NAME or a config column (line " + std::to_string(row.line) + " has none)");
+        throw json::FieldError("config",
+                               "give ?config=NAME or a config column (line " + std::to_string(row.line) + " has none)");
       }
     }
   }
@@ -75,9 +75,7 @@ Response import_table(Services& s, const RouteContext& ctx) {
     boost::json::array datasets;
   };
   const Outcome out = s.store.write([&](Connection& c) {
-    if (!store::find_aircraft(c, aircraft_id)) {
-      throw not_found("aircraft " + std::to_string(aircraft_id) + " does not exist");
-    }
+    store::require(store::find_aircraft(c, aircraft_id), "aircraft", aircraft_id);
     Outcome o;
     const Id import_id =
         store::insert_import(c, aircraft_id, label, static_cast<std::int64_t>(table.rows.size()),
@@ -102,7 +100,7 @@ Response import_table(Services& s, const RouteContext& ctx) {
       store::insert_points(c, dataset_id, points);
       o.datasets.push_back({{"id", dataset_id},
                             {"configuration_id", it->second},
-                            {"controls", to_json(g.controls)},
+                            {"controls", json::to_json(g.controls)},
                             {"points", g.points.size()}});
     }
     o.first_configuration = config_ids.at(groups.front().config);

@@ -2,8 +2,8 @@
 // osc_*_rate_increment.csv, see analysis/oscillation_table.hpp), checked in full
 // before anything is stored, then named in a simulation's "aero" to add dynamic
 // derivatives to aerodynamics built from stored datasets.
-#include "analysis/csv_reader.hpp"
-#include "analysis/oscillation_table.hpp"
+#include "analysis/aero/oscillation_table.hpp"
+#include "analysis/text/csv_reader.hpp"
 #include "server/api/handler_support.hpp"
 #include "server/store/aircraft_repository.hpp"
 #include "server/store/oscillation_repository.hpp"
@@ -65,16 +65,14 @@ Response import(Services& s, const RouteContext& ctx) {
   store::OscillationTableRecord rec;
   rec.aircraft_id = aircraft_id;
   rec.name = std::string(ctx.query("name").value_or(default_name(table.rate)));
-  if (rec.name.empty() || rec.name.size() > 100) throw invalid_field("name", "must be 1 to 100 characters");
+  if (rec.name.empty() || rec.name.size() > 100) throw json::FieldError("name", "must be 1 to 100 characters");
   rec.rate = table.rate_name;
   for (const auto& o : table.output_names) rec.outputs += (rec.outputs.empty() ? "" : ",") + o;
   rec.alpha_count = static_cast<std::int64_t>(table.term.table.axis(0).size());
   rec.rate_count = static_cast<std::int64_t>(table.term.table.axis(1).size());
   if (ctx.principal) rec.token_id = ctx.principal->token_id;
   const Id id = s.store.write([&](Connection& c) {
-    if (!store::find_aircraft(c, aircraft_id)) {
-      throw not_found("aircraft " + std::to_string(aircraft_id) + " does not exist");
-    }
+    store::require(store::find_aircraft(c, aircraft_id), "aircraft", aircraft_id);
     if (const auto existing = store::find_oscillation_table_by_name(c, aircraft_id, rec.name)) {
       throw conflict("aircraft " + std::to_string(aircraft_id) + " already has an oscillation table named '" +
                          rec.name + "' (give ?name=)",
@@ -93,9 +91,7 @@ Response import(Services& s, const RouteContext& ctx) {
 Response list(Services& s, const RouteContext& ctx) {
   const Id aircraft_id = ctx.id("id");
   return s.store.read([&](Connection& c) {
-    if (!store::find_aircraft(c, aircraft_id)) {
-      throw not_found("aircraft " + std::to_string(aircraft_id) + " does not exist");
-    }
+    store::require(store::find_aircraft(c, aircraft_id), "aircraft", aircraft_id);
     boost::json::array items;
     for (const auto& t : store::list_oscillation_tables(c, aircraft_id)) items.push_back(to_json(t));
     return json_response(200, boost::json::object{{"oscillation_tables", std::move(items)}});
@@ -105,11 +101,10 @@ Response list(Services& s, const RouteContext& ctx) {
 Response show(Services& s, const RouteContext& ctx) {
   const Id id = ctx.id("id");
   const std::string format(ctx.query("format").value_or("json"));
-  if (format != "json" && format != "csv") throw invalid_field("format", "must be json or csv");
+  if (format != "json" && format != "csv") throw json::FieldError("format", "must be json or csv");
   return s.store.read([&](Connection& c) {
-    const auto rec = store::find_oscillation_table(c, id);
-    if (!rec) throw not_found("oscillation table " + std::to_string(id) + " does not exist");
-    if (format == "json") return json_response(200, to_json(*rec));
+    const auto rec = store::require(store::find_oscillation_table(c, id), "oscillation table", id);
+    if (format == "json") return json_response(200, to_json(rec));
     Response r;
     r.content_type = "text/csv; charset=utf-8";
     r.body = store::oscillation_table_csv(c, id).value_or("");

@@ -31,16 +31,16 @@ runs::RunManager& run_manager(Services& s) {
   return *s.runs;
 }
 
-std::vector<double> read_axis(FieldReader& m, std::string_view key, double lo, double hi) {
+std::vector<double> read_axis(json::FieldReader& m, std::string_view key, double lo, double hi) {
   auto v = m.number_array(key, 1000);
   for (std::size_t i = 0; i < v.size(); ++i) {
     if (v[i] < lo || v[i] > hi) {
-      throw invalid_field(m.path_of(key) + "[" + std::to_string(i) + "]",
-                          "must be within [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+      throw json::FieldError(m.path_of(key) + "[" + std::to_string(i) + "]",
+                             "must be within [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
     }
   }
   std::set<double> distinct(v.begin(), v.end());
-  if (distinct.size() != v.size()) throw invalid_field(m.path_of(key), "repeats a value");
+  if (distinct.size() != v.size()) throw json::FieldError(m.path_of(key), "repeats a value");
   return v;
 }
 
@@ -51,47 +51,47 @@ bool valid_rig_id(const std::string& id) {
 }
 
 template <class T>
-T ranged(FieldReader& r, std::string_view key, T fallback, double lo, double hi) {
+T ranged(json::FieldReader& r, std::string_view key, T fallback, double lo, double hi) {
   if (!r.has(key)) return fallback;
   const double v = std::is_integral_v<T> ? static_cast<double>(r.integer(key)) : r.number(key);
   if (v < lo || v > hi) {
-    throw invalid_field(r.path_of(key), "must be within [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+    throw json::FieldError(r.path_of(key), "must be within [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
   }
   return static_cast<T>(v);
 }
 
 acq::RunSpec read_run_spec(const boost::json::value& body) {
-  FieldReader r(body, "");
+  json::FieldReader r(body, "");
   acq::RunSpec s;
   s.configuration_id = r.integer("configuration_id");
   const auto kind = r.optional_string("kind").value_or("wind_on");
-  if (kind != "wind_on" && kind != "tare") throw invalid_field("kind", "must be \"wind_on\" or \"tare\"");
+  if (kind != "wind_on" && kind != "tare") throw json::FieldError("kind", "must be \"wind_on\" or \"tare\"");
   s.kind = kind == "tare" ? acq::PointKind::tare : acq::PointKind::wind_on;
-  if (r.has("controls")) s.controls = read_controls(r.object("controls"));
-  FieldReader m = r.object("matrix");
+  if (r.has("controls")) s.controls = json::read_controls(r.object("controls"));
+  json::FieldReader m = r.object("matrix");
   s.alpha_deg = read_axis(m, "alpha_deg", -90.0, 90.0);
   s.beta_deg = read_axis(m, "beta_deg", -45.0, 45.0);
   s.omega_b_2v = read_axis(m, "omega_b_2v", -1.0, 1.0);
   m.finish();
   if (s.alpha_deg.size() * s.beta_deg.size() * s.omega_b_2v.size() > max_matrix_points) {
-    throw invalid_field("matrix", "has more than " + std::to_string(max_matrix_points) + " points");
+    throw json::FieldError("matrix", "has more than " + std::to_string(max_matrix_points) + " points");
   }
   s.revolutions = ranged<std::uint32_t>(r, "revolutions", 10, 1, 1000);
   s.sample_rate_hz = ranged<double>(r, "sample_rate_hz", 1000.0, 10.0, 50'000.0);
   if (r.has("tunnel")) {
-    FieldReader t = r.object("tunnel");
+    json::FieldReader t = r.object("tunnel");
     s.velocity_m_s = ranged<double>(t, "velocity_m_s", 25.0, 1.0, 100.0);
     t.finish();
   }
   const auto source = r.optional_string("source").value_or("simulated");
   if (source != "simulated" && source != "external")
-    throw invalid_field("source", "must be \"simulated\" or \"external\"");
+    throw json::FieldError("source", "must be \"simulated\" or \"external\"");
   s.external = source == "external";
   s.rig = r.optional_string("rig").value_or("sim-1");
-  if (!valid_rig_id(s.rig)) throw invalid_field("rig", "must be 1 to 64 letters, digits, '-', '_' or '.'");
+  if (!valid_rig_id(s.rig)) throw json::FieldError("rig", "must be 1 to 64 letters, digits, '-', '_' or '.'");
   s.seed = static_cast<std::uint64_t>(ranged<std::int64_t>(r, "seed", 1, 0, 9.0e15));
   if (r.has("truth")) {
-    FieldReader t = r.object("truth");
+    json::FieldReader t = r.object("truth");
     if (t.has("dataset_id")) {
       s.truth.kind = acq::TruthSpec::Kind::dataset;
       s.truth.dataset_id = t.integer("dataset_id");
@@ -102,13 +102,13 @@ acq::RunSpec read_run_spec(const boost::json::value& body) {
       } else if (s.truth.model == "trainer") {
         s.truth.kind = acq::TruthSpec::Kind::analytic;
       } else {
-        throw invalid_field("truth.model", "must be \"gtm-t2\" or \"trainer\"");
+        throw json::FieldError("truth.model", "must be \"gtm-t2\" or \"trainer\"");
       }
     }
     t.finish();
   }
   const auto pace = r.optional_string("pace").value_or("realtime");
-  if (pace != "realtime" && pace != "fast") throw invalid_field("pace", "must be \"realtime\" or \"fast\"");
+  if (pace != "realtime" && pace != "fast") throw json::FieldError("pace", "must be \"realtime\" or \"fast\"");
   s.fast = pace == "fast";
   r.finish();
   return s;
@@ -120,7 +120,8 @@ Response start_run(Services& s, const RouteContext& ctx) {
   if (spec.truth.kind == acq::TruthSpec::Kind::dataset && spec.kind == acq::PointKind::wind_on) {
     const auto points = s.store.read([&](Connection& c) {
       if (!store::find_dataset(c, spec.truth.dataset_id)) {
-        throw invalid_field("truth.dataset_id", "dataset " + std::to_string(spec.truth.dataset_id) + " does not exist");
+        throw json::FieldError("truth.dataset_id",
+                               "dataset " + std::to_string(spec.truth.dataset_id) + " does not exist");
       }
       return store::list_points(c, spec.truth.dataset_id);
     });
@@ -129,32 +130,38 @@ Response start_run(Services& s, const RouteContext& ctx) {
     try {
       (void)acq::grid_truth(tp);
     } catch (const std::invalid_argument& e) {
-      throw invalid_field("truth.dataset_id", e.what());
+      throw json::FieldError("truth.dataset_id", e.what());
     }
   }
   const auto record = s.store.write([&](Connection& c) {
     if (!store::find_configuration(c, spec.configuration_id)) {
-      throw invalid_field("configuration_id",
-                          "configuration " + std::to_string(spec.configuration_id) + " does not exist");
+      throw json::FieldError("configuration_id",
+                             "configuration " + std::to_string(spec.configuration_id) + " does not exist");
     }
     const Id id =
         runs::insert_queued_run(c, spec, ctx.principal ? std::optional(ctx.principal->token_id) : std::nullopt);
     store::append_audit(c, audit_entry(ctx, "run.start", "runs/" + std::to_string(id),
                                        {{"configuration_id", spec.configuration_id},
-                                        {"kind", spec.kind == acq::PointKind::tare ? "tare" : "wind_on"},
+                                        {"kind", store::name(runs::run_kind_of(spec))},
                                         {"rig", spec.rig}}));
     return *store::find_run(c, id);
   });
   manager.publish_run(record);
   manager.queued(record.rig);
-  Response r = json_response(202, boost::json::object{{"id", record.id}, {"state", record.state}});
+  Response r = json_response(202, boost::json::object{{"id", record.id}, {"state", store::name(record.state)}});
   r.with_header("location", "/api/v1/runs/" + std::to_string(record.id));
   return r;
 }
 
 Response list_runs(Services& s, const RouteContext& ctx) {
-  std::optional<std::string> state;
-  if (auto q = ctx.query("state")) state = std::string(*q);
+  std::optional<store::RunState> state;
+  if (auto q = ctx.query("state")) {
+    state = store::run_state_from_name(*q);
+    if (!state) {
+      throw bad_request("state must be queued, running, completed, aborted, interrupted or failed, not '" +
+                        std::string(*q) + "'");
+    }
+  }
   std::int64_t limit = 200;
   if (auto q = ctx.query("limit")) {
     try {
@@ -171,19 +178,13 @@ Response list_runs(Services& s, const RouteContext& ctx) {
   });
 }
 
-store::RunRecord require_run(Connection& c, Id id) {
-  auto r = store::find_run(c, id);
-  if (!r) throw not_found("run " + std::to_string(id) + " does not exist");
-  return *r;
-}
-
 Response get_run(Services& s, const RouteContext& ctx) {
   const Id id = ctx.id("id");
   // Read before the run: every event after this id happened after the state below
   // was read, so a client that follows /events?since=events_after misses nothing.
   const std::uint64_t events_after = s.events != nullptr ? s.events->published() : 0;
   boost::json::object o = s.store.read([&](Connection& c) {
-    const auto r = require_run(c, id);
+    const auto r = store::require(store::find_run(c, id), "run", id);
     boost::json::object out = runs::to_json(r);
     out["spec"] = boost::json::parse(r.spec_json);
     if (r.token_id) {
@@ -208,7 +209,7 @@ Response get_run(Services& s, const RouteContext& ctx) {
 Response list_run_points(Services& s, const RouteContext& ctx) {
   const Id id = ctx.id("id");
   return s.store.read([&](Connection& c) {
-    (void)require_run(c, id);
+    store::require(store::find_run(c, id), "run", id);
     boost::json::array items;
     for (const auto& p : store::list_run_points(c, id)) items.push_back(runs::to_json(p));
     return json_response(200, boost::json::object{{"run_id", id}, {"points", std::move(items)}});
@@ -223,8 +224,6 @@ Response run_action(Services& s, const RouteContext& ctx, F&& action) {
     return action(manager, id);
   } catch (const runs::RunStateError& e) {
     throw conflict(e.what());
-  } catch (const std::out_of_range& e) {
-    throw not_found(e.what());
   }
 }
 
@@ -266,22 +265,22 @@ Response list_rigs(Services& s, const RouteContext&) {
   });
 }
 
-acq::Matrix6 read_matrix6(FieldReader& r, std::string_view key) {
+acq::Matrix6 read_matrix6(json::FieldReader& r, std::string_view key) {
   const auto* v = r.optional_value(key);
   if (v == nullptr || !v->is_array() || v->get_array().size() != 6) {
-    throw invalid_field(r.path_of(key), "must be six rows of six numbers");
+    throw json::FieldError(r.path_of(key), "must be six rows of six numbers");
   }
   acq::Matrix6 m;
   for (std::size_t i = 0; i < 6; ++i) {
     const auto& row = v->get_array()[i];
     if (!row.is_array() || row.get_array().size() != 6) {
-      throw invalid_field(r.path_of(key) + "[" + std::to_string(i) + "]", "must be a row of six numbers");
+      throw json::FieldError(r.path_of(key) + "[" + std::to_string(i) + "]", "must be a row of six numbers");
     }
     for (std::size_t j = 0; j < 6; ++j) {
       const auto& e = row.get_array()[j];
       if (!e.is_number() || !std::isfinite(e.to_number<double>())) {
-        throw invalid_field(r.path_of(key) + "[" + std::to_string(i) + "][" + std::to_string(j) + "]",
-                            "must be a finite number");
+        throw json::FieldError(r.path_of(key) + "[" + std::to_string(i) + "][" + std::to_string(j) + "]",
+                               "must be a finite number");
       }
       m(static_cast<int>(i), static_cast<int>(j)) = e.to_number<double>();
     }
@@ -293,7 +292,7 @@ Response put_rig_calibration(Services& s, const RouteContext& ctx) {
   const std::string& rig = ctx.param("id");
   if (!valid_rig_id(rig)) throw not_found("no rig '" + rig + "'");
   const auto body = parse_json_body(ctx.http);
-  FieldReader r(body, "");
+  json::FieldReader r(body, "");
   acq::BalanceCalibration cal;
   cal.interactions = read_matrix6(r, "interactions");
   cal.second_order = r.has("second_order") ? read_matrix6(r, "second_order") : acq::Matrix6::Zero();
@@ -304,7 +303,7 @@ Response put_rig_calibration(Services& s, const RouteContext& ctx) {
   const Eigen::JacobiSVD<acq::Matrix6> svd(cal.interactions);
   const double cond = svd.singularValues()(0) / svd.singularValues()(5);
   if (!std::isfinite(cond) || cond > 1e8) {
-    throw invalid_field("interactions", "is singular or nearly so (condition number " + std::to_string(cond) + ")");
+    throw json::FieldError("interactions", "is singular or nearly so (condition number " + std::to_string(cond) + ")");
   }
   const std::string json = boost::json::serialize(acq::to_json(cal));
   const auto rec = s.store.write([&](Connection& c) {

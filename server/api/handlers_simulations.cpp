@@ -4,13 +4,15 @@
 
 #include <memory>
 
-#include "server/api/card_json.hpp"
 #include "server/api/handler_support.hpp"
 #include "server/api/json_input.hpp"
 #include "server/api/services.hpp"
-#include "server/api/simulation_request.hpp"
 #include "server/json/json_text.hpp"
+#include "server/simulations/card_json.hpp"
 #include "server/simulations/history_codec.hpp"
+#include "server/simulations/simulation_request.hpp"
+#include "server/simulations/simulation_service.hpp"
+#include "server/store/require.hpp"
 #include "server/store/simulation_repository.hpp"
 #include "server/store/store.hpp"
 
@@ -29,7 +31,7 @@ simulations::SimulationService& service(Services& s) {
 boost::json::object to_json(const store::SimulationRecord& r, bool with_request) {
   boost::json::object o{{"id", r.id},
                         {"aircraft_id", r.aircraft_id},
-                        {"state", r.state},
+                        {"state", store::name(r.state)},
                         {"rows", r.history_rows},
                         {"created_at", r.created_at},
                         {"started_at", r.started_at ? boost::json::value(*r.started_at) : nullptr},
@@ -40,17 +42,11 @@ boost::json::object to_json(const store::SimulationRecord& r, bool with_request)
   return o;
 }
 
-store::SimulationRecord require(store::Connection& c, Id id) {
-  auto r = store::find_simulation(c, id);
-  if (!r) throw not_found("simulation " + std::to_string(id) + " does not exist");
-  return *r;
-}
-
 Response submit(Services& s, const RouteContext& ctx) {
   auto& sims = service(s);
   const auto body = parse_json_body(ctx.http);
-  auto prepared = s.store.read([&](store::Connection& c) { return prepare_simulation(c, body); });
-  const std::string text = to_json_text(body);
+  auto prepared = s.store.read([&](store::Connection& c) { return simulations::prepare_simulation(c, body); });
+  const std::string text = json::to_json_text(body);
   Id id = 0;
   try {
     id = sims.submit(std::move(prepared), text,
@@ -71,7 +67,7 @@ Response list(Services& s, const RouteContext& ctx) {
     } catch (const std::exception&) {
       limit = 0;
     }
-    if (limit < 1 || limit > 1000) throw invalid_field("limit", "must be from 1 to 1000");
+    if (limit < 1 || limit > 1000) throw json::FieldError("limit", "must be from 1 to 1000");
   }
   return s.store.read([&](store::Connection& c) {
     boost::json::array items;
@@ -82,18 +78,22 @@ Response list(Services& s, const RouteContext& ctx) {
 
 Response show(Services& s, const RouteContext& ctx) {
   const Id id = ctx.id("id");
-  return s.store.read([&](store::Connection& c) { return json_response(200, to_json(require(c, id), true)); });
+  return s.store.read([&](store::Connection& c) {
+    return json_response(200, to_json(store::require(store::find_simulation(c, id), "simulation", id), true));
+  });
 }
 
 // The completed simulation's rows; 409 while it is not.
 std::vector<simulations::HistoryRow> completed_rows(Services& s, Id id, store::SimulationRecord& rec) {
   std::vector<std::uint8_t> bytes;
   s.store.read([&](store::Connection& c) {
-    rec = require(c, id);
-    if (rec.state == "completed") bytes = store::simulation_history(c, id);
+    rec = store::require(store::find_simulation(c, id), "simulation", id);
+    if (rec.state == store::SimulationState::completed) bytes = store::simulation_history(c, id);
   });
-  if (rec.state != "completed") {
-    throw conflict("simulation " + std::to_string(id) + " is " + rec.state + ", not completed", {{"state", rec.state}});
+  if (rec.state != store::SimulationState::completed) {
+    const auto state = store::name(rec.state);
+    throw conflict("simulation " + std::to_string(id) + " is " + std::string(state) + ", not completed",
+                   {{"state", state}});
   }
   return simulations::unpack_history(bytes, rec.history_rows);
 }
@@ -101,7 +101,7 @@ std::vector<simulations::HistoryRow> completed_rows(Services& s, Id id, store::S
 Response history(Services& s, const RouteContext& ctx) {
   const Id id = ctx.id("id");
   const std::string format(ctx.query("format").value_or("json"));
-  if (format != "json" && format != "csv") throw invalid_field("format", "must be json or csv");
+  if (format != "json" && format != "csv") throw json::FieldError("format", "must be json or csv");
   store::SimulationRecord rec;
   auto writer = std::make_shared<simulations::HistoryWriter>(completed_rows(s, id, rec), format == "csv");
   Response r;
@@ -116,7 +116,7 @@ Response history(Services& s, const RouteContext& ctx) {
 Response card(Services& s, const RouteContext& ctx) {
   const Id id = ctx.id("id");
   const auto body = parse_json_body(ctx.http);
-  const analysis::TestCard test_card = read_test_card(body);
+  const analysis::TestCard test_card = simulations::read_test_card(body);
   store::SimulationRecord rec;
   const auto rows = completed_rows(s, id, rec);
   if (rows.size() < 2) throw conflict("simulation " + std::to_string(id) + " has too short a history to measure");
@@ -126,7 +126,7 @@ Response card(Services& s, const RouteContext& ctx) {
     recovery_at = t->to_number<double>();
   }
   const auto metrics = simulations::metrics_of(rows, recovery_at);
-  auto out = api::to_json(analysis::evaluate_card(test_card, metrics));
+  auto out = simulations::to_json(analysis::evaluate_card(test_card, metrics));
   out["simulation_id"] = id;
   return json_response(200, out);
 }

@@ -2,46 +2,15 @@
 
 #include "server/runs/run_json.hpp"
 
+#include "server/json/analysis_json.hpp"
 #include "server/json/json_text.hpp"
 
 #include <algorithm>
 
-#include "analysis/validation.hpp"
-#include "server/api/problem.hpp"
-
 namespace rotary::api {
-namespace {
-
-void raise(const std::string& prefix, const std::optional<analysis::FieldProblem>& problem) {
-  if (problem) throw invalid_field(prefix.empty() ? problem->field : prefix + "." + problem->field, problem->message);
-}
-
-std::string check_name(FieldReader& r, std::string_view key, std::size_t max_len) {
-  std::string name = r.string(key);
-  if (name.size() > max_len) {
-    throw invalid_field(r.path_of(key), "is longer than " + std::to_string(max_len) + " characters");
-  }
-  if (std::any_of(name.begin(), name.end(), [](unsigned char c) { return c < 0x20; })) {
-    throw invalid_field(r.path_of(key), "contains control characters");
-  }
-  return name;
-}
-
-}  // namespace
-
-boost::json::object to_json(const analysis::ReferenceGeometry& ref) {
-  return {{"span_m", ref.span_m},
-          {"area_m2", ref.area_m2},
-          {"chord_m", ref.chord_m},
-          {"mrc_x_frac_chord", ref.mrc_x_frac_chord}};
-}
-
-boost::json::object to_json(const analysis::ControlSetting& c) {
-  return {{"de_deg", c.de_deg}, {"da_deg", c.da_deg}, {"dr_deg", c.dr_deg}};
-}
 
 boost::json::object to_json(const store::AircraftRecord& a) {
-  return {{"id", a.id}, {"name", a.name}, {"reference", to_json(a.reference)}, {"created_at", a.created_at}};
+  return {{"id", a.id}, {"name", a.name}, {"reference", json::to_json(a.reference)}, {"created_at", a.created_at}};
 }
 
 boost::json::object to_json(const store::MassCaseRecord& r) {
@@ -74,7 +43,7 @@ boost::json::object to_json(const store::DatasetRecord& d) {
           {"configuration_id", d.configuration_id},
           {"configuration", d.configuration_name},
           {"aircraft_id", d.aircraft_id},
-          {"controls", to_json(d.controls)},
+          {"controls", json::to_json(d.controls)},
           {"source", d.source},
           {"created_at", d.created_at},
           {"points", d.point_count}};
@@ -108,52 +77,17 @@ boost::json::object to_json(const store::TokenRecord& t) {
   return o;
 }
 
-analysis::ReferenceGeometry read_reference(FieldReader r) {
-  analysis::ReferenceGeometry ref;
-  ref.span_m = r.number("span_m");
-  ref.area_m2 = r.number("area_m2");
-  ref.chord_m = r.number("chord_m");
-  ref.mrc_x_frac_chord = r.number("mrc_x_frac_chord");
-  r.finish();
-  raise(r.path(), analysis::check_reference(ref));
-  return ref;
-}
-
-analysis::MassCase read_mass_case(FieldReader r) {
-  analysis::MassCase m;
-  m.name = check_name(r, "name", 200);
-  m.mass_kg = r.number("mass_kg");
-  m.ixx_kg_m2 = r.number("ixx_kg_m2");
-  m.iyy_kg_m2 = r.number("iyy_kg_m2");
-  m.izz_kg_m2 = r.number("izz_kg_m2");
-  m.ixz_kg_m2 = r.optional_number("ixz_kg_m2").value_or(0.0);
-  m.cg_x_frac_chord = r.number("cg_x_frac_chord");
-  m.altitude_m = r.number("altitude_m");
-  r.finish();
-  raise(r.path(), analysis::check_mass_case(m));
-  return m;
-}
-
-analysis::ControlSetting read_controls(FieldReader r) {
-  analysis::ControlSetting c;
-  c.de_deg = r.optional_number("de_deg").value_or(0.0);
-  c.da_deg = r.optional_number("da_deg").value_or(0.0);
-  c.dr_deg = r.optional_number("dr_deg").value_or(0.0);
-  r.finish();
-  raise(r.path(), analysis::check_controls(c));
-  return c;
-}
-
 AircraftInput read_aircraft(const boost::json::value& body) {
-  FieldReader r(body, "");
+  json::FieldReader r(body, "");
   AircraftInput in;
-  in.name = check_name(r, "name", 200);
-  in.reference = read_reference(r.object("reference"));
+  in.name = json::read_name(r, "name", 200);
+  in.reference = json::read_reference(r.object("reference"));
   if (const auto* mcs = r.optional_value("mass_cases"); mcs != nullptr && !mcs->is_null()) {
     const auto* arr = mcs->if_array();
-    if (arr == nullptr) throw invalid_field("mass_cases", "must be an array");
+    if (arr == nullptr) throw json::FieldError("mass_cases", "must be an array");
     for (std::size_t i = 0; i < arr->size(); ++i) {
-      in.mass_cases.push_back(read_mass_case(FieldReader((*arr)[i], "mass_cases[" + std::to_string(i) + "]")));
+      in.mass_cases.push_back(
+          json::read_mass_case(json::FieldReader((*arr)[i], "mass_cases[" + std::to_string(i) + "]")));
     }
   }
   r.finish();
@@ -170,9 +104,9 @@ std::vector<std::string> components_from_name(const std::string& name) {
 }
 
 ConfigurationInput read_configuration(const boost::json::value& body) {
-  FieldReader r(body, "");
+  json::FieldReader r(body, "");
   ConfigurationInput in;
-  in.name = check_name(r, "name", 100);
+  in.name = json::read_name(r, "name", 100);
   if (r.has("components")) {
     in.components = r.string_array("components");
     for (std::size_t i = 0; i < in.components.size(); ++i) {
@@ -181,8 +115,8 @@ ConfigurationInput read_configuration(const boost::json::value& body) {
         return std::isalnum(ch) || ch == '_' || ch == '-' || ch == '+';
       });
       if (!ok) {
-        throw invalid_field("components[" + std::to_string(i) + "]",
-                            "must be 1 to 16 letters, digits, '_', '-' or '+'");
+        throw json::FieldError("components[" + std::to_string(i) + "]",
+                               "must be 1 to 16 letters, digits, '_', '-' or '+'");
       }
     }
   } else {
@@ -196,7 +130,7 @@ Response json_response(int status, const boost::json::value& body) {
   Response r;
   r.status = status;
   r.content_type = "application/json";
-  r.body = to_json_text(body);
+  r.body = json::to_json_text(body);
   return r;
 }
 

@@ -1,26 +1,22 @@
 #pragma once
-// The API's JSON shapes for stored records, and the validated readers of input.
+// The API's JSON shapes for stored records, and the validated readers of the
+// aircraft and configuration bodies (the plain values of analysis/ are in
+// server/json/analysis_json.hpp).
 #include <boost/json/object.hpp>
 #include <boost/json/value.hpp>
 
 #include "server/api/json_input.hpp"
+#include "server/json/analysis_json.hpp"
 #include "server/store/records.hpp"
 
 namespace rotary::api {
 
-boost::json::object to_json(const analysis::ReferenceGeometry& ref);
-boost::json::object to_json(const analysis::ControlSetting& c);
 boost::json::object to_json(const store::AircraftRecord& a);
 boost::json::object to_json(const store::MassCaseRecord& m);
 boost::json::object to_json(const store::ConfigurationRecord& c);
 boost::json::object to_json(const store::DatasetRecord& d);
 boost::json::object to_json(const store::StoredPoint& p);
 boost::json::object to_json(const store::TokenRecord& t);
-
-// Read and check (422 naming the field); `reader` must be positioned on the object.
-analysis::ReferenceGeometry read_reference(FieldReader reader);
-analysis::MassCase read_mass_case(FieldReader reader);
-analysis::ControlSetting read_controls(FieldReader reader);
 
 struct AircraftInput {
   std::string name;

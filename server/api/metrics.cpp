@@ -3,7 +3,7 @@
 #include <atomic>
 #include <unordered_map>
 
-#include "analysis/number_text.hpp"
+#include "analysis/text/number_text.hpp"
 
 namespace rotary::api {
 namespace {

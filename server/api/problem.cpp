@@ -35,11 +35,6 @@ ApiError unsupported_media_type(std::string_view expected, std::string_view got)
           "expected Content-Type " + std::string(expected) +
               (got.empty() ? std::string(", got none") : ", got '" + std::string(got) + "'")};
 }
-ApiError invalid_field(const std::string& field, const std::string& message) {
-  boost::json::object extra;
-  extra["field"] = field;
-  return {422, "invalid-field", "Invalid value", field + ": " + message, std::move(extra)};
-}
 ApiError unprocessable(const std::string& detail, boost::json::object extra) {
   return {422, "unprocessable", "Unprocessable input", detail, std::move(extra)};
 }
@@ -53,7 +48,7 @@ Response problem_response(const ApiError& e) {
   Response r;
   r.status = e.status();
   r.content_type = "application/problem+json";
-  r.body = to_json_text(body);
+  r.body = json::to_json_text(body);
   r.headers = e.headers();
   return r;
 }

@@ -30,14 +30,16 @@ class ApiError : public std::runtime_error {
   std::vector<Header> headers_;
 };
 
-// The common cases, by status.
+// The common cases, by status. A member of a JSON body that is wrong is a
+// json::FieldError (422 naming it), a body that is not JSON a json::SyntaxError (400
+// with line and column), a record that does not exist a store::NotFound (404): the
+// router answers those, so that code below the API need not know HTTP.
 ApiError bad_request(const std::string& detail, boost::json::object extra = {});    // 400
 ApiError unauthorized(const std::string& detail);                                   // 401
 ApiError forbidden(const std::string& detail);                                      // 403
 ApiError not_found(const std::string& detail);                                      // 404
 ApiError conflict(const std::string& detail, boost::json::object extra = {});       // 409
 ApiError unsupported_media_type(std::string_view expected, std::string_view got);   // 415
-ApiError invalid_field(const std::string& field, const std::string& message);       // 422
 ApiError unprocessable(const std::string& detail, boost::json::object extra = {});  // 422
 
 Response problem_response(const ApiError& e);

@@ -6,6 +6,8 @@
 #include <charconv>
 
 #include "server/api/problem.hpp"
+#include "server/json/input_error.hpp"
+#include "server/store/require.hpp"
 #include "server/store/sqlite.hpp"
 #include "server/store/store.hpp"
 
@@ -181,6 +183,12 @@ Response Router::invoke(const Route& route, const RouteContext& ctx) const {
     return route.handler(services_, ctx);
   } catch (const ApiError& e) {
     return problem_response(e);
+  } catch (const json::FieldError& e) {
+    return problem_response(ApiError(422, "invalid-field", "Invalid value", e.what(), {{"field", e.field()}}));
+  } catch (const json::SyntaxError& e) {
+    return problem_response(bad_request(e.what(), {{"line", e.line()}, {"column", e.column()}}));
+  } catch (const store::NotFound& e) {
+    return problem_response(not_found(e.what()));
   } catch (const store::StoreStopped& e) {
     return problem_response(503, "unavailable", "Service unavailable", e.what());
   } catch (const store::SqliteError& e) {

@@ -11,7 +11,6 @@
 #include "server/api/auth.hpp"
 #include "server/api/metrics.hpp"
 #include "server/api/router.hpp"
-#include "server/api/simulation_request.hpp"
 #include "server/api/web_root.hpp"
 #include "server/daemon/data_dir.hpp"
 #include "server/daemon/logging.hpp"
@@ -45,7 +44,7 @@ void bootstrap_tokens(store::Store& store, api::TokenRegistry& registry, const D
       fresh.push_back({role, api::generate_token()});
       file[store::role_name(role)] = fresh.back().clear;
     }
-    dir.write_private(dir.tokens_file(), api::to_json_text(file) + "\n");
+    dir.write_private(dir.tokens_file(), json::to_json_text(file) + "\n");
     store.write([&](store::Connection& c) {
       for (const auto& t : fresh) {
         const auto id = store::insert_token(c, std::string(store::role_name(t.role)) + " (first start)", t.role,
@@ -151,7 +150,7 @@ int run_daemon(const DaemonOptions& o) {
     dir->write_acquisition_port(acquisition_port);
     predictions.start();
     run_manager.start();
-    if (const auto n = sims.recover(api::prepare_simulation_text)) {
+    if (const auto n = sims.recover()) {
       logs.main->info("{} simulations left queued or running are queued again", n);
     }
     sims.start();

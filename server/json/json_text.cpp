@@ -4,7 +4,7 @@
 
 #include <cmath>
 
-#include "analysis/number_text.hpp"
+#include "analysis/text/number_text.hpp"
 
 namespace rotary::json {
 namespace {

@@ -12,8 +12,3 @@ void append_json(std::string& out, const boost::json::value& v);
 std::string to_json_text(const boost::json::value& v);
 
 }  // namespace rotary::json
-
-namespace rotary::api {
-using json::append_json;
-using json::to_json_text;
-}  // namespace rotary::api

@@ -2,169 +2,153 @@
 
 #include <spdlog/spdlog.h>
 
-#include "server/net/asio_support.hpp"
-
 #include <boost/asio/as_tuple.hpp>
 #include <boost/asio/co_spawn.hpp>
-#include <boost/asio/ip/tcp.hpp>
-#include <boost/asio/steady_timer.hpp>
-#include <boost/asio/strand.hpp>
+#include <boost/asio/dispatch.hpp>
 #include <boost/asio/thread_pool.hpp>
 #include <boost/asio/use_awaitable.hpp>
 #include <boost/asio/write.hpp>
 #include <boost/beast/core/tcp_stream.hpp>
 
-#include <mutex>
-#include <unordered_map>
+#include "server/net/listener.hpp"
 
 namespace rotary::net {
 
 namespace asio = boost::asio;
 namespace beast = boost::beast;
 using tcp = asio::ip::tcp;
+
+namespace {
+
 constexpr auto use_tuple = asio::as_tuple(asio::use_awaitable);
 
-struct AcquisitionServer::Impl : std::enable_shared_from_this<AcquisitionServer::Impl> {
-  Impl(IoRuntime& io_runtime, runs::PointSink& s, AcquisitionServerOptions o, std::shared_ptr<spdlog::logger> l)
-      : io(io_runtime.context()),
-        sink(s),
+// What the rig connections of one server share.
+struct RigContext {
+  RigContext(runs::PointSink& s, AcquisitionServerOptions o, std::shared_ptr<spdlog::logger> l)
+      : sink(s),
         options(std::move(o)),
         log(std::move(l)),
-        acceptor(asio::make_strand(io)),
         ingest(static_cast<std::size_t>(std::max(1, options.ingest_threads))) {}
-
-  asio::awaitable<void> accept_loop();
-  asio::awaitable<void> serve(std::shared_ptr<beast::tcp_stream> stream, std::string peer);
-
-  asio::io_context& io;
   runs::PointSink& sink;
   AcquisitionServerOptions options;
   std::shared_ptr<spdlog::logger> log;
-  tcp::acceptor acceptor;
-  asio::thread_pool ingest;
-  std::atomic<bool> stopping{false};
-  std::mutex mutex;
-  std::unordered_map<beast::tcp_stream*, std::weak_ptr<beast::tcp_stream>> connections;
+  asio::thread_pool ingest;  // decoding and storing wait for SQLite: never on an io thread
 };
 
-asio::awaitable<void> AcquisitionServer::Impl::serve(std::shared_ptr<beast::tcp_stream> stream, std::string peer) {
+// One rig's connection: bytes read are fed to its IngestSession on the ingest pool,
+// the replies written back, and nothing more is read until that is done.
+class RigConnection final : public Connection, public std::enable_shared_from_this<RigConnection> {
+ public:
+  RigConnection(tcp::socket socket, std::string peer, std::shared_ptr<RigContext> ctx)
+      : stream_(std::move(socket)),
+        peer_(std::move(peer)),
+        ctx_(std::move(ctx)),
+        session_(ctx_->sink, peer_, ctx_->options.server_name),
+        buffer_(std::size_t{256} << 10) {}
+
+  asio::any_io_executor executor() override { return stream_.get_executor(); }
+  asio::awaitable<void> run() override;
+  // A rig has no exchange to finish: unacknowledged points are sent again on reconnection.
+  void request_close() override {
+    asio::dispatch(stream_.get_executor(), [self = shared_from_this()] { self->stream_.close(); });
+  }
+
+ private:
+  // One read and what it brings back; false ends the connection, with `reason_`.
+  asio::awaitable<bool> exchange();
+  [[nodiscard]] std::string rig_name() const {
+    return session_.rig_id().empty() ? std::string("no hello") : session_.rig_id();
+  }
+
+  beast::tcp_stream stream_;
+  std::string peer_;
+  std::shared_ptr<RigContext> ctx_;
+  runs::IngestSession session_;
+  std::vector<std::uint8_t> buffer_;
+  std::uint32_t acknowledged_ = 0;
+  std::string reason_ = "closed by the rig";
+};
+
+asio::awaitable<void> RigConnection::run() {
   auto self = shared_from_this();
-  runs::IngestSession session(sink, peer, options.server_name);
-  std::vector<std::uint8_t> buffer(std::size_t{256} << 10);
-  std::uint32_t acknowledged = 0;
-  std::string reason = "closed by the rig";
+  ctx_->log->info("rig connection from {}", peer_);
   try {
-    for (;;) {
-      stream->expires_after(options.idle_timeout);
-      auto [ec, n] = co_await stream->async_read_some(asio::buffer(buffer), use_tuple);
-      if (ec) {
-        if (ec == beast::error::timeout) {
-          reason = "idle for " + std::to_string(options.idle_timeout.count()) + " ms";
-        } else if (ec != asio::error::eof) {
-          reason = ec.message();
-        }
-        break;
-      }
-      auto feed = [&session, &buffer, n = n]() -> asio::awaitable<runs::IngestSession::Output> {
-        co_return session.feed(std::span<const std::uint8_t>(buffer.data(), n));
-      };
-      auto out = co_await asio::co_spawn(ingest, std::move(feed), asio::use_awaitable);
-      acknowledged += out.points_acknowledged;
-      if (!out.reply.empty()) {
-        stream->expires_after(options.write_timeout);
-        auto [wec, wn] = co_await asio::async_write(*stream, asio::buffer(out.reply), use_tuple);
-        if (wec) {
-          reason = "write: " + wec.message();
-          break;
-        }
-      }
-      if (out.close) {
-        reason = out.reason;
-        log->warn("rig connection {} ({}) refused: {}", peer, session.rig_id().empty() ? "no hello" : session.rig_id(),
-                  out.reason);
-        break;
-      }
+    while (co_await exchange()) {
     }
   } catch (const std::exception& e) {
-    reason = e.what();
+    reason_ = e.what();
   }
   boost::system::error_code ignored;
-  stream->socket().shutdown(tcp::socket::shutdown_both, ignored);
-  stream->close();
-  {
-    std::lock_guard lock(mutex);
-    connections.erase(stream.get());
-  }
-  log->info("rig connection {} ({}) ended: {}; {} points acknowledged, {} samples", peer,
-            session.rig_id().empty() ? "no hello" : session.rig_id(), reason, acknowledged, session.samples_received());
+  stream_.socket().shutdown(tcp::socket::shutdown_both, ignored);
+  stream_.close();
+  ctx_->log->info("rig connection {} ({}) ended: {}; {} points acknowledged, {} samples", peer_, rig_name(), reason_,
+                  acknowledged_, session_.samples_received());
 }
 
-asio::awaitable<void> AcquisitionServer::Impl::accept_loop() {
-  auto self = shared_from_this();
-  for (;;) {
-    auto [ec, socket] = co_await acceptor.async_accept(asio::make_strand(io), use_tuple);
-    if (stopping.load() || !acceptor.is_open()) co_return;
-    if (ec) {
-      log->warn("acquisition accept: {}", ec.message());
-      asio::steady_timer t(acceptor.get_executor(), std::chrono::milliseconds(100));
-      co_await t.async_wait(use_tuple);
-      continue;
+asio::awaitable<bool> RigConnection::exchange() {
+  const auto& opt = ctx_->options;
+  stream_.expires_after(opt.idle_timeout);
+  auto [ec, n] = co_await stream_.async_read_some(asio::buffer(buffer_), use_tuple);
+  if (ec) {
+    if (ec == beast::error::timeout) {
+      reason_ = "idle for " + std::to_string(opt.idle_timeout.count()) + " ms";
+    } else if (ec != asio::error::eof) {
+      reason_ = ec.message();
     }
-    boost::system::error_code opt_ec;
-    socket.set_option(tcp::no_delay(true), opt_ec);
-    std::string peer = "?";
-    if (const auto ep = socket.remote_endpoint(opt_ec); !opt_ec) {
-      peer = ep.address().to_string() + ":" + std::to_string(ep.port());
-    }
-    auto stream = std::make_shared<beast::tcp_stream>(std::move(socket));
-    {
-      std::lock_guard lock(mutex);
-      if (connections.size() >= options.max_connections) {
-        log->warn("rig connection {} refused: {} connections already", peer, connections.size());
-        stream->close();
-        continue;
-      }
-      connections.emplace(stream.get(), stream);
-    }
-    log->info("rig connection from {}", peer);
-    auto exec = stream->get_executor();
-    asio::co_spawn(exec, serve(stream, peer), log_failure(log, "rig connection"));
+    co_return false;
   }
+  auto feed = [this, n = n]() -> asio::awaitable<runs::IngestSession::Output> {
+    co_return session_.feed(std::span<const std::uint8_t>(buffer_.data(), n));
+  };
+  auto out = co_await asio::co_spawn(ctx_->ingest, std::move(feed), asio::use_awaitable);
+  acknowledged_ += out.points_acknowledged;
+  if (!out.reply.empty()) {
+    stream_.expires_after(opt.write_timeout);
+    auto [wec, wn] = co_await asio::async_write(stream_, asio::buffer(out.reply), use_tuple);
+    if (wec) {
+      reason_ = "write: " + wec.message();
+      co_return false;
+    }
+  }
+  if (out.close) {
+    reason_ = out.reason;
+    ctx_->log->warn("rig connection {} ({}) refused: {}", peer_, rig_name(), out.reason);
+    co_return false;
+  }
+  co_return true;
 }
+
+}  // namespace
+
+struct AcquisitionServer::Impl {
+  std::shared_ptr<RigContext> context;
+  std::shared_ptr<Listener> listener;
+};
 
 AcquisitionServer::AcquisitionServer(IoRuntime& io, runs::PointSink& sink, AcquisitionServerOptions options,
                                      std::shared_ptr<spdlog::logger> log)
-    : impl_(std::make_shared<Impl>(io, sink, std::move(options), std::move(log))) {}
+    : impl_(std::make_unique<Impl>()) {
+  ListenerOptions lo;
+  lo.address = options.address;
+  lo.port = options.port;
+  lo.max_connections = options.max_connections;
+  lo.name = "acquisition";
+  impl_->context = std::make_shared<RigContext>(sink, std::move(options), log);
+  impl_->listener = std::make_shared<Listener>(
+      io.context(), lo,
+      [context = impl_->context](tcp::socket socket, std::string peer) {
+        return std::make_shared<RigConnection>(std::move(socket), std::move(peer), context);
+      },
+      std::move(log));
+}
 
 AcquisitionServer::~AcquisitionServer() {
-  impl_->ingest.stop();
-  impl_->ingest.join();
+  impl_->context->ingest.stop();
+  impl_->context->ingest.join();
 }
 
-std::uint16_t AcquisitionServer::start() {
-  auto& a = impl_->acceptor;
-  const auto port = listen_on(a, impl_->options.address, impl_->options.port);
-  asio::co_spawn(a.get_executor(), impl_->accept_loop(), log_failure(impl_->log, "acquisition listener"));
-  return port;
-}
+std::uint16_t AcquisitionServer::start() { return impl_->listener->start(); }
 
-void AcquisitionServer::shutdown() {
-  auto impl = impl_;
-  impl->stopping = true;
-  asio::dispatch(impl->acceptor.get_executor(), [impl] {
-    boost::system::error_code ec;
-    impl->acceptor.close(ec);
-  });
-  std::vector<std::shared_ptr<beast::tcp_stream>> live;
-  {
-    std::lock_guard lock(impl->mutex);
-    for (auto& [p, w] : impl->connections) {
-      if (auto s = w.lock()) live.push_back(std::move(s));
-    }
-  }
-  for (auto& s : live) {
-    asio::dispatch(s->get_executor(), [s] { s->close(); });
-  }
-}
+void AcquisitionServer::shutdown() { impl_->listener->shutdown(std::chrono::milliseconds(0), {}); }
 
 }  // namespace rotary::net

@@ -38,13 +38,12 @@ class AcquisitionServer {
 
   std::uint16_t start();
   // Stops accepting and closes every rig connection (unacknowledged points are dropped;
-  // the rig sends them again when it reconnects).
+  // the rig sends them again when it reconnects); a point being stored is stored first.
   void shutdown();
 
-  struct Impl;
-
  private:
-  std::shared_ptr<Impl> impl_;
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
 };
 
 }  // namespace rotary::net

@@ -2,7 +2,8 @@
 // The HTTP/1.1 front end: a listener that accepts and a session per connection that
 // owns its stream, reads a request, has the router answer it on the handler pool
 // (never on an io thread) and writes the response. Header, idle, body and write
-// timeouts, body limits per route, keep-alive, TCP_NODELAY, graceful shutdown.
+// timeouts, body limits per route, a connection limit, keep-alive, TCP_NODELAY,
+// graceful shutdown.
 #include <chrono>
 #include <cstdint>
 #include <functional>
@@ -27,6 +28,9 @@ struct HttpServerOptions {
   std::chrono::milliseconds write_timeout{60'000};
   int handler_threads = 4;  // blocking handlers (SQLite) run here, not on io threads
   std::size_t header_limit_bytes = 16 * 1024;
+  // Beyond this many open connections (event streams included) a new one is closed
+  // at once; well under the usual 1024 descriptors a process may open.
+  std::size_t max_connections = 512;
 };
 
 // One answered request, for the access log and the metrics. Views into the
@@ -56,10 +60,9 @@ class HttpServer {
   // then calls done(true); after `grace`, closes what is left and calls done(false).
   void shutdown(std::chrono::milliseconds grace, std::function<void(bool clean)> done);
 
-  struct Impl;  // public so that the session type in the .cpp can name it
-
  private:
-  std::shared_ptr<Impl> impl_;
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
 };
 
 }  // namespace rotary::net

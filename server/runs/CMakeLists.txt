@@ -2,6 +2,8 @@
 # run manager (queues per rig, the in-process simulated rig, abort, resume, crash
 # recovery). No sockets here: the TCP front end is in server/net.
 add_library(rotary_runs
+  admission.cpp
+  in_process_rig.cpp
   ingest_session.cpp
   point_cache.cpp
   prediction_json.cpp
@@ -13,5 +15,5 @@ add_library(rotary_runs
 add_library(rotary::runs ALIAS rotary_runs)
 target_include_directories(rotary_runs PUBLIC "${PROJECT_SOURCE_DIR}")
 target_link_libraries(rotary_runs
-  PUBLIC rotary::acquisition rotary::store rotary::events rotary::json_text Boost::json spdlog::spdlog)
+  PUBLIC rotary::acquisition rotary::store rotary::events rotary::json Boost::json spdlog::spdlog)
 rotary_configure_target(rotary_runs)

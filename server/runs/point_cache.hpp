@@ -6,7 +6,7 @@
 #include <map>
 #include <vector>
 
-#include "analysis/aircraft.hpp"
+#include "analysis/aircraft/aircraft.hpp"
 #include "server/store/records.hpp"
 
 namespace rotary::store {

@@ -2,6 +2,8 @@
 
 #include <spdlog/spdlog.h>
 
+#include <boost/json/parse.hpp>
+
 #include "server/json/json_text.hpp"
 #include "server/runs/prediction_json.hpp"
 #include "server/runs/utc_text.hpp"
@@ -93,19 +95,64 @@ PredictionService::Computation PredictionService::predict(store::Id dataset_id) 
 
 namespace {
 
-// What a live computation's prediction is of: in its compact event and its whole JSON alike.
+// What a prediction is of, in its compact event and its whole JSON alike.
+boost::json::object identity(store::Id dataset_id, store::Id mass_case_id, std::size_t points_used,
+                             std::optional<std::size_t> point_count, const std::string& computed_at,
+                             PredictionSource source) {
+  boost::json::object o{{"dataset_id", dataset_id}, {"mass_case_id", mass_case_id}, {"points_used", points_used}};
+  if (point_count) o["point_count"] = *point_count;
+  o["computed_at"] = computed_at;
+  o["source"] = source == PredictionSource::live ? "live" : "stored";
+  return o;
+}
+
 boost::json::object live_identity(const PredictionService::Computation& comp, const PredictionService::Result& r) {
-  return {{"dataset_id", comp.dataset_id},           {"mass_case_id", r.mass_case_id},
-          {"points_used", r.prediction.points_used}, {"point_count", comp.point_count},
-          {"computed_at", comp.computed_at},         {"source", "live"}};
+  return identity(comp.dataset_id, r.mass_case_id, r.prediction.points_used, comp.point_count, comp.computed_at,
+                  PredictionSource::live);
+}
+
+boost::json::object with_identity(const analysis::SpinPrediction& p, boost::json::object id) {
+  auto v = to_json(p);
+  for (auto& [key, value] : id) v[key] = std::move(value);
+  return v;
 }
 
 }  // namespace
 
 boost::json::object to_json(const PredictionService::Computation& comp, const PredictionService::Result& r) {
-  auto v = to_json(r.prediction);
-  for (auto& [key, value] : live_identity(comp, r)) v[key] = std::move(value);
-  return v;
+  return with_identity(r.prediction, live_identity(comp, r));
+}
+
+boost::json::object to_json(const CurrentPrediction& p) {
+  return with_identity(p.prediction, identity(p.dataset_id, p.mass_case_id, p.prediction.points_used, p.point_count,
+                                              p.computed_at, p.source));
+}
+
+std::optional<CurrentPrediction> PredictionService::current(store::Id dataset_id, store::Id mass_case_id) {
+  const auto live = [&]() -> std::optional<CurrentPrediction> {
+    const auto comp = latest(dataset_id);
+    if (!comp) return std::nullopt;
+    for (const auto& r : comp->results) {
+      if (r.mass_case_id == mass_case_id) {
+        return CurrentPrediction{dataset_id,        mass_case_id,     r.prediction, PredictionSource::live,
+                                 comp->point_count, comp->computed_at};
+      }
+    }
+    return std::nullopt;
+  };
+  if (auto p = live()) return p;
+  const auto stored =
+      store_.read([&](store::Connection& c) { return store::find_prediction(c, dataset_id, mass_case_id); });
+  if (stored) {
+    return CurrentPrediction{dataset_id,
+                             mass_case_id,
+                             prediction_from_json(boost::json::parse(stored->result_json)),
+                             PredictionSource::stored,
+                             std::nullopt,
+                             stored->computed_at};
+  }
+  compute(dataset_id);
+  return live();
 }
 
 void PredictionService::publish(const Computation& comp) {

@@ -14,7 +14,7 @@
 
 #include <boost/json/object.hpp>
 
-#include "analysis/spin_prediction.hpp"
+#include "analysis/prediction/spin_prediction.hpp"
 #include "server/events/event_hub.hpp"
 #include "server/runs/point_cache.hpp"
 #include "server/store/records.hpp"
@@ -32,6 +32,18 @@ namespace rotary::runs {
 // The inputs of a dataset's prediction for a mass case, read from the store.
 std::optional<analysis::SpinPredictionInputs> prediction_inputs(store::Connection& c, store::Id dataset_id,
                                                                 const analysis::MassCase& mass_case);
+
+enum class PredictionSource { live, stored };  // computed by this process, or kept by an earlier one
+
+// A dataset's prediction for one mass case as it stands, whichever computed it.
+struct CurrentPrediction {
+  store::Id dataset_id = 0;
+  store::Id mass_case_id = 0;
+  analysis::SpinPrediction prediction;
+  PredictionSource source = PredictionSource::live;
+  std::optional<std::size_t> point_count;  // live: the stored points it was computed from
+  std::string computed_at;
+};
 
 class PredictionService {
  public:
@@ -65,6 +77,12 @@ class PredictionService {
   // announcement and only for the latest of a burst. A client that heard the event
   // reads this, not a prediction one or two points behind it.
   [[nodiscard]] std::shared_ptr<const Computation> latest(store::Id dataset_id) const;
+
+  // The live computation's prediction for the mass case; else the stored one (kept
+  // before rotaryd last started); else computed now (a mass case added since the
+  // last point). None when there is nothing to predict from. Every reader of a
+  // prediction goes through here, so none lags a computation behind another.
+  std::optional<CurrentPrediction> current(store::Id dataset_id, store::Id mass_case_id);
 
  private:
   Computation predict(store::Id dataset_id);
@@ -103,5 +121,7 @@ class PredictionService {
 // and a `prediction` event carries it in detail: the prediction's JSON plus
 // dataset_id, mass_case_id, point_count, computed_at and source "live".
 boost::json::object to_json(const PredictionService::Computation& comp, const PredictionService::Result& r);
+// The same for a current prediction, live or stored (then without point_count).
+boost::json::object to_json(const CurrentPrediction& p);
 
 }  // namespace rotary::runs

@@ -9,6 +9,7 @@
 #include "server/runs/run_json.hpp"
 #include "server/store/aircraft_repository.hpp"
 #include "server/store/dataset_repository.hpp"
+#include "server/store/require.hpp"
 
 namespace rotary::runs {
 namespace {
@@ -23,16 +24,28 @@ Vector6 vector_of(const store::Six& s) {
   return v;
 }
 
-const char* kind_name(PointKind k) {
+store::RunPointKind stored_kind(PointKind k) {
   switch (k) {
     case PointKind::zero:
-      return "zero";
+      return store::RunPointKind::zero;
     case PointKind::tare:
-      return "tare";
+      return store::RunPointKind::tare;
     case PointKind::wind_on:
       break;
   }
-  return "wind_on";
+  return store::RunPointKind::wind_on;
+}
+
+PointKind wire_kind(store::RunPointKind k) {
+  switch (k) {
+    case store::RunPointKind::zero:
+      return PointKind::zero;
+    case store::RunPointKind::tare:
+      return PointKind::tare;
+    case store::RunPointKind::wind_on:
+      break;
+  }
+  return PointKind::wind_on;
 }
 
 acquisition::AccumulatedPoint accumulate(const CompletedPoint& p, double saturation_mv_v) {
@@ -49,7 +62,7 @@ StoredOutcome reduce(const RunContext& ctx, const CompletedPoint& p) {
   auto& rp = out.run_point;
   rp.run_id = ctx.run.id;
   rp.seq = p.begin.point;
-  rp.kind = kind_name(p.begin.kind);
+  rp.kind = stored_kind(p.begin.kind);
   rp.alpha_deg = p.begin.alpha_deg;
   rp.beta_deg = p.begin.beta_deg;
   rp.omega_b_2v = p.begin.omega_b_2v;
@@ -86,8 +99,7 @@ StoredOutcome reduce(const RunContext& ctx, const CompletedPoint& p) {
 RunContext load_run_context(store::Connection& c, store::Id run_id) {
   RunContext ctx;
   const auto run = store::find_run(c, run_id);
-  if (!run) throw std::runtime_error("run " + std::to_string(run_id) + " does not exist");
-  ctx.run = *run;
+  ctx.run = store::require(run, "run", run_id);
   ctx.spec = acquisition::run_spec_from_json(boost::json::parse(run->spec_json));
   const auto cfg = store::find_configuration(c, run->configuration_id);
   const auto aircraft = store::find_aircraft(c, run->aircraft_id);
@@ -100,10 +112,10 @@ RunContext load_run_context(store::Connection& c, store::Id run_id) {
                                      simulated.saturation_mv_v, ""});
   ctx.calibration = acquisition::calibration_from_json(boost::json::parse(rig.calibration_json));
   ctx.saturation_mv_v = rig.saturation_mv_v;
-  if (const auto zero = store::find_run_point(c, run_id, 0); zero && zero->kind == "zero") {
+  if (const auto zero = store::find_run_point(c, run_id, 0); zero && zero->kind == store::RunPointKind::zero) {
     ctx.zero = vector_of(zero->bridges);
   }
-  if (run->kind == "wind_on") {
+  if (run->kind == store::RunKind::wind_on) {
     for (const auto& t : store::tare_points(c, run->configuration_id)) {
       ctx.tares.push_back({t.alpha_deg, t.beta_deg, t.omega_rad_s, vector_of(t.loads), vector_of(t.load_uncertainty)});
     }
@@ -141,9 +153,7 @@ RereductionSummary rereduce_run(store::Connection& c, store::Id run_id) {
     CompletedPoint p;
     p.begin.run_id = static_cast<std::uint64_t>(run_id);
     p.begin.point = static_cast<std::uint32_t>(stored.seq);
-    p.begin.kind = stored.kind == "zero"   ? PointKind::zero
-                   : stored.kind == "tare" ? PointKind::tare
-                                           : PointKind::wind_on;
+    p.begin.kind = wire_kind(stored.kind);
     p.begin.alpha_deg = stored.alpha_deg;
     p.begin.beta_deg = stored.beta_deg;
     p.begin.omega_b_2v = stored.omega_b_2v;
@@ -164,7 +174,7 @@ RereductionSummary rereduce_run(store::Connection& c, store::Id run_id) {
     });
     if (!have_raw) {
       ++summary.without_raw;
-      if (stored.kind == "zero") ctx.zero = vector_of(stored.bridges);
+      if (stored.kind == store::RunPointKind::zero) ctx.zero = vector_of(stored.bridges);
       continue;
     }
     const auto tunnel = store::raw_tunnel(c, stored.id);

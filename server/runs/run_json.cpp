@@ -6,6 +6,11 @@
 #include "acquisition/run_spec.hpp"
 
 namespace rotary::runs {
+namespace {
+
+boost::json::value id_or_null(const std::optional<store::Id>& id) { return id ? boost::json::value(*id) : nullptr; }
+
+}  // namespace
 
 void add_coefficients(boost::json::object& o, const analysis::TestPoint& p) {
   const auto& c = p.coefficients;
@@ -45,9 +50,9 @@ boost::json::object to_json(const store::RunRecord& r) {
       {"id", r.id},
       {"configuration_id", r.configuration_id},
       {"aircraft_id", r.aircraft_id},
-      {"kind", r.kind},
-      {"state", r.state},
-      {"source", r.source},
+      {"kind", store::name(r.kind)},
+      {"state", store::name(r.state)},
+      {"source", store::name(r.source)},
       {"rig", r.rig},
       {"controls", {{"de_deg", r.controls.de_deg}, {"da_deg", r.controls.da_deg}, {"dr_deg", r.controls.dr_deg}}},
       {"points_total", r.points_total},
@@ -55,8 +60,8 @@ boost::json::object to_json(const store::RunRecord& r) {
       {"next_point", r.points_done < r.points_total ? boost::json::value(r.points_done) : nullptr},
       {"message", r.message},
       {"created_at", r.created_at}};
-  o["dataset_id"] = r.dataset_id ? boost::json::value(*r.dataset_id) : nullptr;
-  o["started_by_token_id"] = r.token_id ? boost::json::value(*r.token_id) : nullptr;
+  o["dataset_id"] = id_or_null(r.dataset_id);
+  o["started_by_token_id"] = id_or_null(r.token_id);
   o["started_at"] = r.started_at ? boost::json::value(*r.started_at) : nullptr;
   o["finished_at"] = r.finished_at ? boost::json::value(*r.finished_at) : nullptr;
   return o;
@@ -65,7 +70,7 @@ boost::json::object to_json(const store::RunRecord& r) {
 boost::json::object to_json(const store::RunPointRecord& p) {
   boost::json::object o{{"run_id", p.run_id},
                         {"seq", p.seq},
-                        {"kind", p.kind},
+                        {"kind", store::name(p.kind)},
                         {"alpha_deg", p.alpha_deg},
                         {"beta_deg", p.beta_deg},
                         {"omega_b_2v", p.omega_b_2v},
@@ -79,8 +84,26 @@ boost::json::object to_json(const store::RunPointRecord& p) {
                         {"loads", six(p.loads)},
                         {"load_uncertainty", six(p.load_uncertainty)},
                         {"stored_at", p.stored_at}};
-  o["test_point_id"] = p.test_point_id ? boost::json::value(*p.test_point_id) : nullptr;
+  o["test_point_id"] = id_or_null(p.test_point_id);
   return o;
+}
+
+boost::json::object point_event(const StoredOutcome& out, const store::RunRecord& run) {
+  boost::json::object ev = to_json(out.run_point);
+  ev.erase("stored_at");
+  ev["dataset_id"] = id_or_null(run.dataset_id);
+  ev["points_done"] = out.run_point.seq + 1;
+  ev["points_total"] = run.points_total;
+  if (out.point) add_coefficients(ev, *out.point);
+  return ev;
+}
+
+boost::json::object reduced_event(store::Id run_id, std::optional<store::Id> dataset_id,
+                                  const RereductionSummary& summary) {
+  return {{"run_id", run_id},
+          {"dataset_id", id_or_null(dataset_id)},
+          {"points_reduced", summary.reduced},
+          {"points_without_raw", summary.without_raw}};
 }
 
 acquisition::ModelGeometry model_geometry_of(const std::optional<std::string>& model_json,

@@ -9,10 +9,13 @@
 #include <ctime>
 
 #include "acquisition/rig_simulator.hpp"
+#include "server/runs/admission.hpp"
+#include "server/runs/in_process_rig.hpp"
 #include "server/runs/run_json.hpp"
 #include "server/runs/utc_text.hpp"
 #include "server/store/aircraft_repository.hpp"
 #include "server/store/dataset_repository.hpp"
+#include "server/store/require.hpp"
 #include "server/store/store.hpp"
 #include "server/store/token_repository.hpp"
 
@@ -42,23 +45,17 @@ struct RunManager::Rig {
   bool wake = false;
 };
 
-namespace {
+using store::RunState;
 
-// The hello a run's rig gives: rotaryd's own rig marks itself, so that a TCP rig
-// cannot stream into a simulated run by naming the same rig.
-std::string expected_rig_id(const store::RunRecord& r) {
-  return r.source == "simulated" ? r.rig + "@in-process" : r.rig;
+store::RunKind run_kind_of(const acquisition::RunSpec& spec) {
+  return spec.kind == PointKind::tare ? store::RunKind::tare : store::RunKind::wind_on;
 }
-
-bool same(double a, double b) { return std::abs(a - b) <= 1e-9 * std::max(1.0, std::abs(a)); }
-
-}  // namespace
 
 store::Id insert_queued_run(store::Connection& c, const acquisition::RunSpec& spec, std::optional<store::Id> token_id) {
   store::NewRun nr;
   nr.configuration_id = spec.configuration_id;
-  nr.kind = spec.kind == PointKind::tare ? "tare" : "wind_on";
-  nr.source = spec.external ? "external" : "simulated";
+  nr.kind = run_kind_of(spec);
+  nr.source = spec.external ? store::RunSource::external : store::RunSource::simulated;
   nr.rig = spec.rig;
   nr.controls = spec.controls;
   nr.spec_json = json::to_json_text(acquisition::to_json(spec));
@@ -132,7 +129,7 @@ void RunManager::rig_loop(Rig& rig) {
       if (next) {
         try {
           const auto rec = store_.write([&](store::Connection& c) {
-            store::set_run_state(c, next->id, "failed", e.what(), false, true);
+            store::set_run_state(c, next->id, RunState::failed, e.what(), false, true);
             return *store::find_run(c, next->id);
           });
           publish_run(rec);
@@ -158,7 +155,7 @@ void RunManager::execute(Rig& rig, const store::RunRecord& queued_run) {
   // and connects at once must find it.
   auto active = std::make_shared<ActiveRun>(
       store_.read([&](store::Connection& c) { return load_run_context(c, queued_run.id); }));
-  if (active->ctx.run.state != "queued") return;
+  if (active->ctx.run.state != RunState::queued) return;
   {
     std::lock_guard lock(mutex_);
     active_[queued_run.id] = active;
@@ -167,10 +164,11 @@ void RunManager::execute(Rig& rig, const store::RunRecord& queued_run) {
   // Queued → running, unless an abort got there first.
   const auto started = store_.write([&](store::Connection& c) -> std::optional<store::RunRecord> {
     const auto r = store::find_run(c, queued_run.id);
-    if (!r || r->state != "queued") return std::nullopt;
+    if (!r || r->state != RunState::queued) return std::nullopt;
     store::get_or_create_rig(c, r->rig, default_calibration, simulated.saturation_mv_v);
-    const std::string message = r->source == "external" ? "waiting for rig " + r->rig + " to stream" : "";
-    store::set_run_state(c, r->id, "running", message, true, false);
+    const std::string message =
+        r->source == store::RunSource::external ? "waiting for rig " + r->rig + " to stream" : "";
+    store::set_run_state(c, r->id, RunState::running, message, true, false);
     return store::find_run(c, r->id);
   });
   if (!started) {
@@ -188,7 +186,7 @@ void RunManager::execute(Rig& rig, const store::RunRecord& queued_run) {
              active->ctx.run.points_total);
   std::string failure;
   try {
-    if (active->ctx.run.source == "simulated") {
+    if (active->ctx.run.source == store::RunSource::simulated) {
       stream_simulated(*active);
     } else {
       wait_external(*active);
@@ -199,16 +197,16 @@ void RunManager::execute(Rig& rig, const store::RunRecord& queued_run) {
   }
   std::unique_lock l(active->m);
   const bool all_done = active->points_done >= active->ctx.run.points_total;
-  std::string state = "completed";
+  RunState state = RunState::completed;
   std::string message;
   if (!failure.empty()) {
-    state = "failed";
+    state = RunState::failed;
     message = failure;
   } else if (active->abort) {
-    state = "aborted";
+    state = RunState::aborted;
     message = "aborted by the operator at point " + std::to_string(active->points_done);
   } else if (!all_done) {
-    state = "interrupted";
+    state = RunState::interrupted;
     message = "the daemon was stopped at point " + std::to_string(active->points_done);
   }
   l.unlock();
@@ -216,7 +214,7 @@ void RunManager::execute(Rig& rig, const store::RunRecord& queued_run) {
   prune_raw();
 }
 
-void RunManager::finish(ActiveRun& active, const std::string& state, const std::string& message) {
+void RunManager::finish(ActiveRun& active, RunState state, const std::string& message) {
   std::optional<store::AuditEntry> audit;
   {
     std::lock_guard l(active.m);
@@ -224,7 +222,7 @@ void RunManager::finish(ActiveRun& active, const std::string& state, const std::
   }
   const auto rec = store_.write([&](store::Connection& c) {
     store::set_run_state(c, active.ctx.run.id, state, message, false, true);
-    if (audit && state == "aborted") store::append_audit(c, *audit);
+    if (audit && state == RunState::aborted) store::append_audit(c, *audit);
     return *store::find_run(c, active.ctx.run.id);
   });
   {
@@ -240,7 +238,7 @@ void RunManager::finish(ActiveRun& active, const std::string& state, const std::
   }
   active.cv.notify_all();
   publish_run(rec);
-  log_->info("run {} {}{}{}", rec.id, state, message.empty() ? "" : ": ", message);
+  log_->info("run {} {}{}{}", rec.id, store::name(state), message.empty() ? "" : ": ", message);
 }
 
 void RunManager::stream_simulated(ActiveRun& active) {
@@ -255,48 +253,21 @@ void RunManager::stream_simulated(ActiveRun& active) {
   });
   const acquisition::RigSimulator sim(acquisition::rig_for(spec),
                                       acquisition::plan_for(active.ctx.run.id, spec, active.ctx.model, truth));
-  IngestSession session(*this, "in-process rig", "rotaryd");
-  acquisition::Decoder replies;
-  auto feed = [&](std::span<const std::uint8_t> bytes) {
-    auto out = session.feed(bytes);
-    replies.feed(out.reply);
-    while (auto f = replies.next()) {
-      if (const auto* e = std::get_if<acquisition::Error>(&*f)) throw std::runtime_error(e->message);
-    }
-    if (out.close) throw std::runtime_error(out.reason);
-  };
-  feed(acquisition::encode(acquisition::Hello{expected_rig_id(active.ctx.run), "rotaryd simulated rig"}));
-  std::vector<std::uint8_t> buffer;
-  const auto cancelled = [&] {
-    std::lock_guard l(active.m);
-    return active.abort || active.stop;
-  };
-  std::size_t first;
+  std::size_t first = 0;
   {
     std::lock_guard l(active.m);
     first = static_cast<std::size_t>(active.points_done);
   }
-  for (std::size_t i = first; i < sim.point_count(); ++i) {
-    const auto t0 = Clock::now();
-    const bool streamed = sim.stream_point(
-        i,
-        [&](const acquisition::Frame& f) {
-          acquisition::encode(f, buffer);
-          if (buffer.size() >= (std::size_t{1} << 18) || std::holds_alternative<acquisition::PointEnd>(f)) {
-            feed(buffer);
-            buffer.clear();
-          }
-        },
-        [&](double t_s) {
-          if (spec.fast) return !cancelled();
-          std::unique_lock l(active.m);
-          const auto when = t0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(t_s));
-          active.cv.wait_until(l, when, [&] { return active.abort || active.stop; });
-          return !(active.abort || active.stop);
-        });
-    buffer.clear();
-    if (!streamed) return;
-  }
+  // A fast run only looks for an abort; a paced one waits for each frame's time.
+  const auto pace = [&](Clock::time_point point_start, double t_s) {
+    std::unique_lock l(active.m);
+    if (!spec.fast) {
+      const auto when = point_start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(t_s));
+      active.cv.wait_until(l, when, [&] { return active.abort || active.stop; });
+    }
+    return !(active.abort || active.stop);
+  };
+  stream_in_process(*this, expected_rig_id(active.ctx.run), sim, first, pace);
 }
 
 void RunManager::wait_external(ActiveRun& active) {
@@ -317,7 +288,7 @@ bool RunManager::still_running(store::Id run_id) const {
   // "completed" and at once asks for more must not be told the run is running.
   const bool ended_in_store = store_.read([&](store::Connection& c) {
     const auto r = store::find_run(c, run_id);
-    return r && r->state != "running" && r->state != "queued";
+    return r && !store::active(r->state);
   });
   if (!ended_in_store) return true;
   std::unique_lock l(a->m);
@@ -332,55 +303,25 @@ std::optional<PointBegin> RunManager::current_point(store::Id run_id) const {
 }
 
 PointSink::Admission RunManager::admit(const std::string& rig_id, const PointBegin& b) {
-  using K = Admission::Kind;
-  using acquisition::ErrorCode;
   const auto id = static_cast<store::Id>(b.run_id);
-  const std::string name = "run " + std::to_string(b.run_id);
-  const auto stored_ack = [&]() -> Admission {
-    const auto p = store_.read([&](store::Connection& c) { return store::find_run_point(c, id, b.point); });
-    return {K::already_stored, {}, {}, p && p->test_point_id ? static_cast<std::uint64_t>(*p->test_point_id) : 0};
-  };
   const auto a = active_run(id);
+  Admission answer;
   if (!a) {
     const auto run = store_.read([&](store::Connection& c) { return store::find_run(c, id); });
-    if (!run) return {K::refuse, ErrorCode::unknown_run, name + " does not exist"};
-    if (b.point < run->points_done && expected_rig_id(*run) == rig_id) return stored_ack();
-    return {K::refuse, ErrorCode::unknown_run, name + " is " + run->state + ", not running"};
+    if (!run)
+      return {Admission::Kind::refuse, acquisition::ErrorCode::unknown_run,
+              "run " + std::to_string(id) + " does not exist", 0};
+    answer = check_point_begin_idle(*run, rig_id, b);
+  } else {
+    std::lock_guard l(a->m);
+    answer = check_point_begin(a->ctx.run, a->ctx.spec, a->points_done, rig_id, b);
+    if (answer.kind == Admission::Kind::accept) a->current = b;
   }
-  const auto& run = a->ctx.run;
-  if (expected_rig_id(run) != rig_id) {
-    return {K::refuse, ErrorCode::unknown_run,
-            name + " is for rig '" + expected_rig_id(run) + "', not '" + rig_id + "'"};
+  if (answer.kind == Admission::Kind::already_stored) {
+    const auto p = store_.read([&](store::Connection& c) { return store::find_run_point(c, id, b.point); });
+    answer.test_point_id = p && p->test_point_id ? static_cast<std::uint64_t>(*p->test_point_id) : 0;
   }
-  if (b.point >= run.points_total) {
-    return {
-        K::refuse, ErrorCode::unknown_point,
-        name + " has " + std::to_string(run.points_total) + " points; there is no point " + std::to_string(b.point)};
-  }
-  // The set-point must be the one the run asked for.
-  const auto& spec = a->ctx.spec;
-  acquisition::SetPoint want{};
-  PointKind kind = PointKind::zero;
-  if (b.point > 0) {
-    want = acquisition::matrix_points(spec)[b.point - 1];
-    kind = spec.kind;
-  }
-  if (b.kind != kind || !same(b.alpha_deg, want.alpha_deg) || !same(b.beta_deg, want.beta_deg) ||
-      !same(b.omega_b_2v, want.omega_b_2v) || !same(b.de_deg, spec.controls.de_deg) ||
-      !same(b.da_deg, spec.controls.da_deg) || !same(b.dr_deg, spec.controls.dr_deg)) {
-    return {K::refuse, ErrorCode::unknown_point,
-            "point " + std::to_string(b.point) + " of " + name + " is α " + std::to_string(want.alpha_deg) + "°, β " +
-                std::to_string(want.beta_deg) + "°, Ω̄ " + std::to_string(want.omega_b_2v) +
-                " at the run's controls; the rig sent another set-point"};
-  }
-  std::lock_guard l(a->m);
-  if (b.point < a->points_done) return stored_ack();
-  if (b.point > a->points_done) {
-    return {K::refuse, ErrorCode::out_of_order,
-            name + " needs point " + std::to_string(a->points_done) + " next, not " + std::to_string(b.point)};
-  }
-  a->current = b;
-  return {K::accept, {}, {}, 0};
+  return answer;
 }
 
 acquisition::Ack RunManager::complete(const std::string& rig_id, CompletedPoint&& p) {
@@ -414,13 +355,7 @@ acquisition::Ack RunManager::complete(const std::string& rig_id, CompletedPoint&
     a->current.reset();
   }
   a->cv.notify_all();
-  boost::json::object ev = to_json(out.run_point);
-  ev.erase("stored_at");  // the database stamps it; the event is as good as that
-  ev["dataset_id"] = a->ctx.run.dataset_id ? boost::json::value(*a->ctx.run.dataset_id) : nullptr;
-  ev["points_done"] = out.run_point.seq + 1;
-  ev["points_total"] = a->ctx.run.points_total;
-  if (out.point) add_coefficients(ev, *out.point);
-  events_.publish("point", json::to_json_text(ev));
+  events_.publish("point", json::to_json_text(point_event(out, a->ctx.run)));
   if (out.point && a->ctx.run.dataset_id && options_.dataset_changed) options_.dataset_changed(*a->ctx.run.dataset_id);
   ack.status = AckStatus::stored;
   ack.test_point_id = out.run_point.test_point_id ? static_cast<std::uint64_t>(*out.run_point.test_point_id) : 0;
@@ -447,14 +382,13 @@ store::RunRecord RunManager::abort(store::Id run_id, const store::AuditEntry& au
     // Not running here: a queued run is aborted in the database, unless its rig
     // has just picked it up (then it is active: go round again).
     const auto rec = store_.write([&](store::Connection& c) -> std::optional<store::RunRecord> {
-      const auto r = store::find_run(c, run_id);
-      if (!r) throw std::out_of_range("run " + std::to_string(run_id) + " does not exist");
-      if (r->state == "running") return std::nullopt;
-      if (r->state != "queued") {
-        throw RunStateError("run " + std::to_string(run_id) + " is " + r->state +
+      const auto r = store::require(store::find_run(c, run_id), "run", run_id);
+      if (r.state == RunState::running) return std::nullopt;
+      if (r.state != RunState::queued) {
+        throw RunStateError("run " + std::to_string(run_id) + " is " + std::string(store::name(r.state)) +
                             "; only a queued or running run can be aborted");
       }
-      store::set_run_state(c, run_id, "aborted", "aborted by the operator before it started", false, true);
+      store::set_run_state(c, run_id, RunState::aborted, "aborted by the operator before it started", false, true);
       store::append_audit(c, audit);
       return *store::find_run(c, run_id);
     });
@@ -470,16 +404,16 @@ store::RunRecord RunManager::abort(store::Id run_id, const store::AuditEntry& au
 store::RunRecord RunManager::resume(store::Id run_id, const store::AuditEntry& audit) {
   if (still_running(run_id)) throw RunStateError("run " + std::to_string(run_id) + " is running");
   const auto rec = store_.write([&](store::Connection& c) {
-    const auto r = store::find_run(c, run_id);
-    if (!r) throw std::out_of_range("run " + std::to_string(run_id) + " does not exist");
-    if (r->state != "aborted" && r->state != "interrupted" && r->state != "failed") {
-      throw RunStateError("run " + std::to_string(run_id) + " is " + r->state +
+    const auto r = store::require(store::find_run(c, run_id), "run", run_id);
+    if (!store::resumable(r.state)) {
+      throw RunStateError("run " + std::to_string(run_id) + " is " + std::string(store::name(r.state)) +
                           "; only an aborted, interrupted or failed run can be resumed");
     }
-    if (r->points_done >= r->points_total) {
+    if (r.points_done >= r.points_total) {
       throw RunStateError("run " + std::to_string(run_id) + " has all its points; nothing to resume");
     }
-    store::set_run_state(c, run_id, "queued", "resumed at point " + std::to_string(r->points_done), false, false);
+    store::set_run_state(c, run_id, RunState::queued, "resumed at point " + std::to_string(r.points_done), false,
+                         false);
     store::append_audit(c, audit);
     return *store::find_run(c, run_id);
   });
@@ -493,21 +427,17 @@ RereductionSummary RunManager::reduce_again(store::Id run_id, const store::Audit
     throw RunStateError("run " + std::to_string(run_id) + " is running; reduce it once it ends");
   }
   const auto [summary, rec] = store_.write([&](store::Connection& c) {
-    const auto r = store::find_run(c, run_id);
-    if (!r) throw std::out_of_range("run " + std::to_string(run_id) + " does not exist");
-    if (r->state == "running" || r->state == "queued") {
-      throw RunStateError("run " + std::to_string(run_id) + " is " + r->state + "; reduce it once it ends");
+    const auto r = store::require(store::find_run(c, run_id), "run", run_id);
+    if (store::active(r.state)) {
+      throw RunStateError("run " + std::to_string(run_id) + " is " + std::string(store::name(r.state)) +
+                          "; reduce it once it ends");
     }
     auto s = rereduce_run(c, run_id);
     store::append_audit(c, audit);
     return std::pair{s, *store::find_run(c, run_id)};
   });
   if (rec.dataset_id && options_.dataset_changed) options_.dataset_changed(*rec.dataset_id);
-  events_.publish("reduced", json::to_json_text(boost::json::object{
-                                 {"run_id", run_id},
-                                 {"dataset_id", rec.dataset_id ? boost::json::value(*rec.dataset_id) : nullptr},
-                                 {"points_reduced", summary.reduced},
-                                 {"points_without_raw", summary.without_raw}}));
+  events_.publish("reduced", json::to_json_text(reduced_event(run_id, rec.dataset_id, summary)));
   return summary;
 }
 

@@ -37,6 +37,9 @@ struct RunManagerOptions {
   std::function<void(store::Id dataset_id)> dataset_changed;
 };
 
+// The kind of run a spec asks for (its points are all wind-on or all tare).
+store::RunKind run_kind_of(const acquisition::RunSpec& spec);
+
 // Stores a queued run for the spec (the API has validated it), with the dataset of
 // its configuration and controls for a wind-on run; the caller then calls queued().
 store::Id insert_queued_run(store::Connection& c, const acquisition::RunSpec& spec, std::optional<store::Id> token_id);
@@ -88,7 +91,7 @@ class RunManager final : public PointSink {
   std::shared_ptr<ActiveRun> active_run(store::Id run_id) const;
   // Active and not merely finishing (its final state already stored).
   [[nodiscard]] bool still_running(store::Id run_id) const;
-  void finish(ActiveRun& active, const std::string& state, const std::string& message);
+  void finish(ActiveRun& active, store::RunState state, const std::string& message);
   void prune_raw();
 
   store::Store& store_;

@@ -5,7 +5,7 @@
 #include <cstring>
 #include <stdexcept>
 
-#include "analysis/number_text.hpp"
+#include "analysis/text/number_text.hpp"
 
 namespace rotary::simulations {
 

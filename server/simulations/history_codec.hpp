@@ -8,8 +8,8 @@
 #include <string_view>
 #include <vector>
 
-#include "analysis/sixdof.hpp"
-#include "analysis/spin_metrics.hpp"
+#include "analysis/simulation/sixdof.hpp"
+#include "analysis/simulation/spin_metrics.hpp"
 
 namespace rotary::simulations {
 

@@ -2,7 +2,7 @@
 // Spin metrics as JSON (kept with a simulation, and answered by the API).
 #include <boost/json/object.hpp>
 
-#include "analysis/spin_metrics.hpp"
+#include "analysis/simulation/spin_metrics.hpp"
 
 namespace rotary::simulations {
 

@@ -4,8 +4,6 @@
 
 #include <algorithm>
 
-#include "analysis/gtm_t2_model.hpp"
-#include "data/gtm_t2.hpp"
 #include "server/json/json_text.hpp"
 #include "server/simulations/history_codec.hpp"
 #include "server/simulations/metrics_json.hpp"
@@ -13,16 +11,6 @@
 #include "server/store/store.hpp"
 
 namespace rotary::simulations {
-
-analysis::AeroModelPtr gtm_t2_simulation_model() {
-  static const analysis::AeroModelPtr model = analysis::make_gtm_t2_simulation_model(
-      {data::gtm_t2_file("static.csv"), data::gtm_t2_file("rotary_increment.csv"),
-       data::gtm_t2_file("elevator_increment.csv"), data::gtm_t2_file("rudder_increment.csv"),
-       data::gtm_t2_file("right_aileron_increment.csv")},
-      {data::gtm_t2_file("osc_roll_rate_increment.csv"), data::gtm_t2_file("osc_pitch_rate_increment.csv"),
-       data::gtm_t2_file("osc_yaw_rate_increment.csv")});
-  return model;
-}
 
 analysis::SpinMetrics metrics_of(const std::vector<HistoryRow>& rows, std::optional<double> recovery_at_s) {
   analysis::SpinMetricsInputs in;
@@ -77,14 +65,14 @@ store::Id SimulationService::submit(PreparedSimulation sim, const std::string& r
     queue_.push_back({id, std::move(sim)});
   }
   cv_.notify_one();
-  publish(id, "queued");
+  publish(id, store::SimulationState::queued);
   return id;
 }
 
-std::size_t SimulationService::recover(const Prepare& prepare) {
+std::size_t SimulationService::recover() {
   std::vector<store::SimulationRecord> left;
   store_.read([&](store::Connection& c) {
-    for (const char* state : {"running", "queued"}) {
+    for (const auto state : {store::SimulationState::running, store::SimulationState::queued}) {
       for (auto& r : store::simulations_in_state(c, state)) left.push_back(std::move(r));
     }
   });
@@ -92,7 +80,8 @@ std::size_t SimulationService::recover(const Prepare& prepare) {
   std::size_t queued = 0;
   for (const auto& r : left) {
     try {
-      PreparedSimulation sim = store_.read([&](store::Connection& c) { return prepare(c, r.request_json); });
+      PreparedSimulation sim =
+          store_.read([&](store::Connection& c) { return prepare_simulation_text(c, r.request_json); });
       {
         std::lock_guard lock(mutex_);
         queue_.push_back({r.id, std::move(sim)});
@@ -111,7 +100,7 @@ std::size_t SimulationService::recover(const Prepare& prepare) {
 void SimulationService::run(store::Id id, const PreparedSimulation& sim) {
   try {
     store_.write([&](store::Connection& c) { store::mark_simulation_running(c, id); });
-    publish(id, "running");
+    publish(id, store::SimulationState::running);
     const auto history = analysis::simulate(sim.inputs);
     const auto rows = rows_of(history);
     // Too short a history to measure (it diverged at once) is no spin, said the same way.
@@ -124,7 +113,7 @@ void SimulationService::run(store::Id id, const PreparedSimulation& sim) {
     store_.write([&](store::Connection& c) {
       store::finish_simulation(c, id, text, static_cast<std::int64_t>(rows.size()), packed);
     });
-    publish(id, "completed", {{"kind", metrics.at("kind")}, {"rows", rows.size()}});
+    publish(id, store::SimulationState::completed, {{"kind", metrics.at("kind")}, {"rows", rows.size()}});
   } catch (const std::exception& e) {
     log_->warn("simulation {} failed: {}", id, e.what());
     try {
@@ -132,7 +121,7 @@ void SimulationService::run(store::Id id, const PreparedSimulation& sim) {
     } catch (const std::exception& e2) {
       log_->error("simulation {}: the failure could not be stored: {}", id, e2.what());
     }
-    publish(id, "failed", {{"error", e.what()}});
+    publish(id, store::SimulationState::failed, {{"error", e.what()}});
   }
 }
 
@@ -150,8 +139,8 @@ void SimulationService::worker_loop() {
   }
 }
 
-void SimulationService::publish(store::Id id, const std::string& state, const boost::json::object& extra) {
-  boost::json::object o{{"id", id}, {"state", state}};
+void SimulationService::publish(store::Id id, store::SimulationState state, const boost::json::object& extra) {
+  boost::json::object o{{"id", id}, {"state", store::name(state)}};
   for (const auto& kv : extra) o[kv.key()] = kv.value();
   events_.publish("simulation", json::to_json_text(o));
 }

@@ -16,11 +16,13 @@
 #include <thread>
 #include <vector>
 
-#include "analysis/sixdof.hpp"
-#include "analysis/spin_metrics.hpp"
+#include "analysis/simulation/sixdof.hpp"
+#include "analysis/simulation/spin_metrics.hpp"
 #include "server/events/event_hub.hpp"
 #include "server/simulations/history_codec.hpp"
+#include "server/simulations/simulation_request.hpp"
 #include "server/store/records.hpp"
+#include "server/store/run_enums.hpp"
 
 namespace spdlog {
 class logger;
@@ -31,18 +33,6 @@ class Connection;
 }  // namespace rotary::store
 
 namespace rotary::simulations {
-
-// What to run, ready: the inputs of the integration, and when the recovery input
-// comes (for the metrics' recovery phase).
-struct PreparedSimulation {
-  store::Id aircraft_id = 0;
-  analysis::SimulationInputs inputs;
-  std::optional<double> recovery_at_s;
-};
-
-// Turns a stored request back into what to run, as for a new request; throws with a
-// message when it no longer can (the aircraft is gone).
-using Prepare = std::function<PreparedSimulation(store::Connection&, const std::string& request_json)>;
 
 struct SimulationServiceOptions {
   std::size_t threads = 1;       // workers; a simulation uses one core
@@ -72,8 +62,9 @@ class SimulationService {
 
   // Stores the request and queues it. Throws QueueFull when max_waiting wait already.
   store::Id submit(PreparedSimulation sim, const std::string& request_json, std::optional<store::Id> token_id);
-  // At start: what was left queued or running is prepared again and queued.
-  std::size_t recover(const Prepare& prepare);
+  // At start: what was left queued or running is prepared again and queued; what
+  // can no longer be prepared (its aircraft is gone) is failed with the reason.
+  std::size_t recover();
   // Runs a stored, queued simulation in the calling thread (tests; the workers' body).
   void run(store::Id id, const PreparedSimulation& sim);
 
@@ -85,7 +76,7 @@ class SimulationService {
     PreparedSimulation sim;
   };
   void worker_loop();
-  void publish(store::Id id, const std::string& state, const boost::json::object& extra = {});
+  void publish(store::Id id, store::SimulationState state, const boost::json::object& extra = {});
 
   store::Store& store_;
   events::EventHub& events_;
@@ -97,13 +88,5 @@ class SimulationService {
   bool stopping_ = false;
   std::vector<std::thread> workers_;
 };
-
-}  // namespace rotary::simulations
-
-namespace rotary::simulations {
-
-// The GTM T2 as the 6-DOF flies it (rotary-balance model plus forced-oscillation
-// increments), built once from the embedded database.
-analysis::AeroModelPtr gtm_t2_simulation_model();
 
 }  // namespace rotary::simulations

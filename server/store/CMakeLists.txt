@@ -6,10 +6,12 @@ add_library(rotary_store
   dataset_repository.cpp
   migrations.cpp
   oscillation_repository.cpp
+  run_enums.cpp
   run_repository.cpp
   simulation_repository.cpp
   sqlite.cpp
   store.cpp
+  test_point_columns.cpp
   token_repository.cpp)
 add_library(rotary::store ALIAS rotary_store)
 target_include_directories(rotary_store PUBLIC "${PROJECT_SOURCE_DIR}")

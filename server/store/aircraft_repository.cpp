@@ -3,47 +3,42 @@
 namespace rotary::store {
 namespace {
 
-constexpr const char* aircraft_columns = "id, name, span_m, area_m2, chord_m, mrc_x_frac_chord, created_at";
+constexpr const char* aircraft_select =
+    "SELECT id, name, span_m, area_m2, chord_m, mrc_x_frac_chord, created_at FROM aircraft ";
 
 AircraftRecord read_aircraft(const Statement& st) {
+  Row row(st);
   AircraftRecord a;
-  a.id = st.get_int64(0);
-  a.name = st.get_text(1);
-  a.reference = {st.get_double(2), st.get_double(3), st.get_double(4), st.get_double(5)};
-  a.created_at = st.get_text(6);
+  a.id = row.integer();
+  a.name = row.text();
+  a.reference.span_m = row.real();
+  a.reference.area_m2 = row.real();
+  a.reference.chord_m = row.real();
+  a.reference.mrc_x_frac_chord = row.real();
+  a.created_at = row.text();
   return a;
 }
 
-constexpr const char* mass_case_columns =
-    "id, aircraft_id, name, mass_kg, ixx_kg_m2, iyy_kg_m2, izz_kg_m2, ixz_kg_m2, cg_x_frac_chord, altitude_m, "
-    "updated_at";
+constexpr const char* mass_case_select =
+    "SELECT id, aircraft_id, name, mass_kg, ixx_kg_m2, iyy_kg_m2, izz_kg_m2, ixz_kg_m2, cg_x_frac_chord, "
+    "altitude_m, updated_at FROM mass_case ";
 
 MassCaseRecord read_mass_case(const Statement& st) {
+  Row row(st);
   MassCaseRecord r;
-  r.id = st.get_int64(0);
-  r.aircraft_id = st.get_int64(1);
+  r.id = row.integer();
+  r.aircraft_id = row.integer();
   auto& m = r.mass_case;
-  m.name = st.get_text(2);
-  m.mass_kg = st.get_double(3);
-  m.ixx_kg_m2 = st.get_double(4);
-  m.iyy_kg_m2 = st.get_double(5);
-  m.izz_kg_m2 = st.get_double(6);
-  m.ixz_kg_m2 = st.get_double(7);
-  m.cg_x_frac_chord = st.get_double(8);
-  m.altitude_m = st.get_double(9);
-  r.updated_at = st.get_text(10);
+  m.name = row.text();
+  m.mass_kg = row.real();
+  m.ixx_kg_m2 = row.real();
+  m.iyy_kg_m2 = row.real();
+  m.izz_kg_m2 = row.real();
+  m.ixz_kg_m2 = row.real();
+  m.cg_x_frac_chord = row.real();
+  m.altitude_m = row.real();
+  r.updated_at = row.text();
   return r;
-}
-
-void bind_mass_case(Statement& st, int first, const analysis::MassCase& m) {
-  st.bind(first, m.name)
-      .bind(first + 1, m.mass_kg)
-      .bind(first + 2, m.ixx_kg_m2)
-      .bind(first + 3, m.iyy_kg_m2)
-      .bind(first + 4, m.izz_kg_m2)
-      .bind(first + 5, m.ixz_kg_m2)
-      .bind(first + 6, m.cg_x_frac_chord)
-      .bind(first + 7, m.altitude_m);
 }
 
 std::string join_components(const std::vector<std::string>& components) {
@@ -67,106 +62,94 @@ std::vector<std::string> split_components(const std::string& text) {
   return out;
 }
 
-constexpr const char* configuration_columns = "id, aircraft_id, name, components, created_at, model_json";
+constexpr const char* configuration_select =
+    "SELECT id, aircraft_id, name, components, created_at, model_json FROM configuration ";
 
 ConfigurationRecord read_configuration(const Statement& st) {
-  return {st.get_int64(0), st.get_int64(1),        st.get_text(2), split_components(st.get_text(3)),
-          st.get_text(4),  st.get_optional_text(5)};
+  Row row(st);
+  ConfigurationRecord r;
+  r.id = row.integer();
+  r.aircraft_id = row.integer();
+  r.name = row.text();
+  r.components = split_components(row.text());
+  r.created_at = row.text();
+  r.model_json = row.optional_text();
+  return r;
 }
 
 }  // namespace
 
 Id insert_aircraft(Connection& c, const std::string& name, const analysis::ReferenceGeometry& ref) {
-  auto& st = c.cached("INSERT INTO aircraft(name, span_m, area_m2, chord_m, mrc_x_frac_chord) VALUES (?,?,?,?,?)");
-  st.bind(1, name).bind(2, ref.span_m).bind(3, ref.area_m2).bind(4, ref.chord_m).bind(5, ref.mrc_x_frac_chord);
-  st.run();
+  c.cached("INSERT INTO aircraft(name, span_m, area_m2, chord_m, mrc_x_frac_chord) VALUES (?,?,?,?,?)")
+      .bind_all(name, ref.span_m, ref.area_m2, ref.chord_m, ref.mrc_x_frac_chord)
+      .run();
   return c.last_insert_rowid();
 }
 
 std::vector<AircraftRecord> list_aircraft(Connection& c) {
-  auto& st = c.cached(std::string("SELECT ") + aircraft_columns + " FROM aircraft ORDER BY id");
-  std::vector<AircraftRecord> out;
-  while (st.step()) out.push_back(read_aircraft(st));
-  return out;
+  return all_rows(c.cached(std::string(aircraft_select) + "ORDER BY id"), read_aircraft);
 }
 
 std::optional<AircraftRecord> find_aircraft(Connection& c, Id id) {
-  auto& st = c.cached(std::string("SELECT ") + aircraft_columns + " FROM aircraft WHERE id = ?");
-  st.bind(1, id);
-  if (!st.step()) return std::nullopt;
-  return read_aircraft(st);
+  return first_row(c.cached(std::string(aircraft_select) + "WHERE id = ?").bind_all(id), read_aircraft);
 }
 
-Id insert_mass_case(Connection& c, Id aircraft_id, const analysis::MassCase& mc) {
-  auto& st = c.cached(
-      "INSERT INTO mass_case(aircraft_id, name, mass_kg, ixx_kg_m2, iyy_kg_m2, izz_kg_m2, ixz_kg_m2, "
-      "cg_x_frac_chord, altitude_m) VALUES (?,?,?,?,?,?,?,?,?)");
-  st.bind(1, aircraft_id);
-  bind_mass_case(st, 2, mc);
-  st.run();
+Id insert_mass_case(Connection& c, Id aircraft_id, const analysis::MassCase& m) {
+  c.cached(
+       "INSERT INTO mass_case(aircraft_id, name, mass_kg, ixx_kg_m2, iyy_kg_m2, izz_kg_m2, ixz_kg_m2, "
+       "cg_x_frac_chord, altitude_m) VALUES (?,?,?,?,?,?,?,?,?)")
+      .bind_all(aircraft_id, m.name, m.mass_kg, m.ixx_kg_m2, m.iyy_kg_m2, m.izz_kg_m2, m.ixz_kg_m2, m.cg_x_frac_chord,
+                m.altitude_m)
+      .run();
   return c.last_insert_rowid();
 }
 
 std::optional<MassCaseRecord> find_mass_case(Connection& c, Id id) {
-  auto& st = c.cached(std::string("SELECT ") + mass_case_columns + " FROM mass_case WHERE id = ?");
-  st.bind(1, id);
-  if (!st.step()) return std::nullopt;
-  return read_mass_case(st);
+  return first_row(c.cached(std::string(mass_case_select) + "WHERE id = ?").bind_all(id), read_mass_case);
 }
 
 std::vector<MassCaseRecord> list_mass_cases(Connection& c, Id aircraft_id) {
-  auto& st = c.cached(std::string("SELECT ") + mass_case_columns + " FROM mass_case WHERE aircraft_id = ? ORDER BY id");
-  st.bind(1, aircraft_id);
-  std::vector<MassCaseRecord> out;
-  while (st.step()) out.push_back(read_mass_case(st));
-  return out;
+  return all_rows(c.cached(std::string(mass_case_select) + "WHERE aircraft_id = ? ORDER BY id").bind_all(aircraft_id),
+                  read_mass_case);
 }
 
-bool update_mass_case(Connection& c, Id id, const analysis::MassCase& mc) {
-  auto& st = c.cached(
-      "UPDATE mass_case SET name = ?, mass_kg = ?, ixx_kg_m2 = ?, iyy_kg_m2 = ?, izz_kg_m2 = ?, ixz_kg_m2 = ?, "
-      "cg_x_frac_chord = ?, altitude_m = ?, updated_at = strftime('%Y-%m-%dT%H:%M:%fZ', 'now') WHERE id = ?");
-  bind_mass_case(st, 1, mc);
-  st.bind(9, id);
-  st.run();
+bool update_mass_case(Connection& c, Id id, const analysis::MassCase& m) {
+  c.cached(
+       "UPDATE mass_case SET name = ?, mass_kg = ?, ixx_kg_m2 = ?, iyy_kg_m2 = ?, izz_kg_m2 = ?, ixz_kg_m2 = ?, "
+       "cg_x_frac_chord = ?, altitude_m = ?, updated_at = strftime('%Y-%m-%dT%H:%M:%fZ', 'now') WHERE id = ?")
+      .bind_all(m.name, m.mass_kg, m.ixx_kg_m2, m.iyy_kg_m2, m.izz_kg_m2, m.ixz_kg_m2, m.cg_x_frac_chord, m.altitude_m,
+                id)
+      .run();
   return c.changes() > 0;
 }
 
 bool delete_mass_case(Connection& c, Id id) {
-  auto& st = c.cached("DELETE FROM mass_case WHERE id = ?");
-  st.bind(1, id).run();
+  c.cached("DELETE FROM mass_case WHERE id = ?").bind_all(id).run();
   return c.changes() > 0;
 }
 
 Id insert_configuration(Connection& c, Id aircraft_id, const std::string& name,
                         const std::vector<std::string>& components, const std::optional<std::string>& model_json) {
-  auto& st = c.cached("INSERT INTO configuration(aircraft_id, name, components, model_json) VALUES (?,?,?,?)");
-  st.bind(1, aircraft_id).bind(2, name).bind(3, join_components(components)).bind(4, model_json).run();
+  c.cached("INSERT INTO configuration(aircraft_id, name, components, model_json) VALUES (?,?,?,?)")
+      .bind_all(aircraft_id, name, join_components(components), model_json)
+      .run();
   return c.last_insert_rowid();
 }
 
 std::optional<ConfigurationRecord> find_configuration(Connection& c, Id id) {
-  auto& st = c.cached(std::string("SELECT ") + configuration_columns + " FROM configuration WHERE id = ?");
-  st.bind(1, id);
-  if (!st.step()) return std::nullopt;
-  return read_configuration(st);
+  return first_row(c.cached(std::string(configuration_select) + "WHERE id = ?").bind_all(id), read_configuration);
 }
 
 std::optional<ConfigurationRecord> find_configuration_by_name(Connection& c, Id aircraft_id, const std::string& name) {
-  auto& st = c.cached(std::string("SELECT ") + configuration_columns +
-                      " FROM configuration WHERE aircraft_id = ? AND name = ?");
-  st.bind(1, aircraft_id).bind(2, name);
-  if (!st.step()) return std::nullopt;
-  return read_configuration(st);
+  return first_row(
+      c.cached(std::string(configuration_select) + "WHERE aircraft_id = ? AND name = ?").bind_all(aircraft_id, name),
+      read_configuration);
 }
 
 std::vector<ConfigurationRecord> list_configurations(Connection& c, Id aircraft_id) {
-  auto& st = c.cached(std::string("SELECT ") + configuration_columns +
-                      " FROM configuration WHERE aircraft_id = ? ORDER BY id");
-  st.bind(1, aircraft_id);
-  std::vector<ConfigurationRecord> out;
-  while (st.step()) out.push_back(read_configuration(st));
-  return out;
+  return all_rows(
+      c.cached(std::string(configuration_select) + "WHERE aircraft_id = ? ORDER BY id").bind_all(aircraft_id),
+      read_configuration);
 }
 
 }  // namespace rotary::store

@@ -1,6 +1,7 @@
 #include "server/store/buildup_cursor.hpp"
 
 #include "server/store/dataset_repository.hpp"
+#include "server/store/test_point_columns.hpp"
 
 #include <array>
 #include <cmath>
@@ -41,14 +42,14 @@ std::vector<ControlParticipants> buildup_participants(Connection& c, const Build
   bind_filter(st, f);
   std::vector<ControlParticipants> out;
   while (st.step()) {
-    const analysis::ControlSetting cs{st.get_double(0), st.get_double(1), st.get_double(2)};
+    const analysis::ControlSetting cs{st.get_double(0), st.get_double(1), st.get_double(2)};  // ordered by these
     if (out.empty() || out.back().controls != cs) out.push_back({cs, {}});
     out.back().configuration_ids.push_back(st.get_int64(3));
   }
   return out;
 }
 
-struct BuildupCursor::Row {
+struct BuildupCursor::Entry {
   analysis::ControlSetting controls;
   std::array<std::int64_t, 3> key{};  // α, β, Ω̄ in matching steps
   Id configuration_id = 0;
@@ -72,9 +73,9 @@ BuildupCursor::BuildupCursor(std::unique_ptr<Connection> conn, const BuildupFilt
                       "CAST(round(p.omega_b_2v * " +
                       omega_steps +
                       ") AS INTEGER) AS kw, "
-                      "c.id, p.alpha_deg, p.beta_deg, p.omega_b_2v, p.de_deg, p.da_deg, p.dr_deg, "
-                      "p.cx, p.cy, p.cz, p.c_roll, p.c_pitch, p.c_yaw, p.c_lift, p.c_drag, "
-                      "p.u_cx, p.u_cy, p.u_cz, p.u_c_roll, p.u_c_pitch, p.u_c_yaw, p.flags "
+                      "c.id, " +
+                      test_point_columns("p.") +
+                      ", p.flags "
                       "FROM test_point p JOIN dataset d ON d.id = p.dataset_id "
                       "JOIN configuration c ON c.id = d.configuration_id WHERE " +
                       std::string(filter_sql) + " ORDER BY d.de_deg, d.da_deg, d.dr_deg, ka, kb, kw, c.id, p.seq");
@@ -83,21 +84,24 @@ BuildupCursor::BuildupCursor(std::unique_ptr<Connection> conn, const BuildupFilt
 
 BuildupCursor::~BuildupCursor() = default;
 
-bool BuildupCursor::read_row(Row& r) {
+bool BuildupCursor::read_entry(Entry& r) {
   if (!st_.step()) return false;
-  r.controls = {st_.get_double(0), st_.get_double(1), st_.get_double(2)};
-  r.key = {st_.get_int64(3), st_.get_int64(4), st_.get_int64(5)};
-  r.configuration_id = st_.get_int64(6);
-  read_test_point(st_, 7, r.point);
-  r.flags = static_cast<std::uint32_t>(st_.get_int64(27));
+  Row row(st_);
+  r.controls.de_deg = row.real();
+  r.controls.da_deg = row.real();
+  r.controls.dr_deg = row.real();
+  for (auto& k : r.key) k = row.integer();
+  r.configuration_id = row.integer();
+  read_test_point(row, r.point);
+  r.flags = static_cast<std::uint32_t>(row.integer());
   return true;
 }
 
 bool BuildupCursor::next(BuildupCondition& out) {
   if (done_) return false;
   if (!pending_) {
-    pending_ = std::make_unique<Row>();
-    if (!read_row(*pending_)) {
+    pending_ = std::make_unique<Entry>();
+    if (!read_entry(*pending_)) {
       done_ = true;
       return false;
     }
@@ -109,14 +113,14 @@ bool BuildupCursor::next(BuildupCondition& out) {
   out.beta_deg = static_cast<double>(key[1]) / alpha_beta_steps_per_deg;
   out.omega_b_2v = static_cast<double>(key[2]) / omega_steps_per_unit;
   out.members.clear();
-  Row& r = *pending_;
+  Entry& r = *pending_;
   do {
     if (out.members.empty() || out.members.back().configuration_id != r.configuration_id) {
       out.members.push_back({r.configuration_id, {}, 0});
     }
     out.members.back().points.push_back(r.point);
     out.members.back().flags |= r.flags;
-    if (!read_row(r)) {
+    if (!read_entry(r)) {
       done_ = true;
       return true;
     }

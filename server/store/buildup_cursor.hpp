@@ -7,7 +7,7 @@
 #include <optional>
 #include <vector>
 
-#include "analysis/aircraft.hpp"
+#include "analysis/aircraft/aircraft.hpp"
 #include "server/store/records.hpp"
 #include "server/store/sqlite.hpp"
 
@@ -60,12 +60,12 @@ class BuildupCursor {
   bool next(BuildupCondition& out);
 
  private:
-  struct Row;
-  bool read_row(Row& r);
+  struct Entry;
+  bool read_entry(Entry& r);
 
   std::unique_ptr<Connection> conn_;
   Statement st_;
-  std::unique_ptr<Row> pending_;  // read ahead: the first row of the next condition
+  std::unique_ptr<Entry> pending_;  // read ahead: the first row of the next condition
   bool done_ = false;
 };
 

@@ -43,11 +43,6 @@ Id insert_import(Connection& c, Id aircraft_id, const std::string& label, std::i
                  std::optional<Id> token_id);
 std::vector<ImportRecord> list_imports(Connection& c, Id aircraft_id);
 
-// A test point from the 20 columns alpha_deg, beta_deg, omega_b_2v, de_deg, da_deg,
-// dr_deg, cx … c_yaw, c_lift, c_drag, u_cx … u_c_yaw of test_point, selected in that
-// order from column `first` on: one reading for every query that selects them.
-void read_test_point(const Statement& st, int first, analysis::TestPoint& p);
-
 // Visits the points of a dataset in sequence order without holding them all.
 void for_each_point(Connection& c, Id dataset_id, const std::function<void(const StoredPoint&)>& fn);
 // Only those after sequence number `after_seq`: the points added since a reader last looked.

@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "analysis/aircraft.hpp"
+#include "analysis/aircraft/aircraft.hpp"
 
 namespace rotary::store {
 

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "server/store/records.hpp"
+#include "server/store/run_enums.hpp"
 #include "server/store/sqlite.hpp"
 
 namespace rotary::store {
@@ -20,9 +21,9 @@ struct RunRecord {
   Id id = 0;
   Id configuration_id = 0;
   Id aircraft_id = 0;
-  std::string kind;    // wind_on | tare
-  std::string state;   // queued | running | completed | aborted | interrupted | failed
-  std::string source;  // simulated | external
+  RunKind kind = RunKind::wind_on;
+  RunState state = RunState::queued;
+  RunSource source = RunSource::simulated;
   std::string rig;
   analysis::ControlSetting controls;
   std::string spec_json;
@@ -38,8 +39,8 @@ struct RunRecord {
 
 struct NewRun {
   Id configuration_id = 0;
-  std::string kind;
-  std::string source;
+  RunKind kind = RunKind::wind_on;
+  RunSource source = RunSource::simulated;
   std::string rig;
   analysis::ControlSetting controls;
   std::string spec_json;
@@ -51,14 +52,13 @@ struct NewRun {
 Id insert_run(Connection& c, const NewRun& run);
 std::optional<RunRecord> find_run(Connection& c, Id id);
 // Newest first; `state` filters when given.
-std::vector<RunRecord> list_runs(Connection& c, const std::optional<std::string>& state, std::int64_t limit);
+std::vector<RunRecord> list_runs(Connection& c, std::optional<RunState> state, std::int64_t limit);
 // The oldest queued run of each rig.
 std::vector<RunRecord> queued_runs(Connection& c);
 std::optional<RunRecord> next_queued_run(Connection& c, const std::string& rig);
 // Sets the state and message; `started`/`finished` stamp the time (finished clears
 // it when false, for a run that is resumed).
-void set_run_state(Connection& c, Id id, const std::string& state, const std::string& message, bool stamp_started,
-                   bool finished);
+void set_run_state(Connection& c, Id id, RunState state, const std::string& message, bool stamp_started, bool finished);
 // Runs left `running` by a daemon that died: they become `interrupted`. Returns their ids.
 std::vector<Id> interrupt_running_runs(Connection& c);
 
@@ -66,7 +66,7 @@ struct RunPointRecord {
   Id id = 0;
   Id run_id = 0;
   std::int64_t seq = 0;
-  std::string kind;  // zero | wind_on | tare
+  RunPointKind kind = RunPointKind::zero;
   double alpha_deg = 0.0;
   double beta_deg = 0.0;
   double omega_b_2v = 0.0;

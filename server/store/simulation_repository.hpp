@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "server/store/records.hpp"
+#include "server/store/run_enums.hpp"
 #include "server/store/sqlite.hpp"
 
 namespace rotary::store {
@@ -14,7 +15,7 @@ namespace rotary::store {
 struct SimulationRecord {
   Id id = 0;
   Id aircraft_id = 0;
-  std::string state;  // queued, running, completed, failed
+  SimulationState state = SimulationState::queued;
   std::string request_json;
   std::optional<std::string> metrics_json;
   std::optional<std::string> error;
@@ -29,7 +30,7 @@ Id insert_simulation(Connection& c, Id aircraft_id, const std::string& request_j
 std::optional<SimulationRecord> find_simulation(Connection& c, Id id);
 // Newest first.
 std::vector<SimulationRecord> list_simulations(Connection& c, std::int64_t limit);
-std::vector<SimulationRecord> simulations_in_state(Connection& c, const std::string& state);
+std::vector<SimulationRecord> simulations_in_state(Connection& c, SimulationState state);
 void mark_simulation_running(Connection& c, Id id);
 void finish_simulation(Connection& c, Id id, const std::string& metrics_json, std::int64_t rows,
                        std::span<const std::uint8_t> history);

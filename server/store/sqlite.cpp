@@ -182,6 +182,23 @@ Statement& Connection::cached(const std::string& sql) {
   return *it->second;
 }
 
+Connection::Lent::Lent(Connection& c, std::string sql, std::unique_ptr<Statement> st)
+    : c_(c), sql_(std::move(sql)), st_(std::move(st)) {}
+
+Connection::Lent::~Lent() {
+  // Back into the cache, reset so that it holds no read snapshot; if a nested user
+  // put one there meanwhile, that one stays and this one is finalized.
+  st_->reset();
+  c_.cache_.try_emplace(std::move(sql_), std::move(st_));
+}
+
+Connection::Lent Connection::take_cached(const std::string& sql) {
+  auto node = cache_.extract(sql);
+  if (node.empty()) return Lent(*this, sql, std::make_unique<Statement>(*this, sql));
+  node.mapped()->reset();
+  return Lent(*this, sql, std::move(node.mapped()));
+}
+
 void Connection::reset_cached() {
   for (auto& [sql, st] : cache_) st->reset();
 }

@@ -9,6 +9,7 @@
 #include <string>
 #include <string_view>
 #include <unordered_map>
+#include <vector>
 
 struct sqlite3;
 struct sqlite3_stmt;
@@ -52,6 +53,17 @@ class Statement {
   Statement& bind(int index, const std::optional<T>& v) {
     return v ? bind(index, *v) : bind_null(index);
   }
+  // The values to parameters 1, 2, … (or first, first + 1, …) in the order given.
+  template <class... T>
+  Statement& bind_all(const T&... values) {
+    return bind_all_from(1, values...);
+  }
+  template <class... T>
+  Statement& bind_all_from(int first, const T&... values) {
+    int index = first;
+    (bind(index++, values), ...);
+    return *this;
+  }
 
   // True while a row is available; false when done. Throws SqliteError.
   bool step();
@@ -76,6 +88,24 @@ class Statement {
   sqlite3_stmt* stmt_ = nullptr;
 };
 
+// The columns of the current row read in order, each read taking the next column:
+// a reader of a SELECT's columns follows its column list instead of counting.
+class Row {
+ public:
+  explicit Row(const Statement& st, int first_column = 0) : st_(st), column_(first_column) {}
+  double real() { return st_.get_double(column_++); }
+  std::int64_t integer() { return st_.get_int64(column_++); }
+  std::string text() { return st_.get_text(column_++); }
+  std::optional<double> optional_real() { return st_.get_optional_double(column_++); }
+  std::optional<std::int64_t> optional_integer() { return st_.get_optional_int64(column_++); }
+  std::optional<std::string> optional_text() { return st_.get_optional_text(column_++); }
+  [[nodiscard]] bool next_is_null() const { return st_.is_null(column_); }
+
+ private:
+  const Statement& st_;
+  int column_;
+};
+
 class Connection {
  public:
   enum class Mode { read_write_create, read_only };
@@ -88,8 +118,29 @@ class Connection {
   ~Connection();
 
   void exec(std::string_view sql);
-  // A statement kept prepared for the connection's lifetime, reset before it is returned.
+  // A statement kept prepared for the connection's lifetime, reset before it is
+  // returned. Not reentrant: asking for the same SQL again resets it, so a statement
+  // still being stepped while other code runs (a callback per row) must come from
+  // take_cached instead.
   Statement& cached(const std::string& sql);
+
+  // A cached statement lent out whole: while it is lent, the same SQL asked for again
+  // gets a statement of its own, so nested use cannot reset it under its holder.
+  class Lent {
+   public:
+    Lent(Connection& c, std::string sql, std::unique_ptr<Statement> st);
+    Lent(const Lent&) = delete;
+    Lent& operator=(const Lent&) = delete;
+    ~Lent();
+    Statement& operator*() const { return *st_; }
+    Statement* operator->() const { return st_.get(); }
+
+   private:
+    Connection& c_;
+    std::string sql_;
+    std::unique_ptr<Statement> st_;
+  };
+  Lent take_cached(const std::string& sql);
   // Resets every cached statement, ending any read snapshot one still holds.
   void reset_cached();
   [[nodiscard]] std::int64_t last_insert_rowid() const;
@@ -130,6 +181,21 @@ class Savepoint {
   std::string name_;
   bool done_ = false;
 };
+
+// Every row of a bound statement, each read by `read(statement)`.
+template <class Read>
+auto all_rows(Statement& st, Read&& read) {
+  std::vector<decltype(read(st))> out;
+  while (st.step()) out.push_back(read(st));
+  return out;
+}
+
+// The first row of a bound statement, if there is one.
+template <class Read>
+auto first_row(Statement& st, Read&& read) -> std::optional<decltype(read(st))> {
+  if (!st.step()) return std::nullopt;
+  return read(st);
+}
 
 [[noreturn]] void throw_sqlite_error(sqlite3* db, int rc, std::string_view context);
 

@@ -8,7 +8,7 @@
 #include <cstdio>
 #include <map>
 
-#include "analysis/coefficient_table.hpp"
+#include "analysis/aircraft/coefficient_table.hpp"
 #include "schema/migrations.hpp"
 #include "server/store/dataset_repository.hpp"
 #include "server/store/migrations.hpp"

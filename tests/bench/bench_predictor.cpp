@@ -3,8 +3,8 @@
 // transfer, all three steps and the figure curves). Goal: median ≤ 200 µs.
 #include <benchmark/benchmark.h>
 
-#include "analysis/coefficient_table.hpp"
-#include "analysis/spin_prediction.hpp"
+#include "analysis/aircraft/coefficient_table.hpp"
+#include "analysis/prediction/spin_prediction.hpp"
 #include "tests/support/test_paths.hpp"
 
 using namespace rotary::analysis;

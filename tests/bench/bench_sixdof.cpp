@@ -8,11 +8,11 @@
 
 #include <algorithm>
 
-#include "analysis/coefficient_table.hpp"
-#include "analysis/dataset_aero_model.hpp"
-#include "analysis/oscillation_table.hpp"
-#include "analysis/sixdof.hpp"
-#include "analysis/spin_prediction.hpp"
+#include "analysis/aero/dataset_aero_model.hpp"
+#include "analysis/aero/oscillation_table.hpp"
+#include "analysis/aircraft/coefficient_table.hpp"
+#include "analysis/prediction/spin_prediction.hpp"
+#include "analysis/simulation/sixdof.hpp"
 #include "tests/support/gtm_models.hpp"
 
 using namespace rotary::analysis;

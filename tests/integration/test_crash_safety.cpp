@@ -6,7 +6,7 @@
 #include <set>
 #include <thread>
 
-#include "analysis/coefficient_table.hpp"
+#include "analysis/aircraft/coefficient_table.hpp"
 #include "tests/integration/daemon_test.hpp"
 
 using namespace rotary;

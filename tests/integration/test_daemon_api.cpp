@@ -10,7 +10,7 @@
 #include <sstream>
 #include <thread>
 
-#include "analysis/coefficient_table.hpp"
+#include "analysis/aircraft/coefficient_table.hpp"
 #include "server/store/sqlite.hpp"
 #include "tests/integration/daemon_test.hpp"
 

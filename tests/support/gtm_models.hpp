@@ -5,7 +5,7 @@
 #include <memory>
 #include <string>
 
-#include "analysis/gtm_t2_model.hpp"
+#include "analysis/aero/gtm_t2_model.hpp"
 #include "tests/support/test_paths.hpp"
 
 namespace rotary::test {

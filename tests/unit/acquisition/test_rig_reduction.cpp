@@ -6,8 +6,8 @@
 
 #include "acquisition/reduction.hpp"
 #include "acquisition/rig_simulator.hpp"
-#include "analysis/analytic_aircraft.hpp"
-#include "analysis/gtm_t2_model.hpp"
+#include "analysis/aero/analytic_aircraft.hpp"
+#include "analysis/aero/gtm_t2_model.hpp"
 #include "tests/support/test_paths.hpp"
 
 using namespace rotary;

@@ -3,7 +3,7 @@
 
 #include <cmath>
 
-#include "analysis/buildup.hpp"
+#include "analysis/buildup/buildup.hpp"
 
 using namespace rotary::analysis;
 

@@ -3,8 +3,8 @@
 #include <cmath>
 #include <numbers>
 
-#include "analysis/coefficient_table.hpp"
-#include "analysis/number_text.hpp"
+#include "analysis/aircraft/coefficient_table.hpp"
+#include "analysis/text/number_text.hpp"
 #include "tests/support/test_paths.hpp"
 
 using namespace rotary::analysis;

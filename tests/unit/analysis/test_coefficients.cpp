@@ -3,7 +3,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "analysis/coefficients.hpp"
+#include "analysis/aircraft/coefficients.hpp"
 
 using namespace rotary::analysis;
 

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <random>
 
-#include "analysis/control_interpolation.hpp"
+#include "analysis/aero/control_interpolation.hpp"
 
 using namespace rotary::analysis;
 

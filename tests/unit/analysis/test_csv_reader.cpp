@@ -1,6 +1,6 @@
 #include <gtest/gtest.h>
 
-#include "analysis/csv_reader.hpp"
+#include "analysis/text/csv_reader.hpp"
 
 using rotary::analysis::CsvReader;
 using rotary::analysis::CsvRecord;

@@ -7,12 +7,12 @@
 #include <cmath>
 #include <iostream>
 
-#include "analysis/coefficient_table.hpp"
-#include "analysis/dataset_aero_model.hpp"
-#include "analysis/oscillation_table.hpp"
-#include "analysis/sixdof.hpp"
-#include "analysis/spin_metrics.hpp"
-#include "analysis/spin_prediction.hpp"
+#include "analysis/aero/dataset_aero_model.hpp"
+#include "analysis/aero/oscillation_table.hpp"
+#include "analysis/aircraft/coefficient_table.hpp"
+#include "analysis/prediction/spin_prediction.hpp"
+#include "analysis/simulation/sixdof.hpp"
+#include "analysis/simulation/spin_metrics.hpp"
 #include "tests/support/gtm_models.hpp"
 
 using namespace rotary;

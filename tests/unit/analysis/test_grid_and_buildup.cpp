@@ -2,10 +2,10 @@
 
 #include <cmath>
 
-#include "analysis/analytic_aircraft.hpp"
-#include "analysis/coefficient_table.hpp"
-#include "analysis/grid_table.hpp"
-#include "analysis/gtm_t2_model.hpp"
+#include "analysis/aero/analytic_aircraft.hpp"
+#include "analysis/aero/grid_table.hpp"
+#include "analysis/aero/gtm_t2_model.hpp"
+#include "analysis/aircraft/coefficient_table.hpp"
 #include "tests/support/test_paths.hpp"
 
 using namespace rotary::analysis;

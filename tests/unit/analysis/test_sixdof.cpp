@@ -7,8 +7,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include "analysis/atmosphere.hpp"
-#include "analysis/sixdof.hpp"
+#include "analysis/atmosphere/atmosphere.hpp"
+#include "analysis/simulation/sixdof.hpp"
 
 using namespace rotary::analysis;
 

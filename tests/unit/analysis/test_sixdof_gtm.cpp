@@ -8,11 +8,11 @@
 #include <iostream>
 #include <sstream>
 
-#include "analysis/atmosphere.hpp"
-#include "analysis/coefficient_table.hpp"
-#include "analysis/glide_trim.hpp"
-#include "analysis/sixdof.hpp"
-#include "analysis/spin_prediction.hpp"
+#include "analysis/aircraft/coefficient_table.hpp"
+#include "analysis/atmosphere/atmosphere.hpp"
+#include "analysis/prediction/spin_prediction.hpp"
+#include "analysis/simulation/glide_trim.hpp"
+#include "analysis/simulation/sixdof.hpp"
 #include "tests/support/gtm_models.hpp"
 
 using namespace rotary;

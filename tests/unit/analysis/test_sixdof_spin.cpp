@@ -6,7 +6,7 @@
 #include <cmath>
 #include <iostream>
 
-#include "analysis/sixdof.hpp"
+#include "analysis/simulation/sixdof.hpp"
 
 using namespace rotary::analysis;
 

@@ -6,7 +6,7 @@
 #include <functional>
 #include <numbers>
 
-#include "analysis/spin_metrics.hpp"
+#include "analysis/simulation/spin_metrics.hpp"
 
 using namespace rotary::analysis;
 

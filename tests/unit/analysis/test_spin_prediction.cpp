@@ -6,9 +6,9 @@
 #include <cmath>
 #include <random>
 
-#include "analysis/atmosphere.hpp"
-#include "analysis/coefficient_table.hpp"
-#include "analysis/spin_prediction.hpp"
+#include "analysis/aircraft/coefficient_table.hpp"
+#include "analysis/atmosphere/atmosphere.hpp"
+#include "analysis/prediction/spin_prediction.hpp"
 #include "tests/support/test_paths.hpp"
 
 using namespace rotary;

@@ -2,7 +2,7 @@
 // names what cannot be measured is refused naming the item and check.
 #include <gtest/gtest.h>
 
-#include "analysis/spin_test_card.hpp"
+#include "analysis/simulation/spin_test_card.hpp"
 
 using namespace rotary::analysis;
 

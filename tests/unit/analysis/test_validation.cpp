@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "analysis/validation.hpp"
+#include "analysis/aircraft/validation.hpp"
 
 using namespace rotary::analysis;
 

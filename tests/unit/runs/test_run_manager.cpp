@@ -72,9 +72,9 @@ class RunManagerTest : public ::testing::Test {
     const auto deadline = std::chrono::steady_clock::now() + timeout;
     for (;;) {
       auto r = run(id);
-      if (states.contains(r.state)) return r;
+      if (states.contains(std::string(store::name(r.state)))) return r;
       if (std::chrono::steady_clock::now() > deadline) {
-        ADD_FAILURE() << "run " << id << " is still " << r.state;
+        ADD_FAILURE() << "run " << id << " is still " << store::name(r.state);
         return r;
       }
       std::this_thread::sleep_for(5ms);
@@ -100,7 +100,7 @@ TEST_F(RunManagerTest, ARunGoesQueuedRunningCompletedAndAnnouncesEveryPoint) {
   queue(spec(config_, acquisition::PointKind::tare));
   const auto id = queue(spec(config_));
   const auto r = wait_for(id, {"completed", "failed"});
-  ASSERT_EQ(r.state, "completed") << r.message;
+  ASSERT_EQ(store::name(r.state), "completed") << r.message;
   EXPECT_EQ(r.points_done, 9);
   ASSERT_TRUE(r.started_at && r.finished_at);
   const auto pts = points_of(r);
@@ -133,7 +133,7 @@ TEST_F(RunManagerTest, ARunGoesQueuedRunningCompletedAndAnnouncesEveryPoint) {
 
 TEST_F(RunManagerTest, WithoutATareRunEveryWindOnPointIsFlagged) {
   const auto r = wait_for(queue(spec(config_)), {"completed", "failed"});
-  ASSERT_EQ(r.state, "completed") << r.message;
+  ASSERT_EQ(store::name(r.state), "completed") << r.message;
   for (const auto& p : points_of(r)) EXPECT_NE(p.flags & acquisition::flag_no_tare, 0u) << p.source;
 }
 
@@ -154,14 +154,14 @@ TEST_F(RunManagerTest, AbortAndResumeGiveTheDatasetOfAnUninterruptedRun) {
     std::this_thread::sleep_for(1ms);
   }
   const auto aborted = manager_.abort(id, {});
-  ASSERT_EQ(aborted.state, "aborted");
+  ASSERT_EQ(store::name(aborted.state), "aborted");
   ASSERT_GT(aborted.points_done, 2);
   ASSERT_LT(aborted.points_done, aborted.points_total) << "the run finished before the abort: make it longer";
   EXPECT_EQ(points_of(aborted).size(), static_cast<std::size_t>(aborted.points_done - 1));
   EXPECT_THROW(manager_.abort(id, {}), runs::RunStateError);
-  EXPECT_EQ(manager_.resume(id, {}).state, "queued");
+  EXPECT_EQ(store::name(manager_.resume(id, {}).state), "queued");
   const auto resumed = wait_for(id, {"completed", "failed"});
-  ASSERT_EQ(resumed.state, "completed") << resumed.message;
+  ASSERT_EQ(store::name(resumed.state), "completed") << resumed.message;
   EXPECT_THROW(manager_.resume(id, {}), runs::RunStateError);
 
   auto fresh = s;
@@ -186,7 +186,7 @@ TEST_F(RunManagerTest, RunsOfOneRigQueueAndOtherRigsRunAtTheSameTime) {
   const auto a = queue(s1);
   const auto b = queue(s2);
   const auto c = queue(s3);
-  for (auto id : {a, b, c}) EXPECT_EQ(wait_for(id, {"completed", "failed"}).state, "completed");
+  for (auto id : {a, b, c}) EXPECT_EQ(store::name(wait_for(id, {"completed", "failed"}).state), "completed");
   // One rig, one run at a time: b started after a finished.
   EXPECT_GE(*run(b).started_at, *run(a).finished_at);
 }
@@ -196,12 +196,12 @@ TEST_F(RunManagerTest, ARunLeftRunningByACrashIsInterruptedAtStart) {
     auto s = spec(config_);
     s.rig = "sim-9";
     const auto run_id = runs::insert_queued_run(c, s, std::nullopt);
-    store::set_run_state(c, run_id, "running", "", true, false);
+    store::set_run_state(c, run_id, store::RunState::running, "", true, false);
     return run_id;
   });
   manager_.start();
   const auto r = run(id);
-  EXPECT_EQ(r.state, "interrupted");
+  EXPECT_EQ(store::name(r.state), "interrupted");
   EXPECT_TRUE(r.finished_at.has_value());
 }
 
@@ -235,7 +235,7 @@ TEST_F(RunManagerTest, AnExternalRigMayStreamOnlyItsRunsPointsInOrder) {
   unknown.run_id = 999;
   EXPECT_EQ(manager_.admit("ext-1", unknown).code, acquisition::ErrorCode::unknown_run);
   EXPECT_THROW(manager_.reduce_again(id, {}), runs::RunStateError) << "not while it runs";
-  EXPECT_EQ(manager_.abort(id, {}).state, "aborted");
+  EXPECT_EQ(store::name(manager_.abort(id, {}).state), "aborted");
 }
 
 // A new calibration changes the coefficients in proportion; the old one brings back
@@ -244,7 +244,7 @@ TEST_F(RunManagerTest, ReductionAgainUsesTheCurrentCalibration) {
   queue(spec(config_, acquisition::PointKind::tare));
   const auto id = queue(spec(config_));
   const auto r = wait_for(id, {"completed", "failed"});
-  ASSERT_EQ(r.state, "completed");
+  ASSERT_EQ(store::name(r.state), "completed");
   const auto before = points_of(r);
   const auto rig = store_.read([](store::Connection& c) { return *store::find_rig(c, "sim-1"); });
   auto cal = acquisition::calibration_from_json(boost::json::parse(rig.calibration_json));
@@ -281,7 +281,7 @@ TEST_F(RunManagerTest, ReductionAgainUsesTheCurrentCalibration) {
 TEST_F(RunManagerTest, RawBlocksPastTheRetentionAreDroppedAndThePointsKept) {
   const auto id = queue(spec(config_));
   const auto r = wait_for(id, {"completed", "failed"});
-  ASSERT_EQ(r.state, "completed");
+  ASSERT_EQ(store::name(r.state), "completed");
   const auto before = points_of(r);
   const auto first_point = store_.read([&](store::Connection& c) { return *store::find_run_point(c, id, 1); });
   const auto has_raw = [&] {
