@@ -1,10 +1,10 @@
 // The page's wiring: sign-in with an API token, the role the token has, the
 // panels, and the one event stream they all listen to.
 import { createApi } from './api.js';
-import { mountDatasetView } from './dataset_view.js';
+import { mountDatasetView } from './dataset/view.js';
 import { openEvents } from './events.js';
-import { mountRuns } from './runs.js';
-import { mountSimulations } from './simulations.js';
+import { mountRuns } from './runs/panel.js';
+import { mountSimulations } from './simulations/panel.js';
 // uPlot's own rules first, so that the page's can refine them.
 import 'uplot/dist/uPlot.min.css';
 import './style.css';

@@ -3,8 +3,8 @@
 // one coefficient against Ω̄ at one α and β.
 import { buildupPlot, conditionAlphas, conditionBetas } from '../transforms.js';
 import { createChart } from './chart.js';
-import { OMEGA_AXIS, coefficientPickers, deg, describeError, inWindAxes } from './dom.js';
-import { coalesced } from './live.js';
+import { OMEGA_AXIS, coefficientPickers, deg, describeError, inWindAxes } from '../ui/dom.js';
+import { coalesced } from '../live.js';
 
 // Shorter than the coefficient figure's: the plot is as tall and the label longer.
 const axis = (c) => `${c} and Δ${c} (${inWindAxes(c) ? 'wind axes' : 'body axes, MRC'})`;

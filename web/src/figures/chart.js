@@ -7,7 +7,7 @@ import uPlot from 'uplot';
 import 'uplot/dist/uPlot.min.css';
 
 import { barCount, plottedPoints, sameValues } from '../transforms.js';
-import { el } from './dom.js';
+import { el } from '../ui/dom.js';
 import { errorBarHook, rangeWithBars } from './error_bars.js';
 import { seriesOptions } from './series_style.js';
 

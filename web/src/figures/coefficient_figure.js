@@ -3,7 +3,7 @@
 // overlaid with others (other control settings or configurations).
 import { coefficientPlot, conditionAlphas, conditionBetas } from '../transforms.js';
 import { createChart } from './chart.js';
-import { OMEGA_AXIS, coefficientPickers, deg, el, inWindAxes, setOptions } from './dom.js';
+import { OMEGA_AXIS, coefficientPickers, deg, el, inWindAxes, setOptions } from '../ui/dom.js';
 
 const coefficientAxis = (coef) => (inWindAxes(coef) ? `${coef} (wind axes)` : `${coef} (body axes, about the MRC)`);
 

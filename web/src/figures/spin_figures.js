@@ -9,7 +9,7 @@ import {
   fig4Plot,
 } from '../transforms.js';
 import { createChart } from './chart.js';
-import { OMEGA_AXIS as OMEGA, anglePicker, deg, el, fmt } from './dom.js';
+import { OMEGA_AXIS as OMEGA, anglePicker, deg, el, fmt } from '../ui/dom.js';
 
 const ALPHA = 'α (deg)';
 const BETA = 'β (deg)';

@@ -3,9 +3,9 @@
 import assert from 'node:assert/strict';
 import { afterEach, test } from 'node:test';
 import { ApiError, createApi } from '../../src/api.js';
-import { matrixSize, numberList, presets, runRequest } from '../../src/runs.js';
-import { controlKnots, newestPerRate, simulationRequest } from '../../src/simulation_form.js';
-import { historyColumns } from '../../src/simulations.js';
+import { matrixSize, numberList, presets, runRequest } from '../../src/runs/request.js';
+import { controlKnots, newestPerRate, simulationRequest } from '../../src/simulations/form.js';
+import { historyColumns } from '../../src/simulations/panel.js';
 
 const realFetch = globalThis.fetch;
 afterEach(() => {

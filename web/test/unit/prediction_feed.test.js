@@ -4,7 +4,7 @@
 // fake whose answers the test releases one by one.
 import assert from 'node:assert/strict';
 import { test } from 'node:test';
-import { createPredictionFeed } from '../../src/figures/prediction_feed.js';
+import { createPredictionFeed } from '../../src/dataset/prediction_feed.js';
 
 const settle = () => new Promise((resolve) => setTimeout(resolve, 0));
 

@@ -2,7 +2,7 @@
 // asks for an inline prediction 300 ms after the last keystroke (a burst of typing
 // is one request), "back to stored" returns to the stored prediction.
 import { MASS_CASE_INPUTS, massCaseBody } from '../transforms.js';
-import { el } from './dom.js';
+import { el } from '../ui/dom.js';
 
 const debounceMs = 300;
 const labels = {

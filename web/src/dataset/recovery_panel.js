@@ -1,8 +1,8 @@
 // Recovery across the datasets of one configuration: is a spin predicted with
 // pro-spin, neutral and recovery controls, the verdict, and below the spin α the
 // sign of Cn with recovery controls (damping or autorotative).
-import { describeError, el, fmt } from './dom.js';
-import { coalesced } from './live.js';
+import { describeError, el, fmt } from '../ui/dom.js';
+import { coalesced } from '../live.js';
 
 const roles = [
   ['pro_spin', 'pro-spin'],

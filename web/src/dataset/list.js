@@ -1,7 +1,7 @@
 // The datasets rotaryd has: offered in the dataset picker (with their aircraft and
 // point counts) and, all but the one shown, as the coefficient figure's overlays.
-import { describeError, fmt, setOptions } from './figures/dom.js';
-import { coalesced } from './figures/live.js';
+import { describeError, fmt, setOptions } from '../ui/dom.js';
+import { coalesced } from '../live.js';
 
 const controlsText = (c) => `δe ${fmt(c.de_deg, 0)} δa ${fmt(c.da_deg, 0)} δr ${fmt(c.dr_deg, 0)}`;
 const shortLabel = (d) => `#${d.id} ${d.configuration} · ${controlsText(d.controls)}`;

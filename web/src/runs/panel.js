@@ -1,19 +1,17 @@
 // The runs panel: the list of runs with live progress, and for operators (and
 // admins) the start form and the abort / resume buttons. An engineer gets the
 // list only: the controls are not rendered at all, not merely hidden.
-// The parts: runs_table.js (the rows), runs_form.js (the start form),
-// runs_request.js (the form's request, unit-tested); here, keeping the rows as
-// new as the latest of what the list, the reads and the event stream say.
-import { mountRunForm } from './runs_form.js';
-import { createRunsTable } from './runs_table.js';
-
-export { matrixSize, numberList, presets, runRequest } from './runs_request.js';
+// The parts: table.js (the rows), form.js (the start form), request.js (the
+// form's request, unit-tested); here, keeping the rows as new as the latest of
+// what the list, the reads and the event stream say.
+import { mountRunForm } from './form.js';
+import { createRunsTable } from './table.js';
 
 const NO_RUNS = 'No runs yet.';
 
 // A panel's state, passed to the functions below: api, status (the status line),
 // configurations (id → {name, aircraft}), runs (id → the latest run record),
-// versions, reading (below) and table (runs_table.js).
+// versions, reading (below) and table (table.js).
 
 function render(panel, run) {
   if (panel.status.textContent === NO_RUNS) panel.status.textContent = '';

@@ -2,7 +2,7 @@
 // results only), follow it on `simulation` events, then its spin metrics, its
 // time history against time and a spin test card checked against it.
 import uPlot from 'uplot';
-import { mountSimulationForm } from './simulation_form.js';
+import { mountSimulationForm } from './form.js';
 
 // {columns, rows} of GET …/history?format=json as one array per column.
 export function historyColumns(history) {

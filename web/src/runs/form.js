@@ -1,8 +1,8 @@
 // The runs panel's start form (operators and admins only): the test matrix with
 // its presets and its size as typed, the request checked here before it is sent,
 // and the errors, the form's or the server's, placed at their fields.
-import { clearErrors, placeError } from './api.js';
-import { matrixSize, presets, runRequest } from './runs_request.js';
+import { clearErrors, placeError } from '../api.js';
+import { matrixSize, presets, runRequest } from './request.js';
 
 // The form's inputs by name; runRequest takes each under its last part.
 const FIELDS = ['configuration_id', 'kind', 'controls.de_deg', 'controls.da_deg', 'controls.dr_deg',

@@ -1,9 +1,9 @@
 // The coefficient figure's data: the points tables of the shown dataset and of the
 // overlays chosen, read once and then kept up to date from `point` events. The
 // points of one piece of stream make one redraw, timed from the first of them.
-import { describeError } from './figures/dom.js';
-import { recordRedraw } from './figures/live.js';
-import { createPointTables } from './figures/point_tables.js';
+import { describeError } from '../ui/dom.js';
+import { recordRedraw } from '../live.js';
+import { createPointTables } from './point_tables.js';
 
 // shownId() → the dataset shown (undefined before one); spinAlpha() → where the
 // figure looks first.

@@ -5,23 +5,24 @@
 // figure; `prediction` events come with their curves (the stream is opened with
 // ?detail=prediction) and redraw the modes and Figs. 2–7 at once. One without
 // curves (replayed after a reconnection, or from a stream opened without the
-// detail) shows its modes and re-fetches the curves (figures/prediction_feed.js).
+// detail) shows its modes and re-fetches the curves (prediction_feed.js).
 //
-// The parts: dataset_list.js (the picker), dataset_prediction.js (modes, Figs.
-// 2–7, the stored prediction's feed), dataset_mass_case.js (stored or inline mass
-// case), dataset_points.js (the coefficient figure's tables); the figures and
-// panels themselves are in figures/.
-import './dataset_view.css';
+// The parts: list.js (the picker), prediction.js (modes, Figs. 2–7, the stored
+// prediction's feed), mass_case.js (stored or inline mass case), points.js (the
+// coefficient figure's tables), with the panels they draw beside them
+// (modes_table.js, mass_case_editor.js, recovery_panel.js, ...); the charts are
+// in ../figures/.
+import './view.css';
 
-import { createDatasetList } from './dataset_list.js';
-import { createMassCaseChoice } from './dataset_mass_case.js';
-import { createDatasetPoints } from './dataset_points.js';
-import { createPredictionDisplay, followStoredPrediction, stableSpinAlpha } from './dataset_prediction.js';
-import { createBuildupFigure } from './figures/buildup_figure.js';
-import { createCoefficientFigure } from './figures/coefficient_figure.js';
-import { describeError, el } from './figures/dom.js';
-import { createRecoveryPanel } from './figures/recovery_panel.js';
-import { eventPoint } from './transforms.js';
+import { createDatasetList } from './list.js';
+import { createMassCaseChoice } from './mass_case.js';
+import { createDatasetPoints } from './points.js';
+import { createPredictionDisplay, followStoredPrediction, stableSpinAlpha } from './prediction.js';
+import { createBuildupFigure } from '../figures/buildup_figure.js';
+import { createCoefficientFigure } from '../figures/coefficient_figure.js';
+import { describeError, el } from '../ui/dom.js';
+import { createRecoveryPanel } from './recovery_panel.js';
+import { eventPoint } from '../transforms.js';
 
 const finished = new Set(['completed', 'aborted', 'failed', 'interrupted']);
 

@@ -3,11 +3,11 @@
 // …/predict), which hold the feed until "back to stored". `seq` counts the changes
 // of dataset, mass case or edit and the returns to stored: an inline answer that
 // comes back after one is for something no longer shown, and is dropped.
-import { describeError } from './figures/dom.js';
-import { createMassCaseEditor } from './figures/mass_case_editor.js';
-import { inputOfField } from './transforms.js';
+import { describeError } from '../ui/dom.js';
+import { createMassCaseEditor } from './mass_case_editor.js';
+import { inputOfField } from '../transforms.js';
 
-// display: dataset_prediction.js's; feed: the stored prediction's; onSelect(id)
+// display: prediction.js's; feed: the stored prediction's; onSelect(id)
 // once another stored mass case is followed.
 export function createMassCaseChoice({ api, display, feed, onSelect }) {
   const editor = createMassCaseEditor({ onEdit: predictInline, onStored: backToStored, onSelect: selectStored });

@@ -1,11 +1,11 @@
 // The steady-spin prediction of the dataset shown: drawn in the note, the modes
 // table and Figs. 2–7, whether it is the stored one, followed live by
-// figures/prediction_feed.js, or an inline one (dataset_mass_case.js).
-import { describeError, el, fmt } from './figures/dom.js';
-import { recordRedraw } from './figures/live.js';
-import { createModesTable } from './figures/modes_table.js';
-import { createPredictionFeed } from './figures/prediction_feed.js';
-import { createSpinFigures } from './figures/spin_figures.js';
+// prediction_feed.js, or an inline one (mass_case.js).
+import { describeError, el, fmt } from '../ui/dom.js';
+import { recordRedraw } from '../live.js';
+import { createModesTable } from './modes_table.js';
+import { createPredictionFeed } from './prediction_feed.js';
+import { createSpinFigures } from '../figures/spin_figures.js';
 
 function noteText(p, source) {
   if (!p) return `${source}.`;
