@@ -21,6 +21,7 @@ import { createPredictionDisplay, followStoredPrediction, stableSpinAlpha } from
 import { createBuildupFigure } from '../figures/buildup_figure.js';
 import { createCoefficientFigure } from '../figures/coefficient_figure.js';
 import { describeError, el } from '../ui/dom.js';
+import { saveFile } from '../ui/save_file.js';
 import { createRecoveryPanel } from './recovery_panel.js';
 import { eventPoint } from '../transforms.js';
 
@@ -138,7 +139,7 @@ export function mountDatasetView(root, { api, events }) {
 
   function save(path, name) {
     if (!current) return;
-    Promise.resolve(api.download(path, name)).catch((e) => say(describeError(`Downloading ${name} failed`, e)));
+    api.getBlob(path).then((blob) => saveFile(blob, name)).catch((e) => say(describeError(`Downloading ${name} failed`, e)));
   }
 
   function selectMassCase(id) {

@@ -1,7 +1,7 @@
 // The runs panel's start form (operators and admins only): the test matrix with
 // its presets and its size as typed, the request checked here before it is sent,
 // and the errors, the form's or the server's, placed at their fields.
-import { clearErrors, placeError } from '../api.js';
+import { clearErrors, placeError } from '../ui/form_errors.js';
 import { matrixSize, presets, runRequest } from './request.js';
 
 // The form's inputs by name; runRequest takes each under its last part.

@@ -1,7 +1,7 @@
 // The 6-DOF panel's form (engineers and admins): aircraft and start, time and
 // controls, aerodynamics and integration; sent as POST /api/v1/simulations, the
 // fields the form or the server refuses marked where they are.
-import { clearErrors, placeError } from '../api.js';
+import { clearErrors, placeError } from '../ui/form_errors.js';
 import { fmt } from '../ui/dom.js';
 
 const DECIMAL = '\\s*[+-]?(?:\\d+\\.?\\d*|\\.\\d+)(?:[eE][+-]?\\d+)?';

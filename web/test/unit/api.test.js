@@ -47,15 +47,16 @@ test('get, put and del use their methods; a 204 answers null', async () => {
   assert.equal(calls[0].init.body, undefined);
 });
 
-test('getText and postText carry text as it is', async () => {
+test('getText, getBlob and postText carry text as it is', async () => {
   const calls = answer(200, '{"passed":true}');
   const api = createApi('t');
   assert.equal(await api.getText('/api/v1/datasets/1/points?format=csv'), '{"passed":true}');
+  assert.equal(await (await api.getBlob('/api/v1/aircraft/1/buildup?format=csv')).text(), '{"passed":true}');
   assert.deepEqual(await api.postText('/api/v1/simulations/1/card', '{ "name": "c" }', 'application/json'), {
     passed: true,
   });
-  assert.equal(calls[1].init.body, '{ "name": "c" }');
-  assert.equal(calls[1].init.headers['Content-Type'], 'application/json');
+  assert.equal(calls[2].init.body, '{ "name": "c" }');
+  assert.equal(calls[2].init.headers['Content-Type'], 'application/json');
 });
 
 test('a problem+json answer becomes an ApiError with its status, detail and field', async () => {
