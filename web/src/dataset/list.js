@@ -1,6 +1,7 @@
 // The datasets rotaryd has: offered in the dataset picker (with their aircraft and
 // point counts) and, all but the one shown, as the coefficient figure's overlays.
-import { describeError, fmt, setOptions } from '../ui/dom.js';
+import { setOptions } from '../ui/dom.js';
+import { describeError, fmt } from '../ui/format.js';
 import { coalesced } from '../live.js';
 
 const controlsText = (c) => `δe ${fmt(c.de_deg, 0)} δa ${fmt(c.da_deg, 0)} δr ${fmt(c.dr_deg, 0)}`;

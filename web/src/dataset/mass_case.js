@@ -3,7 +3,7 @@
 // …/predict), which hold the feed until "back to stored". `seq` counts the changes
 // of dataset, mass case or edit and the returns to stored: an inline answer that
 // comes back after one is for something no longer shown, and is dropped.
-import { describeError } from '../ui/dom.js';
+import { describeError } from '../ui/format.js';
 import { createMassCaseEditor } from './mass_case_editor.js';
 import { inputOfField } from '../transforms.js';
 

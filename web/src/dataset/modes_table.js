@@ -1,6 +1,7 @@
 // The predicted modes, one row each: what the spin would be (seed 000 Eqs. 1–2 at
 // the equilibrium), the row's attributes carrying the exact values for tests.
-import { el, fmt } from '../ui/dom.js';
+import { el } from '../ui/dom.js';
+import { fmt } from '../ui/format.js';
 
 const columns = [
   ['direction', (m) => m.direction],

@@ -1,7 +1,7 @@
 // The coefficient figure's data: the points tables of the shown dataset and of the
 // overlays chosen, read once and then kept up to date from `point` events. The
 // points of one piece of stream make one redraw, timed from the first of them.
-import { describeError } from '../ui/dom.js';
+import { describeError } from '../ui/format.js';
 import { recordRedraw } from '../live.js';
 import { createPointTables } from './point_tables.js';
 

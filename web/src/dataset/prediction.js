@@ -1,7 +1,8 @@
 // The steady-spin prediction of the dataset shown: drawn in the note, the modes
 // table and Figs. 2–7, whether it is the stored one, followed live by
 // prediction_feed.js, or an inline one (mass_case.js).
-import { describeError, el, fmt } from '../ui/dom.js';
+import { el } from '../ui/dom.js';
+import { describeError, fmt } from '../ui/format.js';
 import { recordRedraw } from '../live.js';
 import { createModesTable } from './modes_table.js';
 import { createPredictionFeed } from './prediction_feed.js';

@@ -1,7 +1,8 @@
 // Recovery across the datasets of one configuration: is a spin predicted with
 // pro-spin, neutral and recovery controls, the verdict, and below the spin α the
 // sign of Cn with recovery controls (damping or autorotative).
-import { describeError, el, fmt } from '../ui/dom.js';
+import { el } from '../ui/dom.js';
+import { MISSING, describeError, fmt } from '../ui/format.js';
 import { coalesced } from '../live.js';
 
 const roles = [
@@ -66,8 +67,8 @@ function direction(d) {
               'data-spin': entry ? String(entry.spin) : 'unknown',
             },
             el('td', {}, name),
-            el('td', {}, entry ? `#${entry.dataset_id}` : '–'),
-            el('td', {}, entry ? controlsText(entry.controls) : '–'),
+            el('td', {}, entry ? `#${entry.dataset_id}` : MISSING),
+            el('td', {}, entry ? controlsText(entry.controls) : MISSING),
             el('td', {}, spinText(entry)),
           );
         }),

@@ -3,7 +3,9 @@
 // one coefficient against Ω̄ at one α and β.
 import { buildupPlot, conditionAlphas, conditionBetas } from '../transforms.js';
 import { createChart } from './chart.js';
-import { OMEGA_AXIS, coefficientPickers, deg, describeError, inWindAxes } from '../ui/dom.js';
+import { OMEGA_AXIS, inWindAxes } from './axes.js';
+import { coefficientPickers } from './pickers.js';
+import { deg, describeError } from '../ui/format.js';
 import { coalesced } from '../live.js';
 
 // Shorter than the coefficient figure's: the plot is as tall and the label longer.

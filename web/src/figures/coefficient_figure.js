@@ -3,7 +3,10 @@
 // overlaid with others (other control settings or configurations).
 import { coefficientPlot, conditionAlphas, conditionBetas } from '../transforms.js';
 import { createChart } from './chart.js';
-import { OMEGA_AXIS, coefficientPickers, deg, el, inWindAxes, setOptions } from '../ui/dom.js';
+import { OMEGA_AXIS, inWindAxes } from './axes.js';
+import { coefficientPickers } from './pickers.js';
+import { el, setOptions } from '../ui/dom.js';
+import { deg } from '../ui/format.js';
 
 const coefficientAxis = (coef) => (inWindAxes(coef) ? `${coef} (wind axes)` : `${coef} (body axes, about the MRC)`);
 

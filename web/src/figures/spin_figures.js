@@ -9,7 +9,10 @@ import {
   fig4Plot,
 } from '../transforms.js';
 import { createChart } from './chart.js';
-import { OMEGA_AXIS as OMEGA, anglePicker, deg, el, fmt } from '../ui/dom.js';
+import { OMEGA_AXIS as OMEGA } from './axes.js';
+import { anglePicker } from './pickers.js';
+import { el } from '../ui/dom.js';
+import { deg, fmt } from '../ui/format.js';
 
 const ALPHA = 'α (deg)';
 const BETA = 'β (deg)';

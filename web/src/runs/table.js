@@ -1,6 +1,7 @@
 // The runs table: one row per run, newest first, its progress, and for operators
 // (and admins) the abort and resume buttons, both always there and enabled when
 // they apply. For an engineer the actions column is not rendered at all.
+import { MISSING } from '../ui/format.js';
 
 const ABORTABLE = new Set(['queued', 'running']);
 const RESUMABLE = new Set(['aborted', 'interrupted', 'failed']);
@@ -28,7 +29,7 @@ function fillRow(tr, run, { configurations, operator }) {
   cell('state', run.state);
   const { de_deg, da_deg, dr_deg } = run.controls;
   cell('controls', `${de_deg} / ${da_deg} / ${dr_deg}`);
-  cell('dataset', run.dataset_id ?? '—');
+  cell('dataset', run.dataset_id ?? MISSING);
   cell('message', run.message ?? '');
   setProgress(tr, run.points_done, run.points_total);
   if (operator) {

@@ -2,7 +2,7 @@
 // controls, aerodynamics and integration; sent as POST /api/v1/simulations, the
 // fields the form or the server refuses marked where they are.
 import { clearErrors, placeError } from '../ui/form_errors.js';
-import { fmt } from '../ui/dom.js';
+import { fmt } from '../ui/format.js';
 
 const DECIMAL = '\\s*[+-]?(?:\\d+\\.?\\d*|\\.\\d+)(?:[eE][+-]?\\d+)?';
 const KNOT = new RegExp(`^(${DECIMAL}):(${DECIMAL}):(${DECIMAL}):(${DECIMAL})$`);
