@@ -332,3 +332,12 @@ export function sameValues(a, b) {
   if (keys.length !== Object.keys(b).length) return false;
   return keys.every((k) => Object.hasOwn(b, k) && sameValues(a[k], b[k]));
 }
+
+// {columns, rows} of GET …/history?format=json as one array per column.
+export function historyColumns(history) {
+  const out = {};
+  history.columns.forEach((name, k) => {
+    out[name] = history.rows.map((row) => row[k]);
+  });
+  return out;
+}

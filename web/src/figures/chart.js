@@ -1,10 +1,13 @@
 // One figure: a container carrying the test id and the redraw attributes the
 // browser tests read, a title, a row for its pickers, the uPlot chart and a note.
+// Every figure of the page is one: the dataset view's against Ω̄ or α, and the
+// 6-DOF panel's against time (several y axes, one per unit).
 // The chart is made once and fed with setData while its series stay the same
 // (recreating a uPlot costs far more than a redraw); it is rebuilt only when the
 // set of series changes.
 import uPlot from 'uplot';
 import 'uplot/dist/uPlot.min.css';
+import './chart.css';
 
 import { barCount, plottedPoints, sameValues } from '../transforms.js';
 import { el } from '../ui/dom.js';
@@ -15,14 +18,14 @@ const fallbackWidth = 640;
 
 function figureShell(testid, title) {
   const parts = {
-    title: el('h3', { class: 'dv-fig-title' }, title),
-    controls: el('div', { class: 'dv-fig-controls' }),
-    plot: el('div', { class: 'dv-fig-plot' }),
-    note: el('p', { class: 'dv-fig-note' }),
+    title: el('h3', { class: 'chart-title' }, title),
+    controls: el('div', { class: 'chart-controls' }),
+    plot: el('div', { class: 'chart-plot' }),
+    note: el('p', { class: 'chart-note' }),
   };
   parts.root = el(
     'figure',
-    { class: 'dv-figure', 'data-testid': testid, 'data-series': '[]', 'data-points': 0, 'data-bars': 0, 'data-redraws': 0 },
+    { class: 'chart', 'data-testid': testid, 'data-series': '[]', 'data-points': 0, 'data-bars': 0, 'data-redraws': 0 },
     parts.title,
     parts.controls,
     parts.plot,
@@ -39,29 +42,46 @@ function markDrawn(root, u, bars, redraws) {
   root.dataset.redraws = String(redraws);
 }
 
+// The y axes ({scale, label}): the first on the left with the grid, a second (a
+// quantity of another unit) on the right, without grid lines of its own. Every
+// y scale is ranged to include the error bars.
+function yAxesOptions(yAxes, bars) {
+  const axes = yAxes.map((a, i) => ({
+    scale: a.scale,
+    label: a.label,
+    labelSize: 22,
+    size: 62,
+    side: i === 0 ? 3 : 1,
+    grid: { show: i === 0 },
+  }));
+  const scales = Object.fromEntries(yAxes.map((a) => [a.scale, { range: rangeWithBars(bars) }]));
+  return { axes, scales };
+}
+
 // bars() is read at each draw, not when the chart is made: setData keeps the
-// chart and its hooks but brings new bars.
-function chartOptions({ width, height, legend, xLabel, yLabel, series, bars, drawn }) {
+// chart and its hooks but brings new bars. `live`: the legend follows the cursor.
+function chartOptions({ width, height, legend, live, xLabel, yAxes, series, bars, drawn }) {
+  const y = yAxesOptions(yAxes, bars);
   return {
     width,
     height,
-    legend: { show: legend, live: false },
-    scales: { x: { time: false }, y: { range: rangeWithBars(bars) } },
-    axes: [
-      { label: xLabel, labelSize: 22 },
-      { label: yLabel, labelSize: 22, size: 62 },
-    ],
+    legend: { show: legend, live },
+    scales: { x: { time: false }, ...y.scales },
+    axes: [{ label: xLabel, labelSize: 22 }, ...y.axes],
     series: series.map((s, i) => (i === 0 ? { label: s.label } : seriesOptions(s, { symbols: legend }))),
     hooks: { draw: [errorBarHook(bars), drawn] },
   };
 }
 
 // Two plots with the same key can share a chart: only their values differ.
-const seriesKeyOf = (plot, yLabel) => JSON.stringify([plot.yLabel ?? yLabel, ...plot.series.map((s) => [s.label, s.shape, s.hue])]);
+const seriesKeyOf = (plot, yLabel) =>
+  JSON.stringify([plot.yLabel ?? yLabel, ...plot.series.map((s) => [s.label, s.shape, s.hue, s.scale, s.colour])]);
 
 // `legend: false` for a family of many curves (Fig. 3's β's): then the note says
 // what the colours are, and the curves are drawn without their point symbols.
-export function createChart({ testid, title, xLabel, yLabel: initialYLabel, legend = true, height = 300 }) {
+// `yAxes` ([{scale, label}], series naming their `scale`) for quantities of more
+// than one unit; else one axis, `yLabel`, on scale y, which a plot's yLabel renames.
+export function createChart({ testid, title, xLabel, yLabel: initialYLabel, yAxes, legend = true, live = false, height = 300 }) {
   const fig = figureShell(testid, title);
 
   let chart = null;
@@ -84,7 +104,8 @@ export function createChart({ testid, title, xLabel, yLabel: initialYLabel, lege
   function build(plot) {
     chart?.destroy();
     if (plot.yLabel) yLabel = plot.yLabel;
-    const options = chartOptions({ width: width(), height, legend, xLabel, yLabel, series: plot.series, bars: () => bars, drawn });
+    const axes = yAxes ?? [{ scale: 'y', label: yLabel }];
+    const options = chartOptions({ width: width(), height, legend, live, xLabel, yAxes: axes, series: plot.series, bars: () => bars, drawn });
     chart = new uPlot(options, plot.data, fig.plot);
   }
 

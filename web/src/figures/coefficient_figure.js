@@ -16,7 +16,7 @@ export function createCoefficientFigure({ onOverlayChange }) {
     { coefTestid: 'coef-select', alphaTestid: 'coef-alpha', betaTestid: 'coef-beta' },
   );
   const overlay = el('select', { 'data-testid': 'coef-overlay', multiple: true, size: 4 });
-  chart.controls.append(...labels, el('label', { class: 'dv-overlay' }, 'overlay datasets ', overlay));
+  chart.controls.append(...labels, el('label', { class: 'chart-overlay' }, 'overlay datasets ', overlay));
 
   let tables = [];
   let preferredAlpha = null;

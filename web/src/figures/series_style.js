@@ -1,11 +1,17 @@
 // uPlot series options from the transforms' series descriptions: right spins blue,
 // left orange, a hue ramp (blue → red) where curves are one family (β, datasets),
-// inertial terms dashed, modes as markers: stable squares, unstable circles.
+// inertial terms dashed, modes as markers: stable squares, unstable circles; a
+// series of its own quantity (a time history's α, β…) has its `colour`, from
+// QUANTITY_COLOURS, and may be on its own `scale` (the y axis of its unit).
 
 const directionColour = { right: '#1f5fbf', left: '#d0612a' };
 const markerColour = '#111';
 
+// Distinct colours for the quantities of one figure, in order.
+export const QUANTITY_COLOURS = ['#1f5fbf', '#c0392b', '#27864a', '#8e44ad', '#b9770e'];
+
 function colourOf(s) {
+  if (s.colour) return s.colour;
   if (s.hue != null) return `hsl(${Math.round(225 - 225 * s.hue)} 70% 42%)`;
   return directionColour[s.direction] ?? '#333';
 }
@@ -30,9 +36,11 @@ const noLine = () => null;
 
 // `symbols: false` leaves the tested points of a line unmarked.
 export function seriesOptions(s, { symbols = true } = {}) {
+  const scale = s.scale ?? 'y';
   if (s.shape === 'square') {
     return {
       label: s.label,
+      scale,
       stroke: markerColour,
       fill: markerColour,
       paths: noLine,
@@ -42,6 +50,7 @@ export function seriesOptions(s, { symbols = true } = {}) {
   if (s.shape === 'circle') {
     return {
       label: s.label,
+      scale,
       stroke: markerColour,
       paths: noLine,
       points: { show: true, size: 10, width: 2, fill: '#fff', stroke: markerColour },
@@ -49,6 +58,7 @@ export function seriesOptions(s, { symbols = true } = {}) {
   }
   return {
     label: s.label,
+    scale,
     stroke: colourOf(s),
     width: 1.5,
     dash: s.dashed ? [6, 4] : undefined,

@@ -68,11 +68,12 @@ async function startSimulation(form) {
   return sim;
 }
 
-// Numbers as the page prints them: each with the decimals it was printed with; an
-// em dash is a number the API gave as null.
+// Numbers as the page prints them (ui/format.js: a real minus, an en dash for no
+// value): each with the decimals it was printed with; an en dash that is not
+// between two numbers (as in "From–to" 1.0–2.5) is a number the API gave as null.
 function printedNumbers(text) {
-  return [...text.replace(/\u2212/g, '-').matchAll(/—|-?\d+(?:\.(\d+))?/g)].map((m) =>
-    (m[0] === '—' ? null : { value: Number(m[0]), decimals: m[1]?.length ?? 0 }));
+  return [...text.replace(/\u2212/g, '-').matchAll(/(?<!\d)\u2013(?![\d-])|-?\d+(?:\.(\d+))?/g)].map((m) =>
+    (m[0] === '\u2013' ? null : { value: Number(m[0]), decimals: m[1]?.length ?? 0 }));
 }
 
 // A printed number against the API's: within half a unit of its last printed

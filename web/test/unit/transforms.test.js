@@ -14,6 +14,7 @@ import {
   barCount,
   errorBarExtents,
   eventPoint,
+  historyColumns,
   sameValues,
   fig2Plot,
   fig3Plot,
@@ -355,4 +356,9 @@ test('barCount counts the bars a plot draws: points with an uncertainty, over ev
   assert.equal(barCount([null, null]), 0);
   const bars = [errorBarExtents([1, 2, null], [0.5, null, 1]), null, errorBarExtents([3, 4], [0.1, 0.2])];
   assert.equal(barCount(bars), 3);
+});
+
+test('a history of columns and rows becomes one array per column, nulls kept', () => {
+  const columns = historyColumns({ columns: ['t_s', 'alpha_deg'], rows: [[0, 10], [0.05, null], [0.1, 12]] });
+  assert.deepEqual(columns, { t_s: [0, 0.05, 0.1], alpha_deg: [10, null, 12] });
 });

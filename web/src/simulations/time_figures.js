@@ -1,0 +1,51 @@
+// The 6-DOF panel's figures against time (the contract's sim-fig-alpha,
+// sim-fig-rates, sim-fig-altitude): charts of figures/chart.js, one y axis per
+// unit, fed with a simulation's history.
+import { createChart } from '../figures/chart.js';
+import { QUANTITY_COLOURS } from '../figures/series_style.js';
+import { historyColumns } from '../transforms.js';
+
+// Each figure's y axes [scale, label] (a second one, of another unit, on the
+// right) and its series [history column, label with unit, scale].
+const FIGURES = [
+  { testid: 'sim-fig-alpha', title: 'Angle of attack and sideslip', axes: [['deg', 'angle (deg)']],
+    series: [['alpha_deg', 'α (deg)', 'deg'], ['beta_deg', 'β (deg)', 'deg']] },
+  { testid: 'sim-fig-rates', title: 'Body rates and spin rate', axes: [['rad/s', 'body rate (rad/s)'], ['nd', 'Ω̄ = Ωb/2V (–)']],
+    series: [['p_rad_s', 'p (rad/s)', 'rad/s'], ['q_rad_s', 'q (rad/s)', 'rad/s'], ['r_rad_s', 'r (rad/s)', 'rad/s'],
+      ['omega_b_2v', 'Ω̄ (–)', 'nd']] },
+  { testid: 'sim-fig-altitude', title: 'Altitude and attitude', axes: [['m', 'altitude (m)'], ['deg', 'attitude (deg)']],
+    series: [['altitude_m', 'h (m)', 'm'], ['theta_deg', 'θ (deg)', 'deg'], ['phi_deg', 'φ (deg)', 'deg']] },
+];
+
+const TIME = 't (s)';
+
+function timeChart(spec) {
+  const chart = createChart({
+    testid: spec.testid,
+    title: spec.title,
+    xLabel: TIME,
+    yAxes: spec.axes.map(([scale, label]) => ({ scale, label })),
+    // A time history is read at the cursor: the legend says the values there.
+    live: true,
+    height: 260,
+  });
+  const series = [
+    { label: TIME },
+    ...spec.series.map(([, label, scale], i) => ({ label, scale, colour: QUANTITY_COLOURS[i] })),
+  ];
+  // columns: historyColumns' (t_s and the figure's columns; a missing one plots nothing).
+  const draw = (columns) => chart.update({ series, data: [columns.t_s, ...spec.series.map(([column]) => columns[column] ?? [])] });
+  return { root: chart.root, draw };
+}
+
+// The three figures, put in `slot`; draw(history) draws a GET …/history?format=json
+// answer on all of them, clear() an empty one.
+export function createTimeFigures(slot) {
+  const charts = FIGURES.map(timeChart);
+  slot.append(...charts.map((c) => c.root));
+  const drawAll = (columns) => Promise.all(charts.map((c) => c.draw(columns)));
+  return {
+    draw: (history) => drawAll(historyColumns(history)),
+    clear: () => drawAll({ t_s: [] }),
+  };
+}
