@@ -3,6 +3,7 @@
 import { mountDatasetView } from './dataset/view.js';
 import { openEvents } from './events.js';
 import { mountRuns } from './runs/panel.js';
+import { redrawTimings } from './redraw_timings.js';
 import { mountSimulations } from './simulations/panel.js';
 import { mountSignIn, mountSignOut } from './ui/sign_in.js';
 import { streamStatus } from './ui/stream_status.js';
@@ -11,9 +12,11 @@ import { mountTabs } from './ui/tabs.js';
 import 'uplot/dist/uPlot.min.css';
 import './style.css';
 
-// Filled by the dataset view ({event, ms} per redraw caused by an event) and read
-// by the browser benchmark; here before any panel is mounted.
-window.__rotary = { redraws: [] };
+// The browser tests' build (vite build --mode timings) times every redraw an event
+// causes in window.__rotary.redraws, made here before any panel is mounted, for the
+// benchmark. The production build has no such hook: Vite replaces MODE with
+// "production", and this branch and redraw_timings.js are left out of the bundle.
+const recordRedraw = import.meta.env.MODE === 'timings' ? redrawTimings() : undefined;
 
 const q = (testid) => document.querySelector(`[data-testid=${testid}]`);
 
@@ -24,7 +27,7 @@ function start(api, session) {
   const events = openEvents(api, {}, { onStatus, path: '/api/v1/events?detail=prediction' });
   const context = { api, events, role: session.role };
   mountRuns(q('runs-panel'), context);
-  mountDatasetView(q('dataset-root'), context);
+  mountDatasetView(q('dataset-root'), { ...context, recordRedraw });
   mountSimulations(q('simulation-panel'), context);
   mountTabs(['runs', 'dataset', 'simulations']);
   mountSignOut(() => events.close());

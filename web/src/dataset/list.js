@@ -2,7 +2,7 @@
 // point counts) and, all but the one shown, as the coefficient figure's overlays.
 import { setOptions } from '../ui/dom.js';
 import { describeError, fmt } from '../ui/format.js';
-import { coalesced } from '../live.js';
+import { coalesced } from '../coalesced.js';
 
 const controlsText = (c) => `δe ${fmt(c.de_deg, 0)} δa ${fmt(c.da_deg, 0)} δr ${fmt(c.dr_deg, 0)}`;
 const shortLabel = (d) => `#${d.id} ${d.configuration} · ${controlsText(d.controls)}`;

@@ -2,12 +2,11 @@
 // overlays chosen, read once and then kept up to date from `point` events. The
 // points of one piece of stream make one redraw, timed from the first of them.
 import { describeError } from '../ui/format.js';
-import { recordRedraw } from '../live.js';
 import { createPointTables } from './point_tables.js';
 
 // shownId() → the dataset shown (undefined before one); spinAlpha() → where the
-// figure looks first.
-export function createDatasetPoints({ api, coefficient, list, shownId, spinAlpha, say }) {
+// figure looks first; recordRedraw(kind, since) times the redraws events cause.
+export function createDatasetPoints({ api, coefficient, list, shownId, spinAlpha, say, recordRedraw }) {
   const tables = createPointTables({ api, onError: (what, e) => say(describeError(what, e)) });
   let pointsSince = null;
 

@@ -3,7 +3,6 @@
 // prediction_feed.js, or an inline one (mass_case.js).
 import { el } from '../ui/dom.js';
 import { describeError, fmt } from '../ui/format.js';
-import { recordRedraw } from '../live.js';
 import { createModesTable } from './modes_table.js';
 import { createPredictionFeed } from './prediction_feed.js';
 import { createSpinFigures } from '../figures/spin_figures.js';
@@ -38,8 +37,9 @@ export function createPredictionDisplay() {
 }
 
 // The feed of the stored prediction; onFirstShown() once the first one of a
-// dataset and mass case is drawn.
-export function followStoredPrediction({ api, display, say, onFirstShown }) {
+// dataset and mass case is drawn; recordRedraw(kind, since) times the redraws
+// events cause.
+export function followStoredPrediction({ api, display, say, onFirstShown, recordRedraw }) {
   return createPredictionFeed({
     load: (datasetId, massCaseId) => api.get(`/api/v1/datasets/${datasetId}/prediction?mass_case=${massCaseId}`),
     async show(p, source, first) {

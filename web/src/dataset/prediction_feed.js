@@ -6,7 +6,7 @@
 // fetch whose answer comes back after something else was drawn is dropped, and
 // following another dataset or mass case starts afresh, so an answer for the one
 // before never reaches the screen.
-import { coalesced } from '../live.js';
+import { coalesced } from '../coalesced.js';
 
 // Events waiting for a fetched redraw: {since (the first's arrival), pointsUsed
 // (the most any announced)}.

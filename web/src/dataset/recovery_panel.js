@@ -3,7 +3,7 @@
 // sign of Cn with recovery controls (damping or autorotative).
 import { el } from '../ui/dom.js';
 import { MISSING, describeError, fmt } from '../ui/format.js';
-import { coalesced } from '../live.js';
+import { coalesced } from '../coalesced.js';
 
 const roles = [
   ['pro_spin', 'pro-spin'],

@@ -108,7 +108,9 @@ function followStream(events, { shown, list, points, feed, recovery, buildup }) 
   });
 }
 
-export function mountDatasetView(root, { api, events }) {
+// recordRedraw(kind, since): told of every redraw an event caused, from the
+// event's arrival (main.js: the test build's timings; nothing in production).
+export function mountDatasetView(root, { api, events, recordRedraw = () => {} }) {
   const select = el('select', { 'data-testid': 'dataset-select' });
   const message = el('p', { class: 'dv-message', 'data-testid': 'dataset-message', role: 'status' });
   const say = (text) => (message.textContent = text);
@@ -124,7 +126,7 @@ export function mountDatasetView(root, { api, events }) {
     points.draw();
     buildup.hintAlpha(spinAlpha());
   };
-  const feed = followStoredPrediction({ api, display, say, onFirstShown: firstShown });
+  const feed = followStoredPrediction({ api, display, say, onFirstShown: firstShown, recordRedraw });
   const massCase = createMassCaseChoice({ api, display, feed, onSelect: selectMassCase });
   const coefficient = createCoefficientFigure({ onOverlayChange: () => points.load() });
   const buildup = createBuildupFigure({ api });
@@ -134,7 +136,7 @@ export function mountDatasetView(root, { api, events }) {
     if (!current && datasets.length) selectDataset(datasets[datasets.length - 1].id);
   };
   const list = createDatasetList({ api, select, coefficient, shownId, say, onListed });
-  const points = createDatasetPoints({ api, coefficient, list, shownId, spinAlpha, say });
+  const points = createDatasetPoints({ api, coefficient, list, shownId, spinAlpha, say, recordRedraw });
   const downloads = downloadButtons(() => current, save);
   root.replaceChildren(layout({ select, downloads, message, display, massCase, recovery, coefficient, buildup }));
 

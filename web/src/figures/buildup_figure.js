@@ -6,7 +6,7 @@ import { createChart } from './chart.js';
 import { OMEGA_AXIS, inWindAxes } from './axes.js';
 import { coefficientPickers } from './pickers.js';
 import { deg, describeError } from '../ui/format.js';
-import { coalesced } from '../live.js';
+import { coalesced } from '../coalesced.js';
 
 // Shorter than the coefficient figure's: the plot is as tall and the label longer.
 const axis = (c) => `${c} and Δ${c} (${inWindAxes(c) ? 'wind axes' : 'body axes, MRC'})`;

@@ -1,6 +1,8 @@
 // The browser tests' and benchmark's world: a real rotaryd on a fresh data
-// directory, serving web/dist, the GTM T2 loaded through the public API, runs on
-// rotaryd's own simulated rig, and Debian's Chromium driven by playwright-core.
+// directory, serving web/dist-timings (the page as production builds it, plus the
+// redraw timings hook window.__rotary: npm run build:timings, which npm run
+// test:browser and bench:browser run first), the GTM T2 loaded through the public
+// API, runs on rotaryd's own simulated rig, and Debian's Chromium driven by playwright-core.
 // Nothing here downloads a browser: the executable is /usr/bin/chromium.
 import assert from 'node:assert/strict';
 import { spawn, execFileSync } from 'node:child_process';
@@ -12,8 +14,8 @@ import { fileURLToPath } from 'node:url';
 // web/test/browser/harness.mjs → web/ → the repository.
 export const webDir = fileURLToPath(new URL('../../', import.meta.url));
 export const repoRoot = path.resolve(webDir, '..');
-// WEB_DIST: serve another build than web/dist (a snapshot, while web/dist is being rebuilt).
-export const distDir = process.env.WEB_DIST ? path.resolve(process.env.WEB_DIST) : path.join(webDir, 'dist');
+// WEB_DIST: serve another build (a snapshot, while web/dist-timings is being rebuilt).
+export const distDir = process.env.WEB_DIST ? path.resolve(process.env.WEB_DIST) : path.join(webDir, 'dist-timings');
 export const screenshotDir = fileURLToPath(new URL('./screenshots/', import.meta.url));
 export const rotarydPath = process.env.ROTARYD
   ? path.resolve(process.env.ROTARYD)
@@ -100,7 +102,7 @@ function rotarydHasOption(option) {
 
 /**
  * Start rotaryd on a fresh temporary data directory with any free HTTP and
- * acquisition ports, serving web/dist. Resolves once it has written the port file
+ * acquisition ports, serving distDir. Resolves once it has written the port file
  * (which it does after it listens) and its tokens.
  */
 export async function startDaemon({ webDist = distDir } = {}) {
@@ -477,10 +479,10 @@ export async function loadTrainerBuildup(op, {
 // redraw, ~100-300 ms when idle; 10 s leaves room for a loaded 2-core machine.
 export const PAGE_MS = 10_000;
 
-/** Fail the test unless this rotaryd serves the page and web/dist has been built. */
+/** Fail the test unless this rotaryd serves the page and the test build is there. */
 export function requirePage(daemon) {
   assert.ok(daemon.servesWeb, 'this rotaryd has no --web-dir option: rebuild it with the lead\'s web serving');
-  assert.ok(existsSync(path.join(distDir, 'index.html')), `${distDir}/index.html is missing: run npm run build first`);
+  assert.ok(existsSync(path.join(distDir, 'index.html')), `${distDir}/index.html is missing: run npm run build:timings first`);
 }
 
 /**

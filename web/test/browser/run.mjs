@@ -137,7 +137,7 @@ test('the static files: html, hashed assets cached for ever, gzip, nothing outsi
     const gz = await rawGet(url, { 'accept-encoding': 'gzip' });
     assert.equal(gz.status, 200);
     assert.equal(gz.headers['content-encoding'], 'gzip', `${url} with Accept-Encoding: gzip is not gzip-encoded`
-      + (existsSync(path.join(distDir, `${url}.gz`)) ? '' : ` (no ${url}.gz in ${distDir}: built by npm run build?)`));
+      + (existsSync(path.join(distDir, `${url}.gz`)) ? '' : ` (no ${url}.gz in ${distDir}: built by npm run build:timings?)`));
     assert.deepEqual(gunzipSync(gz.body), r.body, `${url}: the gzip body does not inflate to the file`);
     assert.ok(gz.body.length < r.body.length, `${url}: gzip (${gz.body.length} B) is not smaller than ${r.body.length} B`);
     assert.notEqual(r.headers['content-encoding'], 'gzip', `${url} is gzip-encoded for a client that did not ask`);

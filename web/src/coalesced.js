@@ -1,6 +1,5 @@
 // Keeping up with the event stream: a fetch-and-redraw that runs at most once at a
-// time (requests arriving meanwhile make one more run after it, not one each), and
-// the record of how long each event-driven redraw took.
+// time (requests arriving meanwhile make one more run after it, not one each).
 
 export function coalesced(task) {
   let running = false;
@@ -23,14 +22,4 @@ export function coalesced(task) {
     if (running) again = true;
     else loop();
   };
-}
-
-// window.__rotary.redraws: {event, ms} per redraw an event caused, ms from the
-// event's arrival in the page (`at`, performance.now()) to the end of the redraw
-// of every figure it changed.
-export function recordRedraw(event, at) {
-  const ms = performance.now() - at;
-  window.__rotary ??= {};
-  window.__rotary.redraws ??= [];
-  window.__rotary.redraws.push({ event, ms });
 }
