@@ -34,31 +34,23 @@ function squares(u, seriesIdx, idx0, idx1) {
 
 const noLine = () => null;
 
+// A mode's marker without a line: stable filled squares, unstable open circles
+// (made afresh per series: uPlot keeps the objects it is given).
+const markers = {
+  square: () => ({
+    fill: markerColour,
+    points: { show: true, size: 9, width: 1, paths: squares, fill: markerColour, stroke: markerColour },
+  }),
+  circle: () => ({ points: { show: true, size: 10, width: 2, fill: '#fff', stroke: markerColour } }),
+};
+
 // `symbols: false` leaves the tested points of a line unmarked.
 export function seriesOptions(s, { symbols = true } = {}) {
-  const scale = s.scale ?? 'y';
-  if (s.shape === 'square') {
-    return {
-      label: s.label,
-      scale,
-      stroke: markerColour,
-      fill: markerColour,
-      paths: noLine,
-      points: { show: true, size: 9, width: 1, paths: squares, fill: markerColour, stroke: markerColour },
-    };
-  }
-  if (s.shape === 'circle') {
-    return {
-      label: s.label,
-      scale,
-      stroke: markerColour,
-      paths: noLine,
-      points: { show: true, size: 10, width: 2, fill: '#fff', stroke: markerColour },
-    };
-  }
+  const base = { label: s.label, scale: s.scale ?? 'y' };
+  const marker = markers[s.shape];
+  if (marker) return { ...base, stroke: markerColour, paths: noLine, ...marker() };
   return {
-    label: s.label,
-    scale,
+    ...base,
     stroke: colourOf(s),
     width: 1.5,
     dash: s.dashed ? [6, 4] : undefined,

@@ -2,6 +2,7 @@
 // its presets and its size as typed, the request checked here before it is sent,
 // and the errors, the form's or the server's, placed at their fields.
 import { clearErrors, placeError } from '../ui/form_errors.js';
+import { submitChecked } from '../ui/form_submit.js';
 import { matrixSize, presets, runRequest } from './request.js';
 
 // The form's inputs by name; runRequest takes each under its last part.
@@ -11,10 +12,6 @@ const FIELDS = ['configuration_id', 'kind', 'controls.de_deg', 'controls.da_deg'
 function formValues(form) {
   const f = form.elements;
   return Object.fromEntries(FIELDS.map((n) => [n.split('.').pop(), f[n].value]));
-}
-
-function focusFirstError(form) {
-  form.querySelector('[aria-invalid=true]')?.focus();
 }
 
 // The matrix inputs (α, β, Ω̄), the size line and the preset select.
@@ -66,26 +63,15 @@ function mountPresets(form) {
 
 // status: the panel's status line. fetchRun(id): the panel reads the new run, so
 // that its row is there whatever the events have said yet.
-async function submitRun(form, { api, status, fetchRun }) {
-  clearErrors(form);
-  const { body, errors } = runRequest(formValues(form));
-  for (const err of errors) placeError(form, err);
-  if (errors.length) {
-    focusFirstError(form);
-    return;
-  }
-  const button = form.querySelector('[data-testid=run-start]');
-  button.disabled = true;
-  try {
-    const queued = await api.post('/api/v1/runs', body);
-    status.textContent = `Run ${queued.id} ${queued.state}.`;
-    await fetchRun(queued.id);
-  } catch (err) {
-    placeError(form, err);
-    focusFirstError(form);
-  } finally {
-    button.disabled = false;
-  }
+function submitRun(form, { api, status, fetchRun }) {
+  return submitChecked(form, form.querySelector('[data-testid=run-start]'), {
+    check: () => runRequest(formValues(form)),
+    async send(body) {
+      const queued = await api.post('/api/v1/runs', body);
+      status.textContent = `Run ${queued.id} ${queued.state}.`;
+      await fetchRun(queued.id);
+    },
+  });
 }
 
 // aircraft: GET /aircraft/{id} of each; configurations: the panel's map, filled

@@ -3,6 +3,7 @@
 // (request.js builds and checks the body), the fields the form or the server
 // refuses marked where they are.
 import { clearErrors, placeError } from '../ui/form_errors.js';
+import { submitChecked } from '../ui/form_submit.js';
 import { fmt } from '../ui/format.js';
 import { newestPerRate, simulationRequest } from './request.js';
 
@@ -32,28 +33,16 @@ export function mountSimulationForm(slot, { api, remember, showing }) {
     return fillAircraft();
   }).catch((e) => placeError(form, { field: 'aircraft_id', detail: `The aircraft could not be listed: ${e.message}` }));
 
-  form.addEventListener('submit', async (e) => {
+  form.addEventListener('submit', (e) => {
     e.preventDefault();
-    clearErrors(form);
-    const values = formValues(f);
-    const { body, errors } = simulationRequest(values);
-    for (const err of errors) placeError(form, err);
-    if (errors.length) {
-      form.querySelector('[aria-invalid=true]')?.focus();
-      return;
-    }
-    const button = form.querySelector('[data-testid=sim-start]');
-    button.disabled = true;
-    try {
-      const queued = await api.post('/api/v1/simulations', body);
-      remember(queued);
-      await showing(queued.id);
-    } catch (err) {
-      placeError(form, err);
-      form.querySelector('[aria-invalid=true]')?.focus();
-    } finally {
-      button.disabled = false;
-    }
+    submitChecked(form, form.querySelector('[data-testid=sim-start]'), {
+      check: () => simulationRequest(formValues(f)),
+      async send(body) {
+        const queued = await api.post('/api/v1/simulations', body);
+        remember(queued);
+        await showing(queued.id);
+      },
+    });
   });
 }
 
