@@ -19,6 +19,7 @@ find_package(spdlog REQUIRED)
 find_package(OpenSSL REQUIRED)
 find_package(Threads REQUIRED)
 
+add_subdirectory(embed)
 add_subdirectory(schema)
 add_subdirectory(data)
 add_subdirectory(analysis)

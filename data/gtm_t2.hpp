@@ -5,7 +5,7 @@
 #include <string>
 #include <string_view>
 
-#include "schema/embedded_file.hpp"
+#include "embed/embedded_file.hpp"
 
 namespace rotary::data {
 

@@ -1,6 +1,6 @@
 #pragma once
 // The schema migrations schema/NNNN_name.sql, in order, as compiled into the binary.
-#include "schema/embedded_file.hpp"
+#include "embed/embedded_file.hpp"
 
 namespace rotary::schema {
 

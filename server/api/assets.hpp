@@ -3,7 +3,7 @@
 #include <span>
 #include <string_view>
 
-#include "schema/embedded_file.hpp"
+#include "embed/embedded_file.hpp"
 
 namespace rotary::api {
 

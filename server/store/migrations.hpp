@@ -4,7 +4,7 @@
 #include <span>
 #include <stdexcept>
 
-#include "schema/embedded_file.hpp"
+#include "embed/embedded_file.hpp"
 #include "server/store/sqlite.hpp"
 
 namespace rotary::store {
