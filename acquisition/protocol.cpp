@@ -141,98 +141,113 @@ PointKind point_kind(std::uint8_t k, const Reader& r) {
   return static_cast<PointKind>(k);
 }
 
+// One reader per frame type: each reads its fields in wire order and checks what
+// the wire cannot (a rig id, a positive sample rate, a known kind).
+Hello read_hello(Reader& r) {
+  Hello h;
+  h.rig_id = r.get_string();
+  h.software = r.get_string();
+  if (h.rig_id.empty()) r.fail("empty rig id");
+  return h;
+}
+
+PointBegin read_point_begin(Reader& r) {
+  PointBegin p;
+  p.run_id = r.get<std::uint64_t>();
+  p.point = r.get<std::uint32_t>();
+  p.kind = point_kind(r.get<std::uint8_t>(), r);
+  r.skip(3);
+  for (double* v :
+       {&p.alpha_deg, &p.beta_deg, &p.omega_b_2v, &p.omega_rad_s, &p.de_deg, &p.da_deg, &p.dr_deg, &p.sample_rate_hz}) {
+    *v = r.get_finite();
+  }
+  p.revolutions = r.get<std::uint32_t>();
+  if (p.sample_rate_hz <= 0.0) r.fail("non-positive sample rate");
+  return p;
+}
+
+// The samples are the rest of the payload: their count must say so exactly.
+SampleBlock read_sample_block(Reader& r) {
+  SampleBlock b;
+  b.run_id = r.get<std::uint64_t>();
+  b.point = r.get<std::uint32_t>();
+  b.block = r.get<std::uint32_t>();
+  b.t0_s = r.get_finite();
+  const auto count = r.get<std::uint32_t>();
+  const auto rest = r.rest();
+  if (rest.size() != std::size_t{count} * sample_floats * sizeof(float)) {
+    r.fail("declares " + std::to_string(count) + " samples but carries " + std::to_string(rest.size()) + " bytes");
+  }
+  b.samples.resize(std::size_t{count} * sample_floats);
+  std::memcpy(b.samples.data(), rest.data(), rest.size());
+  return b;
+}
+
+Tunnel read_tunnel(Reader& r) {
+  Tunnel t;
+  t.run_id = r.get<std::uint64_t>();
+  t.point = r.get<std::uint32_t>();
+  for (double* v : {&t.t_s, &t.q_pa, &t.velocity_m_s, &t.density_kg_m3, &t.temperature_k}) *v = r.get_finite();
+  return t;
+}
+
+PointEnd read_point_end(Reader& r) {
+  PointEnd e;
+  e.run_id = r.get<std::uint64_t>();
+  e.point = r.get<std::uint32_t>();
+  e.blocks = r.get<std::uint32_t>();
+  e.samples = r.get<std::uint64_t>();
+  e.tunnel_records = r.get<std::uint32_t>();
+  return e;
+}
+
+Ack read_ack(Reader& r) {
+  Ack a;
+  a.run_id = r.get<std::uint64_t>();
+  a.point = r.get<std::uint32_t>();
+  const auto status = r.get<std::uint8_t>();
+  if (status > 2) r.fail("unknown ack status");
+  a.status = static_cast<AckStatus>(status);
+  r.skip(3);
+  a.test_point_id = r.get<std::uint64_t>();
+  a.message = r.get_string();
+  return a;
+}
+
+Error read_error(Reader& r) {
+  Error e;
+  e.code = static_cast<ErrorCode>(r.get<std::uint16_t>());
+  e.message = r.get_string();
+  return e;
+}
+
 Frame decode_payload(FrameType type, std::span<const std::uint8_t> payload) {
   Reader r(payload, type);
   Frame out;
   switch (type) {
-    case FrameType::hello: {
-      Hello h;
-      h.rig_id = r.get_string();
-      h.software = r.get_string();
-      if (h.rig_id.empty()) r.fail("empty rig id");
-      out = std::move(h);
+    case FrameType::hello:
+      out = read_hello(r);
       break;
-    }
     case FrameType::welcome:
       out = Welcome{r.get_string()};
       break;
-    case FrameType::point_begin: {
-      PointBegin p;
-      p.run_id = r.get<std::uint64_t>();
-      p.point = r.get<std::uint32_t>();
-      p.kind = point_kind(r.get<std::uint8_t>(), r);
-      r.skip(3);
-      p.alpha_deg = r.get_finite();
-      p.beta_deg = r.get_finite();
-      p.omega_b_2v = r.get_finite();
-      p.omega_rad_s = r.get_finite();
-      p.de_deg = r.get_finite();
-      p.da_deg = r.get_finite();
-      p.dr_deg = r.get_finite();
-      p.sample_rate_hz = r.get_finite();
-      p.revolutions = r.get<std::uint32_t>();
-      if (p.sample_rate_hz <= 0.0) r.fail("non-positive sample rate");
-      out = p;
+    case FrameType::point_begin:
+      out = read_point_begin(r);
       break;
-    }
-    case FrameType::sample_block: {
-      SampleBlock b;
-      b.run_id = r.get<std::uint64_t>();
-      b.point = r.get<std::uint32_t>();
-      b.block = r.get<std::uint32_t>();
-      b.t0_s = r.get_finite();
-      const auto count = r.get<std::uint32_t>();
-      const auto rest = r.rest();
-      if (rest.size() != std::size_t{count} * sample_floats * sizeof(float)) {
-        r.fail("declares " + std::to_string(count) + " samples but carries " + std::to_string(rest.size()) + " bytes");
-      }
-      b.samples.resize(std::size_t{count} * sample_floats);
-      std::memcpy(b.samples.data(), rest.data(), rest.size());
-      out = std::move(b);
-      return out;
-    }
-    case FrameType::tunnel: {
-      Tunnel t;
-      t.run_id = r.get<std::uint64_t>();
-      t.point = r.get<std::uint32_t>();
-      t.t_s = r.get_finite();
-      t.q_pa = r.get_finite();
-      t.velocity_m_s = r.get_finite();
-      t.density_kg_m3 = r.get_finite();
-      t.temperature_k = r.get_finite();
-      out = t;
+    case FrameType::sample_block:
+      return read_sample_block(r);  // it has read the whole payload
+    case FrameType::tunnel:
+      out = read_tunnel(r);
       break;
-    }
-    case FrameType::point_end: {
-      PointEnd e;
-      e.run_id = r.get<std::uint64_t>();
-      e.point = r.get<std::uint32_t>();
-      e.blocks = r.get<std::uint32_t>();
-      e.samples = r.get<std::uint64_t>();
-      e.tunnel_records = r.get<std::uint32_t>();
-      out = e;
+    case FrameType::point_end:
+      out = read_point_end(r);
       break;
-    }
-    case FrameType::ack: {
-      Ack a;
-      a.run_id = r.get<std::uint64_t>();
-      a.point = r.get<std::uint32_t>();
-      const auto status = r.get<std::uint8_t>();
-      if (status > 2) r.fail("unknown ack status");
-      a.status = static_cast<AckStatus>(status);
-      r.skip(3);
-      a.test_point_id = r.get<std::uint64_t>();
-      a.message = r.get_string();
-      out = std::move(a);
+    case FrameType::ack:
+      out = read_ack(r);
       break;
-    }
-    case FrameType::error: {
-      Error e;
-      e.code = static_cast<ErrorCode>(r.get<std::uint16_t>());
-      e.message = r.get_string();
-      out = std::move(e);
+    case FrameType::error:
+      out = read_error(r);
       break;
-    }
   }
   r.done();
   return out;

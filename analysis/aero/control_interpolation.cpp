@@ -78,24 +78,22 @@ ControlInterpolation::ControlInterpolation(const std::vector<ControlSetting>& se
   triangulate();
 }
 
-void ControlInterpolation::triangulate() {
-  const std::size_t n = coords_.size();
-  double span = 0.0;
-  for (const auto& p : coords_) span = std::max({span, std::abs(p.x), std::abs(p.y)});
-  const double area_eps = 1e-9 * span * span;
-  const double circle_eps = 1e-9 * span * span * span * span;
-  const auto& P = coords_;
+namespace {
 
-  // Delaunay by definition: every non-degenerate triangle whose circumcircle holds no
-  // other setting. Cocircular settings (a square of a lattice) give overlapping
-  // candidates; the first that fit, in index order, make the triangulation.
-  std::vector<std::array<std::size_t, 3>> candidates;
+using Triangle = std::array<std::size_t, 3>;
+
+// Delaunay by definition: every non-degenerate triangle (counter-clockwise) whose
+// circumcircle holds no other setting. Cocircular settings (a square of a lattice)
+// give overlapping candidates.
+std::vector<Triangle> empty_circle_triangles(const std::vector<SpanPoint>& P, double area_eps, double circle_eps) {
+  const std::size_t n = P.size();
+  std::vector<Triangle> out;
   for (std::size_t i = 0; i < n; ++i) {
     for (std::size_t j = i + 1; j < n; ++j) {
       for (std::size_t k = j + 1; k < n; ++k) {
         const double orient = cross(P[j].x - P[i].x, P[j].y - P[i].y, P[k].x - P[i].x, P[k].y - P[i].y);
         if (std::abs(orient) <= area_eps) continue;
-        std::array<std::size_t, 3> t = orient > 0 ? std::array{i, j, k} : std::array{i, k, j};
+        const Triangle t = orient > 0 ? Triangle{i, j, k} : Triangle{i, k, j};
         bool empty = true;
         for (std::size_t m = 0; m < n && empty; ++m) {
           if (m == i || m == j || m == k) continue;
@@ -107,49 +105,55 @@ void ControlInterpolation::triangulate() {
                              (cx * cx + cy * cy) * cross(ax, ay, bx, by);
           empty = det <= circle_eps;
         }
-        if (empty) candidates.push_back(t);
+        if (empty) out.push_back(t);
       }
     }
   }
-  // Two counter-clockwise triangles share no interior when one's edge has the
-  // other wholly on its right (convex sets: a separating edge exists if any does).
-  const auto separated_by_edges_of = [&](const std::array<std::size_t, 3>& a, const std::array<std::size_t, 3>& b) {
-    for (std::size_t e = 0; e < 3; ++e) {
-      const Point2 p0 = P[a[e]];
-      const Point2 p1 = P[a[(e + 1) % 3]];
-      bool all_right = true;
-      for (const std::size_t v : b) {
-        all_right = all_right && cross(p1.x - p0.x, p1.y - p0.y, P[v].x - p0.x, P[v].y - p0.y) <= area_eps;
-      }
-      if (all_right) return true;
+  return out;
+}
+
+// Two counter-clockwise triangles share no interior when one's edge has the other
+// wholly on its right (convex sets: a separating edge exists if any does).
+bool separated_by_edges_of(const std::vector<SpanPoint>& P, const Triangle& a, const Triangle& b, double area_eps) {
+  for (std::size_t e = 0; e < 3; ++e) {
+    const SpanPoint p0 = P[a[e]];
+    const SpanPoint p1 = P[a[(e + 1) % 3]];
+    bool all_right = true;
+    for (const std::size_t v : b) {
+      all_right = all_right && cross(p1.x - p0.x, p1.y - p0.y, P[v].x - p0.x, P[v].y - p0.y) <= area_eps;
     }
-    return false;
-  };
-  double area = 0.0;
-  for (const auto& t : candidates) {
-    const bool fits = std::all_of(triangles_.begin(), triangles_.end(), [&](const auto& u) {
-      return separated_by_edges_of(t, u) || separated_by_edges_of(u, t);
-    });
-    if (!fits) continue;
-    triangles_.push_back(t);
-    area += 0.5 * cross(P[t[1]].x - P[t[0]].x, P[t[1]].y - P[t[0]].y, P[t[2]].x - P[t[0]].x, P[t[2]].y - P[t[0]].y);
+    if (all_right) return true;
   }
+  return false;
+}
+
+double triangle_area(const std::vector<SpanPoint>& P, const Triangle& t) {
+  return 0.5 * cross(P[t[1]].x - P[t[0]].x, P[t[1]].y - P[t[0]].y, P[t[2]].x - P[t[0]].x, P[t[2]].y - P[t[0]].y);
+}
+
+// Edges of one triangle only: the hull of the triangulation.
+std::vector<std::array<std::size_t, 2>> outer_edges(const std::vector<Triangle>& triangles) {
   std::map<std::array<std::size_t, 2>, int> edge_use;
-  for (const auto& t : triangles_) {
+  for (const auto& t : triangles) {
     for (std::size_t e = 0; e < 3; ++e) {
       edge_use[{std::min(t[e], t[(e + 1) % 3]), std::max(t[e], t[(e + 1) % 3])}] += 1;
     }
   }
+  std::vector<std::array<std::size_t, 2>> out;
   for (const auto& [edge, uses] : edge_use) {
-    if (uses == 1) hull_edges_.push_back(edge);
+    if (uses == 1) out.push_back(edge);
   }
-  // The triangles must tile the settings' convex hull (Andrew's monotone chain).
-  std::vector<Point2> pts = P;
+  return out;
+}
+
+// The area of the points' convex hull (Andrew's monotone chain).
+double convex_hull_area(std::vector<SpanPoint> pts) {
+  const std::size_t n = pts.size();
   std::sort(pts.begin(), pts.end(),
-            [](const Point2& a, const Point2& b) { return a.x < b.x || (a.x == b.x && a.y < b.y); });
-  std::vector<Point2> hull(2 * n);
+            [](const SpanPoint& a, const SpanPoint& b) { return a.x < b.x || (a.x == b.x && a.y < b.y); });
+  std::vector<SpanPoint> hull(2 * n);
   std::size_t h = 0;
-  const auto turns_left = [&](const Point2& p) {
+  const auto turns_left = [&](const SpanPoint& p) {
     return cross(hull[h - 1].x - hull[h - 2].x, hull[h - 1].y - hull[h - 2].y, p.x - hull[h - 2].x,
                  p.y - hull[h - 2].y) > 0;
   };
@@ -162,12 +166,32 @@ void ControlInterpolation::triangulate() {
     hull[h++] = pts[i];
   }
   --h;  // the first point, reached again
-  double hull_area = 0.0;
-  for (std::size_t i = 0; i < h; ++i) {
-    const Point2& a = hull[i];
-    const Point2& b = hull[(i + 1) % h];
-    hull_area += 0.5 * cross(a.x, a.y, b.x, b.y);
+  double area = 0.0;
+  for (std::size_t i = 0; i < h; ++i)
+    area += 0.5 * cross(hull[i].x, hull[i].y, hull[(i + 1) % h].x, hull[(i + 1) % h].y);
+  return area;
+}
+
+}  // namespace
+
+// Of the empty-circle candidates, the first that fit, in index order, make the
+// triangulation; it must tile the settings' convex hull.
+void ControlInterpolation::triangulate() {
+  double span = 0.0;
+  for (const auto& p : coords_) span = std::max({span, std::abs(p.x), std::abs(p.y)});
+  const double area_eps = 1e-9 * span * span;
+  const double circle_eps = 1e-9 * span * span * span * span;
+  double area = 0.0;
+  for (const auto& t : empty_circle_triangles(coords_, area_eps, circle_eps)) {
+    const bool fits = std::all_of(triangles_.begin(), triangles_.end(), [&](const auto& u) {
+      return separated_by_edges_of(coords_, t, u, area_eps) || separated_by_edges_of(coords_, u, t, area_eps);
+    });
+    if (!fits) continue;
+    triangles_.push_back(t);
+    area += triangle_area(coords_, t);
   }
+  hull_edges_ = outer_edges(triangles_);
+  const double hull_area = convex_hull_area(coords_);
   if (std::abs(area - hull_area) > 1e-9 * std::max(1.0, hull_area)) {
     throw std::logic_error("control-setting triangulation covers " + std::to_string(area) + " of a hull of " +
                            std::to_string(hull_area));

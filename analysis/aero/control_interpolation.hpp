@@ -1,5 +1,5 @@
 #pragma once
-// Interpolation between tested control settings (DESIGN.md: "control settings
+// Interpolation between tested control settings (docs/DESIGN.md: "control settings
 // between tested ones are interpolated"). A rotary-balance campaign tests a few
 // settings — neutral, pro-spin, recovery, one control alone — not a lattice, so the
 // settings are treated as scattered points in (δe, δa, δr) degrees:
@@ -38,6 +38,12 @@ struct ControlWeights {
   std::size_t count = 0;
 };
 
+// A setting in the coordinates of the line or plane the settings span.
+struct SpanPoint {
+  double x = 0.0;
+  double y = 0.0;
+};
+
 class ControlInterpolation {
  public:
   // Throws ControlSpaceError on no settings, two the same (to 0.001°), more than
@@ -49,10 +55,7 @@ class ControlInterpolation {
   [[nodiscard]] const std::vector<std::array<std::size_t, 3>>& triangles() const { return triangles_; }
 
  private:
-  struct Point2 {
-    double x = 0.0;
-    double y = 0.0;
-  };
+  using Point2 = SpanPoint;
   void triangulate();
   [[nodiscard]] Point2 project(const ControlSetting& c) const;
   [[nodiscard]] ControlWeights on_line(double t) const;

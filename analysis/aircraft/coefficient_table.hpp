@@ -1,5 +1,5 @@
 #pragma once
-// The coefficient-table CSV of DESIGN.md: one row per test point, header names exact,
+// The coefficient-table CSV of docs/DESIGN.md: one row per test point, header names exact,
 // column order free. Required: alpha_deg beta_deg omega_b_2v CY Cl Cm Cn and either
 // CX CZ or CL CD (both pairs allowed, then they must agree). Optional: config,
 // de_deg da_deg dr_deg (default 0) and the uncertainty columns u_CX … u_Cn (all six or

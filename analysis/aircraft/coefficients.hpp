@@ -1,6 +1,6 @@
 #pragma once
 // Aerodynamic coefficients in body axes about the moment reference centre, and the
-// wind-axis lift and drag that go with them (DESIGN.md, "Axes and signs").
+// wind-axis lift and drag that go with them (docs/DESIGN.md, "Axes and signs").
 #include <array>
 #include <cstddef>
 #include <optional>

@@ -1,5 +1,5 @@
 #pragma once
-// The recovery insight of DESIGN.md ("Steady-spin prediction"): across the datasets
+// The recovery insight of docs/DESIGN.md ("Steady-spin prediction"): across the datasets
 // of one configuration — one per control setting — is a spin predicted with
 // pro-spin, neutral and recovery controls, what that says of recovery, and, below
 // the pro-spin mode's α, whether the yawing moment with recovery controls damps the
@@ -18,7 +18,7 @@ namespace rotary::analysis {
 enum class ControlRole { neutral, pro_spin, recovery, other };
 std::string_view control_role_name(ControlRole r);  // "neutral", "pro_spin", "recovery", "other"
 
-// How a setting acts on a spin in `direction`: the rudder decides, as DESIGN.md reads
+// How a setting acts on a spin in `direction`: the rudder decides, as docs/DESIGN.md reads
 // the GTM tables (recovery controls for a right spin are pro-spin for a left one):
 // δr with the spin (δr < 0 for a right spin) is pro-spin, against it recovery; all
 // controls at zero is neutral; anything else (δe or δa alone) is other.

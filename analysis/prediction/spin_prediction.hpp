@@ -1,6 +1,6 @@
 #pragma once
 // Steady-spin prediction from rotary-balance data by the sequential method of
-// Bihrle & Barnhart (seed 000, DESIGN.md "Steady-spin prediction"): for each spin
+// Bihrle & Barnhart (seed 000, docs/DESIGN.md "Steady-spin prediction"): for each spin
 // direction, pitch equilibrium in Ω̄ for each tested α and β, roll equilibrium in β
 // for each α, then yaw equilibrium in α along the pitch-and-roll equilibria. Tested
 // points are interpolated linearly between neighbours, as the paper's graphical

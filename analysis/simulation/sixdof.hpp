@@ -1,5 +1,5 @@
 #pragma once
-// Large-angle nonlinear 6-DOF time histories (issue 5; DESIGN.md "Six-degree-of-
+// Large-angle nonlinear 6-DOF time histories (issue 5; docs/DESIGN.md "Six-degree-of-
 // freedom time histories"): SimulationInputs → simulate → TimeHistory, integrated
 // with Boost.Odeint. The equations of motion are in sixdof_dynamics.hpp.
 #include <array>

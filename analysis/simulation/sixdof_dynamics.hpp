@@ -1,5 +1,5 @@
 #pragma once
-// The equations of motion of the 6-DOF spin simulation (DESIGN.md "Six-degree-of-
+// The equations of motion of the 6-DOF spin simulation (docs/DESIGN.md "Six-degree-of-
 // freedom time histories", seed 000 Eqs. 14–16): a rigid body with the full inertia
 // tensor over a flat, non-rotating earth (NED), ISA density by altitude, gravity,
 // aerodynamics from an AeroModel, no thrust. Pure numerics: a state, its derivative
@@ -89,7 +89,7 @@ struct FlightCondition {
 };
 
 // The model's coefficients (about the MRC) moved to the cg, as the steady-spin
-// predictor moves them (DESIGN.md): Cm_cg = Cm − Δ·CZ, Cn_cg = Cn + Δ·(c̄/b)·CY with
+// predictor moves them (docs/DESIGN.md): Cm_cg = Cm − Δ·CZ, Cn_cg = Cn + Δ·(c̄/b)·CY with
 // Δ = x_cg − x_mrc in chord fractions; a shift along x leaves Cl unchanged.
 BodyCoefficients coefficients_about_cg(const AeroModel& aero, const FlowState& flow, const ReferenceGeometry& reference,
                                        const MassCase& mass_case);

@@ -64,6 +64,163 @@ void bootstrap_tokens(store::Store& store, api::TokenRegistry& registry, const D
   registry.replace(store.read([](store::Connection& c) { return store::list_active_tokens(c); }));
 }
 
+// Every part of the daemon, declared in the order they are built (and destroyed in
+// reverse): the store first, the sockets last.
+class Daemon {
+ public:
+  Daemon(const DaemonOptions& o, DataDir& dir, const Loggers& logs)
+      : o_(o),
+        dir_(dir),
+        logs_(logs),
+        store_({dir.database().string()}),
+        predictions_(store_, hub_, logs.main),
+        run_manager_(store_, hub_, logs.acquisition, run_options()),
+        sims_(store_, hub_, logs.main, simulation_options()),
+        web_(o.web_dir),
+        services_{store_,        tokens_, metrics_,      logs.main, ROTARY_VERSION,
+                  &run_manager_, &hub_,   &predictions_, &sims_,    &web_},
+        router_(services_, api::api_routes()),
+        io_(o.io_threads),
+        http_(io_, router_, http_options(), request_logger(), logs.http),
+        acquisition_(io_, run_manager_, acquisition_options(), logs.acquisition) {}
+
+  // Until SIGINT or SIGTERM; the exit code.
+  int run();
+
+ private:
+  runs::RunManagerOptions run_options() {
+    runs::RunManagerOptions r;
+    r.raw_retention_days = o_.raw_retention_days;
+    r.dataset_changed = [this](store::Id id) { predictions_.dataset_changed(id); };
+    return r;
+  }
+  simulations::SimulationServiceOptions simulation_options() const {
+    simulations::SimulationServiceOptions s;
+    s.threads = static_cast<std::size_t>(o_.simulation_threads);
+    return s;
+  }
+  net::HttpServerOptions http_options() const {
+    net::HttpServerOptions h;
+    h.address = o_.http.address;
+    h.port = o_.http.port;
+    h.handler_threads = o_.handler_threads;
+    h.header_timeout = std::chrono::milliseconds(o_.header_timeout_ms);
+    h.idle_timeout = std::chrono::milliseconds(o_.idle_timeout_ms);
+    return h;
+  }
+  net::AcquisitionServerOptions acquisition_options() const {
+    net::AcquisitionServerOptions a;
+    a.address = o_.acquisition.address;
+    a.port = o_.acquisition.port;
+    a.ingest_threads = o_.ingest_threads;
+    a.server_name = std::string("rotaryd ") + ROTARY_VERSION;
+    return a;
+  }
+  // The access log and the metrics, per answered request.
+  net::RequestObserver request_logger() {
+    return [this, log = logs_.http](const net::RequestRecord& r) {
+      metrics_.observe_request(r.route.empty() ? std::string_view("unmatched") : r.route, r.method, r.status,
+                               r.duration_s);
+      log->info("{} {} {} {} {:.3f}ms {}", r.request_id, r.method, r.path, r.status, r.duration_s * 1e3, r.remote);
+    };
+  }
+  void log_start() const;
+  void stop();
+  bool start_services();
+
+  const DaemonOptions& o_;
+  DataDir& dir_;
+  const Loggers& logs_;
+  store::Store store_;
+  api::TokenRegistry tokens_;
+  api::Metrics metrics_;
+  events::EventHub hub_;
+  runs::PredictionService predictions_;
+  runs::RunManager run_manager_;
+  simulations::SimulationService sims_;
+  const api::WebRoot web_;
+  api::Services services_;
+  const api::Router router_;
+  net::IoRuntime io_;
+  net::HttpServer http_;
+  net::AcquisitionServer acquisition_;
+  std::atomic<bool> stopping_{false};
+};
+
+void Daemon::log_start() const {
+  auto& log = *logs_.main;
+  log.info("database {} at schema version {}{}", dir_.database().string(), store_.schema_version(),
+           store_.schema_version_at_open() == store_.schema_version()
+               ? std::string()
+               : " (migrated from " + std::to_string(store_.schema_version_at_open()) + ")");
+  if (!web_.built()) {
+    log.warn("no dashboard at {}: / answers 404 until it is built (cd web && npm ci && npm run build)", o_.web_dir);
+  }
+}
+
+// No new connections; requests in flight get the grace period, then the io threads stop.
+void Daemon::stop() {
+  if (stopping_.exchange(true)) return;
+  logs_.main->info("stopping: no new connections; waiting up to {} ms for requests in flight", o_.shutdown_grace_ms);
+  acquisition_.shutdown();
+  hub_.close_all();
+  http_.shutdown(std::chrono::milliseconds(o_.shutdown_grace_ms), [this](bool clean) {
+    if (!clean) logs_.main->warn("requests still running at the end of the grace period were cut off");
+    io_.stop();
+  });
+}
+
+// The rig port, the workers, then HTTP; the port files announce each once it listens.
+bool Daemon::start_services() {
+  std::uint16_t acquisition_port = 0;
+  try {
+    acquisition_port = acquisition_.start();
+  } catch (const std::exception& e) {
+    logs_.main->critical("cannot listen for rigs on {}:{}: {}", o_.acquisition.address, o_.acquisition.port, e.what());
+    return false;
+  }
+  dir_.write_acquisition_port(acquisition_port);
+  predictions_.start();
+  run_manager_.start();
+  if (const auto n = sims_.recover()) logs_.main->info("{} simulations left queued or running are queued again", n);
+  sims_.start();
+  std::uint16_t port = 0;
+  try {
+    port = http_.start();
+  } catch (const std::exception& e) {
+    logs_.main->critical("cannot listen for HTTP on {}:{}: {}", o_.http.address, o_.http.port, e.what());
+    return false;
+  }
+  const std::string url = "http://" + o_.http.address + ":" + std::to_string(port);
+  logs_.main->info("rotaryd {} serving {} (data {})", ROTARY_VERSION, url, dir_.root().string());
+  logs_.main->info("rigs connect to {}:{}", o_.acquisition.address, acquisition_port);
+  std::printf("rotaryd: listening on %s (rigs on %s:%u)\n", url.c_str(), o_.acquisition.address.c_str(),
+              static_cast<unsigned>(acquisition_port));
+  std::fflush(stdout);
+  // Last: whoever waits for the port file may read the line above as soon as it appears.
+  dir_.write_port(port);
+  return true;
+}
+
+int Daemon::run() {
+  log_start();
+  bootstrap_tokens(store_, tokens_, dir_, *logs_.main);
+  // Before a port is announced: whoever reads the port file may signal at once.
+  io_.on_signals({SIGINT, SIGTERM}, [this](int sig) {
+    logs_.main->info("signal {} received", sig);
+    stop();
+  });
+  if (!start_services()) return 1;
+  io_.run();
+  run_manager_.stop();
+  predictions_.stop();
+  sims_.stop();
+  dir_.remove_port();
+  store_.stop();
+  logs_.main->info("stopped; database closed");
+  return 0;
+}
+
 }  // namespace
 
 int run_daemon(const DaemonOptions& o) {
@@ -76,108 +233,8 @@ int run_daemon(const DaemonOptions& o) {
   }
   const Loggers logs = make_loggers(dir->log_dir(), o.log_level, o.console_log_level);
   try {
-    store::Store store({dir->database().string()});
-    logs.main->info("database {} at schema version {}{}", dir->database().string(), store.schema_version(),
-                    store.schema_version_at_open() == store.schema_version()
-                        ? std::string()
-                        : " (migrated from " + std::to_string(store.schema_version_at_open()) + ")");
-    api::TokenRegistry tokens;
-    bootstrap_tokens(store, tokens, *dir, *logs.main);
-    api::Metrics metrics;
-    events::EventHub hub;
-    runs::PredictionService predictions(store, hub, logs.main);
-    runs::RunManagerOptions run_options;
-    run_options.raw_retention_days = o.raw_retention_days;
-    run_options.dataset_changed = [&predictions](store::Id id) { predictions.dataset_changed(id); };
-    runs::RunManager run_manager(store, hub, logs.acquisition, run_options);
-    simulations::SimulationServiceOptions sim_options;
-    sim_options.threads = static_cast<std::size_t>(o.simulation_threads);
-    simulations::SimulationService sims(store, hub, logs.main, sim_options);
-    const api::WebRoot web(o.web_dir);
-    if (!web.built())
-      logs.main->warn("no dashboard at {}: / answers 404 until it is built (cd web && npm ci && npm run build)",
-                      o.web_dir);
-    api::Services services{store,        tokens, metrics,      logs.main, ROTARY_VERSION,
-                           &run_manager, &hub,   &predictions, &sims,     &web};
-    const api::Router router(services, api::api_routes());
-
-    net::IoRuntime io(o.io_threads);
-    net::HttpServerOptions http_options;
-    http_options.address = o.http.address;
-    http_options.port = o.http.port;
-    http_options.handler_threads = o.handler_threads;
-    http_options.header_timeout = std::chrono::milliseconds(o.header_timeout_ms);
-    http_options.idle_timeout = std::chrono::milliseconds(o.idle_timeout_ms);
-    auto http_log = logs.http;
-    net::HttpServer http(
-        io, router, http_options,
-        [&metrics, http_log](const net::RequestRecord& r) {
-          metrics.observe_request(r.route.empty() ? std::string_view("unmatched") : r.route, r.method, r.status,
-                                  r.duration_s);
-          http_log->info("{} {} {} {} {:.3f}ms {}", r.request_id, r.method, r.path, r.status, r.duration_s * 1e3,
-                         r.remote);
-        },
-        logs.http);
-    net::AcquisitionServerOptions acq_options;
-    acq_options.address = o.acquisition.address;
-    acq_options.port = o.acquisition.port;
-    acq_options.ingest_threads = o.ingest_threads;
-    acq_options.server_name = std::string("rotaryd ") + ROTARY_VERSION;
-    net::AcquisitionServer acquisition(io, run_manager, acq_options, logs.acquisition);
-    std::atomic<bool> stopping{false};
-    auto stop = [&] {
-      if (stopping.exchange(true)) return;
-      logs.main->info("stopping: no new connections; waiting up to {} ms for requests in flight", o.shutdown_grace_ms);
-      acquisition.shutdown();
-      hub.close_all();
-      http.shutdown(std::chrono::milliseconds(o.shutdown_grace_ms), [&](bool clean) {
-        if (!clean) logs.main->warn("requests still running at the end of the grace period were cut off");
-        io.stop();
-      });
-    };
-    // Before the port is announced: whoever reads the port file may signal at once.
-    io.on_signals({SIGINT, SIGTERM}, [&](int sig) {
-      logs.main->info("signal {} received", sig);
-      stop();
-    });
-    std::uint16_t acquisition_port = 0;
-    try {
-      acquisition_port = acquisition.start();
-    } catch (const std::exception& e) {
-      logs.main->critical("cannot listen for rigs on {}:{}: {}", o.acquisition.address, o.acquisition.port, e.what());
-      return 1;
-    }
-    dir->write_acquisition_port(acquisition_port);
-    predictions.start();
-    run_manager.start();
-    if (const auto n = sims.recover()) {
-      logs.main->info("{} simulations left queued or running are queued again", n);
-    }
-    sims.start();
-    std::uint16_t port = 0;
-    try {
-      port = http.start();
-    } catch (const std::exception& e) {
-      logs.main->critical("cannot listen for HTTP on {}:{}: {}", o.http.address, o.http.port, e.what());
-      return 1;
-    }
-    const std::string url = "http://" + o.http.address + ":" + std::to_string(port);
-    logs.main->info("rotaryd {} serving {} (data {})", ROTARY_VERSION, url, dir->root().string());
-    logs.main->info("rigs connect to {}:{}", o.acquisition.address, acquisition_port);
-    std::printf("rotaryd: listening on %s (rigs on %s:%u)\n", url.c_str(), o.acquisition.address.c_str(),
-                static_cast<unsigned>(acquisition_port));
-    std::fflush(stdout);
-    // Last: whoever waits for the port file may read the line above as soon as it appears.
-    dir->write_port(port);
-
-    io.run();
-    run_manager.stop();
-    predictions.stop();
-    sims.stop();
-    dir->remove_port();
-    store.stop();
-    logs.main->info("stopped; database closed");
-    return 0;
+    Daemon daemon(o, *dir, logs);
+    return daemon.run();
   } catch (const store::SchemaError& e) {
     logs.main->critical("{}", e.what());
     return 1;

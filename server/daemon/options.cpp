@@ -30,59 +30,128 @@ std::optional<Endpoint> parse_endpoint(const std::string& text, std::string& err
   return Endpoint{address, static_cast<std::uint16_t>(port)};
 }
 
-ParsedCommandLine parse_command_line(int argc, const char* const* argv) {
-  ParsedCommandLine out;
-  po::options_description keys("Options (also valid as 'key = value' in a --config file)");
-  keys.add_options()                                                                                                  //
-      ("data-dir", po::value<std::string>(), "data directory: database, logs, tokens (default ./var)")                //
-      ("http", po::value<std::string>(), "HTTP listen address ADDR:PORT (default 127.0.0.1:8080; port 0 picks one)")  //
-      ("acquisition", po::value<std::string>(),
-       "acquisition stream listen address ADDR:PORT (default 127.0.0.1:9090)")                                       //
-      ("log-level", po::value<std::string>(), "trace, debug, info, warn, error or off (default info)")               //
-      ("console-log-level", po::value<std::string>(), "level on the console only (default: --log-level)")            //
-      ("io-threads", po::value<int>(), "threads running sockets (default 2)")                                        //
-      ("handler-threads", po::value<int>(), "threads running request handlers (default: one per core, at least 2)")  //
-      ("shutdown-grace-ms", po::value<int>(), "how long in-flight requests may take at shutdown (default 10000)")    //
-      ("header-timeout-ms", po::value<int>(), "time allowed for a request header (default 10000)")                   //
-      ("idle-timeout-ms", po::value<int>(), "keep-alive connections idle longer are closed (default 60000)")         //
-      ("ingest-threads", po::value<int>(), "threads decoding, reducing and storing rig streams (default 2)")         //
-      ("simulation-threads", po::value<int>(), "6-DOF simulations run at once (default 1)")                          //
-      ("web-dir", po::value<std::string>(),
-       "the built dashboard served at / (default: web/dist of the source tree rotaryd was built from)")  //
-      ("raw-retention-days", po::value<int>(),
-       "drop the raw sample blocks of runs finished this many days ago (default 0: keep them)");
-  po::options_description cli_only("Command line only");
-  cli_only.add_options()                                                   //
-      ("config", po::value<std::string>(), "read options from this file")  //
-      ("help,h", "show this help")                                         //
-      ("version", "show the version");
-  po::options_description all;
-  all.add(keys).add(cli_only);
+namespace {
 
+// The keys a --config file may set too, and those only the command line has.
+struct OptionSet {
+  po::options_description keys{"Options (also valid as 'key = value' in a --config file)"};
+  po::options_description cli_only{"Command line only"};
+  OptionSet() {
+    keys.add_options()                                                                                    //
+        ("data-dir", po::value<std::string>(), "data directory: database, logs, tokens (default ./var)")  //
+        ("http", po::value<std::string>(),
+         "HTTP listen address ADDR:PORT (default 127.0.0.1:8080; port 0 picks one)")  //
+        ("acquisition", po::value<std::string>(),
+         "acquisition stream listen address ADDR:PORT (default 127.0.0.1:9090)")                             //
+        ("log-level", po::value<std::string>(), "trace, debug, info, warn, error or off (default info)")     //
+        ("console-log-level", po::value<std::string>(), "level on the console only (default: --log-level)")  //
+        ("io-threads", po::value<int>(), "threads running sockets (default 2)")                              //
+        ("handler-threads", po::value<int>(),
+         "threads running request handlers (default: one per core, at least 2)")                                     //
+        ("shutdown-grace-ms", po::value<int>(), "how long in-flight requests may take at shutdown (default 10000)")  //
+        ("header-timeout-ms", po::value<int>(), "time allowed for a request header (default 10000)")                 //
+        ("idle-timeout-ms", po::value<int>(), "keep-alive connections idle longer are closed (default 60000)")       //
+        ("ingest-threads", po::value<int>(), "threads decoding, reducing and storing rig streams (default 2)")       //
+        ("simulation-threads", po::value<int>(), "6-DOF simulations run at once (default 1)")                        //
+        ("web-dir", po::value<std::string>(),
+         "the built dashboard served at / (default: web/dist of the source tree rotaryd was built from)")  //
+        ("raw-retention-days", po::value<int>(),
+         "drop the raw sample blocks of runs finished this many days ago (default 0: keep them)");
+    cli_only.add_options()                                                   //
+        ("config", po::value<std::string>(), "read options from this file")  //
+        ("help,h", "show this help")                                         //
+        ("version", "show the version");
+  }
+};
+
+// A value given on the command line or in the file, kept if it is there.
+template <class T>
+void take(const po::variables_map& vm, const char* key, T& into) {
+  if (vm.count(key)) into = vm[key].as<T>();
+}
+
+bool known_level(const std::string& level) {
+  static const char* levels[] = {"trace", "debug", "info", "warn", "error", "critical", "off"};
+  return std::any_of(std::begin(levels), std::end(levels), [&](const char* k) { return level == k; });
+}
+
+// The options as given, or the first thing wrong with them.
+std::optional<std::string> read_options(const po::variables_map& vm, DaemonOptions& o) {
+  std::string error;
+  take(vm, "data-dir", o.data_dir);
+  if (o.data_dir.empty()) return "--data-dir must not be empty";
+  for (auto [key, endpoint] : {std::pair{"http", &o.http}, std::pair{"acquisition", &o.acquisition}}) {
+    if (!vm.count(key)) continue;
+    auto ep = parse_endpoint(vm[key].as<std::string>(), error);
+    if (!ep) return "--" + std::string(key) + ": " + error;
+    *endpoint = *ep;
+  }
+  take(vm, "log-level", o.log_level);
+  if (!known_level(o.log_level)) {
+    return "--log-level: '" + o.log_level + "' is not one of trace, debug, info, warn, error, off";
+  }
+  take(vm, "console-log-level", o.console_log_level);
+  if (!o.console_log_level.empty() && !known_level(o.console_log_level)) {
+    return "--console-log-level: '" + o.console_log_level + "' is not one of trace, debug, info, warn, error, off";
+  }
+  take(vm, "io-threads", o.io_threads);
+  take(vm, "handler-threads", o.handler_threads);
+  take(vm, "shutdown-grace-ms", o.shutdown_grace_ms);
+  take(vm, "header-timeout-ms", o.header_timeout_ms);
+  take(vm, "idle-timeout-ms", o.idle_timeout_ms);
+  take(vm, "ingest-threads", o.ingest_threads);
+  take(vm, "simulation-threads", o.simulation_threads);
+  take(vm, "web-dir", o.web_dir);
+  take(vm, "raw-retention-days", o.raw_retention_days);
+  return std::nullopt;
+}
+
+// Ranges; the handler pool defaults to the machine's cores.
+std::optional<std::string> check_ranges(DaemonOptions& o) {
+  if (o.ingest_threads < 1 || o.ingest_threads > 64) return "--ingest-threads must be 1 to 64";
+  if (o.simulation_threads < 1 || o.simulation_threads > 64) return "--simulation-threads must be 1 to 64";
+  if (o.raw_retention_days < 0) return "--raw-retention-days must be 0 (keep) or a number of days";
+  if (o.header_timeout_ms < 1) return "--header-timeout-ms must be positive";
+  if (o.idle_timeout_ms < 1) return "--idle-timeout-ms must be positive";
+  if (o.io_threads < 1 || o.io_threads > 64) return "--io-threads must be 1 to 64";
+  if (o.handler_threads == 0) o.handler_threads = std::max(2, static_cast<int>(std::thread::hardware_concurrency()));
+  if (o.handler_threads < 1 || o.handler_threads > 256) return "--handler-threads must be 1 to 256";
+  if (o.shutdown_grace_ms < 0) return "--shutdown-grace-ms must not be negative";
+  return std::nullopt;
+}
+
+ParsedCommandLine failed(const std::string& message) {
+  ParsedCommandLine out;
+  out.message = "rotaryd: " + message;
+  out.exit_code = 2;
+  return out;
+}
+
+}  // namespace
+
+ParsedCommandLine parse_command_line(int argc, const char* const* argv) {
+  const OptionSet set;
+  po::options_description all;
+  all.add(set.keys).add(set.cli_only);
   po::variables_map vm;
   try {
     po::store(po::parse_command_line(argc, argv, all), vm);
     if (vm.count("config")) {
       const std::string path = vm["config"].as<std::string>();
       std::ifstream in(path);
-      if (!in) {
-        out.message = "rotaryd: cannot read config file '" + path + "'";
-        out.exit_code = 2;
-        return out;
-      }
-      po::store(po::parse_config_file(in, keys), vm);
+      if (!in) return failed("cannot read config file '" + path + "'");
+      po::store(po::parse_config_file(in, set.keys), vm);
     }
     po::notify(vm);
   } catch (const po::error& e) {
-    out.message = std::string("rotaryd: ") + e.what() + "\nTry 'rotaryd --help'.";
-    out.exit_code = 2;
-    return out;
+    return failed(std::string(e.what()) + "\nTry 'rotaryd --help'.");
   }
+  ParsedCommandLine out;
   if (vm.count("help")) {
     std::ostringstream s;
     s << "Usage: rotaryd [options]\n\nThe Rotary rotary-balance acquisition and spin-analysis daemon.\n\n"
-      << keys << "\n"
-      << cli_only;
+      << set.keys << "\n"
+      << set.cli_only;
     out.message = s.str();
     return out;
   }
@@ -92,59 +161,8 @@ ParsedCommandLine parse_command_line(int argc, const char* const* argv) {
   }
   DaemonOptions o;
   o.web_dir = ROTARY_DEFAULT_WEB_DIR;
-  std::string error;
-  auto fail = [&](const std::string& msg) {
-    out.message = "rotaryd: " + msg;
-    out.exit_code = 2;
-    return out;
-  };
-  if (vm.count("data-dir")) o.data_dir = vm["data-dir"].as<std::string>();
-  if (o.data_dir.empty()) return fail("--data-dir must not be empty");
-  if (vm.count("http")) {
-    auto ep = parse_endpoint(vm["http"].as<std::string>(), error);
-    if (!ep) return fail("--http: " + error);
-    o.http = *ep;
-  }
-  if (vm.count("acquisition")) {
-    auto ep = parse_endpoint(vm["acquisition"].as<std::string>(), error);
-    if (!ep) return fail("--acquisition: " + error);
-    o.acquisition = *ep;
-  }
-  static const char* levels[] = {"trace", "debug", "info", "warn", "error", "critical", "off"};
-  const auto known_level = [&](const std::string& l) {
-    return std::any_of(std::begin(levels), std::end(levels), [&](const char* k) { return l == k; });
-  };
-  if (vm.count("log-level")) {
-    o.log_level = vm["log-level"].as<std::string>();
-    if (!known_level(o.log_level)) {
-      return fail("--log-level: '" + o.log_level + "' is not one of trace, debug, info, warn, error, off");
-    }
-  }
-  if (vm.count("console-log-level")) {
-    o.console_log_level = vm["console-log-level"].as<std::string>();
-    if (!known_level(o.console_log_level)) {
-      return fail("--console-log-level: '" + o.console_log_level +
-                  "' is not one of trace, debug, info, warn, error, off");
-    }
-  }
-  if (vm.count("io-threads")) o.io_threads = vm["io-threads"].as<int>();
-  if (vm.count("handler-threads")) o.handler_threads = vm["handler-threads"].as<int>();
-  if (vm.count("shutdown-grace-ms")) o.shutdown_grace_ms = vm["shutdown-grace-ms"].as<int>();
-  if (vm.count("header-timeout-ms")) o.header_timeout_ms = vm["header-timeout-ms"].as<int>();
-  if (vm.count("idle-timeout-ms")) o.idle_timeout_ms = vm["idle-timeout-ms"].as<int>();
-  if (vm.count("ingest-threads")) o.ingest_threads = vm["ingest-threads"].as<int>();
-  if (vm.count("simulation-threads")) o.simulation_threads = vm["simulation-threads"].as<int>();
-  if (vm.count("web-dir")) o.web_dir = vm["web-dir"].as<std::string>();
-  if (vm.count("raw-retention-days")) o.raw_retention_days = vm["raw-retention-days"].as<int>();
-  if (o.ingest_threads < 1 || o.ingest_threads > 64) return fail("--ingest-threads must be 1 to 64");
-  if (o.simulation_threads < 1 || o.simulation_threads > 64) return fail("--simulation-threads must be 1 to 64");
-  if (o.raw_retention_days < 0) return fail("--raw-retention-days must be 0 (keep) or a number of days");
-  if (o.header_timeout_ms < 1) return fail("--header-timeout-ms must be positive");
-  if (o.idle_timeout_ms < 1) return fail("--idle-timeout-ms must be positive");
-  if (o.io_threads < 1 || o.io_threads > 64) return fail("--io-threads must be 1 to 64");
-  if (o.handler_threads == 0) o.handler_threads = std::max(2, static_cast<int>(std::thread::hardware_concurrency()));
-  if (o.handler_threads < 1 || o.handler_threads > 256) return fail("--handler-threads must be 1 to 256");
-  if (o.shutdown_grace_ms < 0) return fail("--shutdown-grace-ms must not be negative");
+  if (const auto error = read_options(vm, o)) return failed(*error);
+  if (const auto error = check_ranges(o)) return failed(*error);
   out.options = o;
   return out;
 }

@@ -17,7 +17,7 @@ Global options:
 
 Commands:
   health                                  is rotaryd up; versions
-  aircraft [list] | show ID | create FILE aircraft definitions (DESIGN.md aircraft JSON)
+  aircraft [list] | show ID | create FILE aircraft definitions (docs/DESIGN.md aircraft JSON)
   load AIRCRAFT.json [TABLE.csv...] [--config NAME]
                                           create the aircraft (or find it by name) and import the
                                           tables not imported yet

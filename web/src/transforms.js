@@ -148,7 +148,7 @@ export function equilibriumPlot(prediction, directions, modes, fig) {
 }
 
 // One coefficient's standard uncertainty. CL and CD have none stored: they are
-// propagated from CX, CY, CZ through the wind-axis transform (DESIGN.md), taking
+// propagated from CX, CY, CZ through the wind-axis transform (docs/DESIGN.md), taking
 // the body-axis errors as independent.
 export function uncertaintyOf(p, coef, alphaDeg = p.alpha_deg, betaDeg = p.beta_deg) {
   const u = p.uncertainty;

@@ -1,6 +1,6 @@
 // The recovery insight: which control setting plays which role for a spin
 // direction, the verdict over every combination of spin / no spin, the Cn map of
-// the recovery controls, and the GTM T2's own tables (DESIGN.md's worked example).
+// the recovery controls, and the GTM T2's own tables (docs/DESIGN.md's worked example).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -136,7 +136,7 @@ TEST(Recovery, TheLastDatasetOfARoleCountsInThePlaceTheRoleFirstTook) {
 }
 
 TEST(Recovery, GtmT2PrespinNeutralAndRecoveryTables) {
-  // DESIGN.md: rb_recovery_right predicts no right spin, only a left one; the neutral
+  // docs/DESIGN.md: rb_recovery_right predicts no right spin, only a left one; the neutral
   // table a right spin at α 37.6°; the pro-spin table a right spin.
   const auto table = [](const char* name) {
     std::vector<TestPoint> out;
@@ -160,7 +160,7 @@ TEST(Recovery, GtmT2PrespinNeutralAndRecoveryTables) {
   EXPECT_LT(*right.pro_spin_alpha_deg, 80.0);
   ASSERT_FALSE(right.recovery_cn_map.empty());
   for (const auto& column : right.recovery_cn_map) EXPECT_LE(column.alpha_deg, *right.pro_spin_alpha_deg);
-  // Left: recovery-right is pro-spin-left and spins (DESIGN.md: α 42.8°, within the
+  // Left: recovery-right is pro-spin-left and spins (docs/DESIGN.md: α 42.8°, within the
   // half degree test_spin_prediction allows); pro-spin-right is recovery-left and does not.
   const auto& left = left_of(out);
   EXPECT_EQ(left.verdict, RecoveryVerdict::recoverable_with_recovery_controls);

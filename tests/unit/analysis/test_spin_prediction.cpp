@@ -187,7 +187,7 @@ TEST(SpinPrediction, AnIncompleteGridPredictsWhatItCanAndNothingFromNothing) {
   EXPECT_EQ(find_mode(pred, SpinDirection::right, true), nullptr) << "the stable mode at 37.6° is not tested yet";
 }
 
-// DESIGN.md's worked example, from an independent implementation of the same
+// docs/DESIGN.md's worked example, from an independent implementation of the same
 // method (linear interpolation, first Ω̄ root out from zero, smallest-|β| roll
 // root). Its figures are given to 0.1° and 0.001: the tolerances allow for that
 // rounding and for the order in which two implementations interpolate (a few tenths

@@ -36,7 +36,7 @@ TEST_F(PredictionRoutes, TheLivePredictionOfAnImportedTable) {
   EXPECT_EQ(v.at("points_used").as_int64(), 4347);
   const auto* m = stable_right(v);
   ASSERT_NE(m, nullptr);
-  EXPECT_NEAR(m->at("alpha_deg").as_double(), 37.6, 0.3);  // DESIGN.md's worked example
+  EXPECT_NEAR(m->at("alpha_deg").as_double(), 37.6, 0.3);  // docs/DESIGN.md's worked example
   EXPECT_GT(m->at("velocity_m_s").as_double(), 0.0);
   EXPECT_FALSE(v.at("curves").at("right").at("equilibria").as_array().empty());
   EXPECT_TRUE(v.at("computed_at").is_string());
@@ -151,7 +151,7 @@ TEST_F(PredictionRoutes, SensitivityToTheCgSweepsTheModes) {
 }
 
 // The GTM T2's four tables as one configuration: with pro-spin-right controls a
-// right spin is predicted, with recovery-right controls none (DESIGN.md: they give
+// right spin is predicted, with recovery-right controls none (docs/DESIGN.md: they give
 // only a left spin), so the right spin is recoverable; below the spin α the
 // recovery controls' yawing moment is reported point by point.
 TEST_F(PredictionRoutes, TheGtmRightSpinIsRecoverable) {
