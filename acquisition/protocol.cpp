@@ -8,6 +8,8 @@
 #include <cstring>
 #include <type_traits>
 
+#include "analysis/text/enum_names.hpp"
+
 namespace rotary::acquisition {
 
 static_assert(std::endian::native == std::endian::little,
@@ -296,26 +298,17 @@ FrameType frame_type(const Frame& f) {
   return types[f.index()];
 }
 
-const char* frame_type_name(FrameType t) {
-  switch (t) {
-    case FrameType::hello:
-      return "hello";
-    case FrameType::point_begin:
-      return "point begin";
-    case FrameType::sample_block:
-      return "sample block";
-    case FrameType::tunnel:
-      return "tunnel";
-    case FrameType::point_end:
-      return "point end";
-    case FrameType::ack:
-      return "ack";
-    case FrameType::error:
-      return "error";
-    case FrameType::welcome:
-      return "welcome";
-  }
-  return "unknown";
+std::string_view frame_type_name(FrameType t) {
+  constexpr analysis::EnumNames<FrameType, 8> names{{{{FrameType::hello, "hello"},
+                                                      {FrameType::point_begin, "point begin"},
+                                                      {FrameType::sample_block, "sample block"},
+                                                      {FrameType::tunnel, "tunnel"},
+                                                      {FrameType::point_end, "point end"},
+                                                      {FrameType::ack, "ack"},
+                                                      {FrameType::error, "error"},
+                                                      {FrameType::welcome, "welcome"}}}};
+  const auto name = names.name(t);
+  return name == "?" ? "unknown" : name;
 }
 
 ProtocolError::ProtocolError(ErrorCode code, const std::string& message) : std::runtime_error(message), code_(code) {}
@@ -377,7 +370,7 @@ std::optional<Frame> Decoder::next() {
   std::uint32_t crc = 0;
   std::memcpy(&crc, h + frame_header_bytes + length, 4);
   if (crc != crc32c(std::span<const std::uint8_t>(h, frame_header_bytes + length))) {
-    throw ProtocolError(ErrorCode::bad_crc, std::string("CRC mismatch in a ") + frame_type_name(type) + " frame");
+    throw ProtocolError(ErrorCode::bad_crc, "CRC mismatch in a " + std::string(frame_type_name(type)) + " frame");
   }
   Frame f = decode_payload(type, std::span<const std::uint8_t>(h + frame_header_bytes, length));
   start_ += total;

@@ -6,6 +6,7 @@
 #include <span>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <variant>
 #include <vector>
 
@@ -118,7 +119,7 @@ struct Error {  // daemon → rig, then the daemon closes the connection
 using Frame = std::variant<Hello, PointBegin, SampleBlock, Tunnel, PointEnd, Ack, Error, Welcome>;
 
 FrameType frame_type(const Frame& f);
-const char* frame_type_name(FrameType t);
+std::string_view frame_type_name(FrameType t);  // "unknown" for a type no frame has
 
 // Appends the frame's bytes to `out`.
 void encode(const Frame& f, std::vector<std::uint8_t>& out);

@@ -25,3 +25,15 @@ function(rotary_configure_test_target target)
   rotary_configure_target(${target})
   target_compile_options(${target} PRIVATE -Wno-sign-conversion)
 endfunction()
+
+# rotary_library(<name> SOURCES <files...> [PUBLIC <targets...>] [PRIVATE <targets...>])
+# One folder's library: rotary_<name>, its alias rotary::<name>, the project root as
+# its include directory (headers are included as "folder/file.hpp"), our settings.
+function(rotary_library name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;PUBLIC;PRIVATE" ${ARGN})
+  add_library(rotary_${name} ${ARG_SOURCES})
+  add_library(rotary::${name} ALIAS rotary_${name})
+  target_include_directories(rotary_${name} PUBLIC "${PROJECT_SOURCE_DIR}")
+  target_link_libraries(rotary_${name} PUBLIC ${ARG_PUBLIC} PRIVATE ${ARG_PRIVATE})
+  rotary_configure_target(rotary_${name})
+endfunction()

@@ -4,8 +4,21 @@
 #include <cmath>
 #include <map>
 
+#include "analysis/text/enum_names.hpp"
+
 namespace rotary::analysis {
 namespace {
+
+constexpr EnumNames<ControlRole, 4> role_names{{{{ControlRole::neutral, "neutral"},
+                                                 {ControlRole::pro_spin, "pro_spin"},
+                                                 {ControlRole::recovery, "recovery"},
+                                                 {ControlRole::other, "other"}}}};
+constexpr EnumNames<RecoveryVerdict, 5> verdict_names{
+    {{{RecoveryVerdict::insufficient_data, "insufficient data"},
+      {RecoveryVerdict::no_spin, "no spin"},
+      {RecoveryVerdict::not_recoverable, "not recoverable"},
+      {RecoveryVerdict::recoverable, "recoverable"},
+      {RecoveryVerdict::recoverable_with_recovery_controls, "recoverable with recovery controls"}}}};
 
 double sign_of(SpinDirection d) { return d == SpinDirection::right ? 1.0 : -1.0; }
 
@@ -77,19 +90,7 @@ std::vector<CnColumn> cn_map(std::span<const TestPoint> points, double up_to_alp
 
 }  // namespace
 
-std::string_view control_role_name(ControlRole r) {
-  switch (r) {
-    case ControlRole::neutral:
-      return "neutral";
-    case ControlRole::pro_spin:
-      return "pro_spin";
-    case ControlRole::recovery:
-      return "recovery";
-    case ControlRole::other:
-      break;
-  }
-  return "other";
-}
+std::string_view control_role_name(ControlRole r) { return role_names.name(r); }
 
 ControlRole control_role(const ControlSetting& c, SpinDirection direction) {
   if (c.de_deg == 0.0 && c.da_deg == 0.0 && c.dr_deg == 0.0) return ControlRole::neutral;
@@ -99,21 +100,7 @@ ControlRole control_role(const ControlSetting& c, SpinDirection direction) {
   return ControlRole::other;
 }
 
-std::string_view verdict_text(RecoveryVerdict v) {
-  switch (v) {
-    case RecoveryVerdict::insufficient_data:
-      return "insufficient data";
-    case RecoveryVerdict::no_spin:
-      return "no spin";
-    case RecoveryVerdict::not_recoverable:
-      return "not recoverable";
-    case RecoveryVerdict::recoverable:
-      return "recoverable";
-    case RecoveryVerdict::recoverable_with_recovery_controls:
-      break;
-  }
-  return "recoverable with recovery controls";
-}
+std::string_view verdict_text(RecoveryVerdict v) { return verdict_names.name(v); }
 
 std::vector<DirectionRecovery> assess_recovery(const RecoveryInputs& in) {
   std::vector<DirectionRecovery> out;

@@ -5,53 +5,31 @@
 #include <utility>
 
 #include "analysis/aircraft/validation.hpp"
+#include "analysis/text/enum_names.hpp"
 #include "analysis/text/number_text.hpp"
 
 namespace rotary::analysis {
 namespace {
 
-constexpr std::array<std::pair<MassParameter, std::string_view>, 6> names{{
-    {MassParameter::mass_kg, "mass_kg"},
-    {MassParameter::ixx_kg_m2, "ixx_kg_m2"},
-    {MassParameter::iyy_kg_m2, "iyy_kg_m2"},
-    {MassParameter::izz_kg_m2, "izz_kg_m2"},
-    {MassParameter::cg_x_frac_chord, "cg_x_frac_chord"},
-    {MassParameter::altitude_m, "altitude_m"},
-}};
+constexpr EnumNames<MassParameter, 6> names{{{{MassParameter::mass_kg, "mass_kg"},
+                                              {MassParameter::ixx_kg_m2, "ixx_kg_m2"},
+                                              {MassParameter::iyy_kg_m2, "iyy_kg_m2"},
+                                              {MassParameter::izz_kg_m2, "izz_kg_m2"},
+                                              {MassParameter::cg_x_frac_chord, "cg_x_frac_chord"},
+                                              {MassParameter::altitude_m, "altitude_m"}}}};
 
-double& member(MassCase& mc, MassParameter p) {
-  switch (p) {
-    case MassParameter::mass_kg:
-      return mc.mass_kg;
-    case MassParameter::ixx_kg_m2:
-      return mc.ixx_kg_m2;
-    case MassParameter::iyy_kg_m2:
-      return mc.iyy_kg_m2;
-    case MassParameter::izz_kg_m2:
-      return mc.izz_kg_m2;
-    case MassParameter::cg_x_frac_chord:
-      return mc.cg_x_frac_chord;
-    case MassParameter::altitude_m:
-      break;
-  }
-  return mc.altitude_m;
-}
+// The field of MassCase a parameter is, in the order of MassParameter.
+constexpr std::array<double MassCase::*, 6> members{&MassCase::mass_kg,         &MassCase::ixx_kg_m2,
+                                                    &MassCase::iyy_kg_m2,       &MassCase::izz_kg_m2,
+                                                    &MassCase::cg_x_frac_chord, &MassCase::altitude_m};
+
+double& member(MassCase& mc, MassParameter p) { return mc.*members[static_cast<std::size_t>(p)]; }
 
 }  // namespace
 
-std::string_view mass_parameter_name(MassParameter p) {
-  for (const auto& [param, name] : names) {
-    if (param == p) return name;
-  }
-  return "altitude_m";
-}
+std::string_view mass_parameter_name(MassParameter p) { return names.name(p); }
 
-std::optional<MassParameter> mass_parameter_from_name(std::string_view name) {
-  for (const auto& [param, n] : names) {
-    if (n == name) return param;
-  }
-  return std::nullopt;
-}
+std::optional<MassParameter> mass_parameter_from_name(std::string_view name) { return names.value(name); }
 
 std::string_view mass_parameter_names() {
   return "mass_kg, ixx_kg_m2, iyy_kg_m2, izz_kg_m2, cg_x_frac_chord or altitude_m";

@@ -6,6 +6,8 @@
 #include <numeric>
 #include <stdexcept>
 
+#include "analysis/text/enum_names.hpp"
+
 namespace rotary::analysis {
 namespace {
 
@@ -144,16 +146,10 @@ std::optional<double> developed_start(const SpinMetricsInputs& in, const Turning
 
 }  // namespace
 
-const char* spin_kind_name(SpinKind k) {
-  switch (k) {
-    case SpinKind::none:
-      return "none";
-    case SpinKind::steady:
-      return "steady";
-    case SpinKind::oscillatory:
-      return "oscillatory";
-  }
-  return "none";
+std::string_view spin_kind_name(SpinKind k) {
+  constexpr EnumNames<SpinKind, 3> names{
+      {{{SpinKind::none, "none"}, {SpinKind::steady, "steady"}, {SpinKind::oscillatory, "oscillatory"}}}};
+  return names.name(k);
 }
 
 double vertical_turn_rate_rad_s(double phi_rad, double theta_rad, double p, double q, double r) {

@@ -6,6 +6,7 @@
 // no spin at all.
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace rotary::analysis {
@@ -60,7 +61,7 @@ struct PhaseMetrics {
 };
 
 enum class SpinKind { none, steady, oscillatory };
-const char* spin_kind_name(SpinKind k);
+std::string_view spin_kind_name(SpinKind k);
 
 struct SpinMetrics {
   SpinKind kind = SpinKind::none;

@@ -6,34 +6,32 @@ rotary_embed_files(rotary_api_assets
   FILES
     openapi.json)
 
-add_library(rotary_api
-  assets.cpp
-  auth.cpp
-  buildup_export.cpp
-  handlers_admin.cpp
-  handlers_aircraft.cpp
-  handlers_datasets.cpp
-  handlers_events.cpp
-  handlers_exports.cpp
-  handlers_import.cpp
-  handlers_oscillation.cpp
-  handlers_predictions.cpp
-  handlers_runs.cpp
-  handlers_simulations.cpp
-  handlers_system.cpp
-  handlers_web.cpp
-  http_types.cpp
-  json_codec.cpp
-  json_input.cpp
-  metrics.cpp
-  problem.cpp
-  router.cpp
-  routes.cpp
-  url.cpp
-  web_root.cpp)
-add_library(rotary::api ALIAS rotary_api)
-target_include_directories(rotary_api PUBLIC "${PROJECT_SOURCE_DIR}")
-target_link_libraries(rotary_api
-  PUBLIC rotary::json rotary::store rotary::runs rotary::simulations rotary::events rotary::analysis Boost::json spdlog::spdlog
+rotary_library(api
+  SOURCES
+    assets.cpp
+    auth.cpp
+    buildup_export.cpp
+    handlers_admin.cpp
+    handlers_aircraft.cpp
+    handlers_datasets.cpp
+    handlers_events.cpp
+    handlers_exports.cpp
+    handlers_import.cpp
+    handlers_oscillation.cpp
+    handlers_predictions.cpp
+    handlers_runs.cpp
+    handlers_simulations.cpp
+    handlers_system.cpp
+    handlers_web.cpp
+    http_types.cpp
+    json_codec.cpp
+    json_input.cpp
+    metrics.cpp
+    problem.cpp
+    router.cpp
+    routes.cpp
+    url.cpp
+    web_root.cpp
+  PUBLIC rotary::json rotary::store rotary::runs rotary::simulations rotary::events rotary::analysis
+    Boost::json spdlog::spdlog
   PRIVATE rotary_api_assets OpenSSL::Crypto)
-rotary_configure_target(rotary_api)

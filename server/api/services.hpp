@@ -1,15 +1,12 @@
 #pragma once
 // What request handlers may use. Owned by the daemon, passed in: no globals.
+#include <spdlog/fwd.h>
+
 #include <memory>
 #include <string>
 
-namespace spdlog {
-class logger;
-}
+#include "server/store/store_fwd.hpp"
 
-namespace rotary::store {
-class Store;
-}
 namespace rotary::runs {
 class RunManager;
 class PredictionService;

@@ -101,8 +101,8 @@ class Daemon {
   }
   net::HttpServerOptions http_options() const {
     net::HttpServerOptions h;
-    h.address = o_.http.address;
-    h.port = o_.http.port;
+    h.listen.address = o_.http.address;
+    h.listen.port = o_.http.port;
     h.handler_threads = o_.handler_threads;
     h.header_timeout = std::chrono::milliseconds(o_.header_timeout_ms);
     h.idle_timeout = std::chrono::milliseconds(o_.idle_timeout_ms);
@@ -110,8 +110,8 @@ class Daemon {
   }
   net::AcquisitionServerOptions acquisition_options() const {
     net::AcquisitionServerOptions a;
-    a.address = o_.acquisition.address;
-    a.port = o_.acquisition.port;
+    a.listen.address = o_.acquisition.address;
+    a.listen.port = o_.acquisition.port;
     a.ingest_threads = o_.ingest_threads;
     a.server_name = std::string("rotaryd ") + ROTARY_VERSION;
     return a;

@@ -2,16 +2,14 @@
 // The daemon's loggers: console and a rotating file under DATA_DIR/log. File lines
 // are buffered and flushed every second (warnings at once), so logging a request
 // costs no system call.
+#include <spdlog/fwd.h>
+
 #include <chrono>
 #include <filesystem>
 #include <memory>
 #include <string>
 #include <thread>
 #include <vector>
-
-namespace spdlog {
-class logger;
-}  // namespace spdlog
 
 namespace rotary::daemon {
 

@@ -128,14 +128,10 @@ struct AcquisitionServer::Impl {
 AcquisitionServer::AcquisitionServer(IoRuntime& io, runs::PointSink& sink, AcquisitionServerOptions options,
                                      std::shared_ptr<spdlog::logger> log)
     : impl_(std::make_unique<Impl>()) {
-  ListenerOptions lo;
-  lo.address = options.address;
-  lo.port = options.port;
-  lo.max_connections = options.max_connections;
-  lo.name = "acquisition";
+  const ListenOptions listen = options.listen;
   impl_->context = std::make_shared<RigContext>(sink, std::move(options), log);
   impl_->listener = std::make_shared<Listener>(
-      io.context(), lo,
+      io.context(), listen, "acquisition",
       [context = impl_->context](tcp::socket socket, std::string peer) {
         return std::make_shared<RigConnection>(std::move(socket), std::move(peer), context);
       },

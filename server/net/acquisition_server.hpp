@@ -4,27 +4,24 @@
 // pool of its own (storing a point waits for SQLite), never on an io thread, and the
 // connection reads nothing more until it is done: a fast rig is slowed down by TCP,
 // not buffered without bound.
+#include <spdlog/fwd.h>
+
 #include <chrono>
 #include <cstdint>
 #include <memory>
 #include <string>
 
 #include "server/net/io_runtime.hpp"
+#include "server/net/listen_options.hpp"
 #include "server/runs/ingest_session.hpp"
-
-namespace spdlog {
-class logger;
-}
 
 namespace rotary::net {
 
 struct AcquisitionServerOptions {
-  std::string address = "127.0.0.1";
-  std::uint16_t port = 9090;                        // 0 picks a free port
+  ListenOptions listen{"127.0.0.1", 9090, 64};
   std::chrono::milliseconds idle_timeout{120'000};  // a rig between points sends nothing for a while
   std::chrono::milliseconds write_timeout{30'000};
   int ingest_threads = 2;
-  std::size_t max_connections = 64;
   std::string server_name = "rotaryd";
 };
 

@@ -15,14 +15,10 @@ struct HttpServer::Impl {
 HttpServer::HttpServer(IoRuntime& io, const api::Router& router, HttpServerOptions options, RequestObserver observer,
                        std::shared_ptr<spdlog::logger> log)
     : impl_(std::make_unique<Impl>()) {
-  ListenerOptions lo;
-  lo.address = options.address;
-  lo.port = options.port;
-  lo.max_connections = options.max_connections;
-  lo.name = "http";
+  const ListenOptions listen = options.listen;
   impl_->context = std::make_shared<HttpContext>(router, std::move(options), std::move(observer), log);
   impl_->listener = std::make_shared<Listener>(
-      io.context(), lo,
+      io.context(), listen, "http",
       [context = impl_->context](boost::asio::ip::tcp::socket socket, std::string peer) {
         return make_http_session(std::move(socket), std::move(peer), context);
       },

@@ -4,6 +4,8 @@
 // (never on an io thread) and writes the response. Header, idle, body and write
 // timeouts, body limits per route, a connection limit, keep-alive, TCP_NODELAY,
 // graceful shutdown.
+#include <spdlog/fwd.h>
+
 #include <chrono>
 #include <cstdint>
 #include <functional>
@@ -12,25 +14,20 @@
 
 #include "server/api/router.hpp"
 #include "server/net/io_runtime.hpp"
-
-namespace spdlog {
-class logger;
-}
+#include "server/net/listen_options.hpp"
 
 namespace rotary::net {
 
 struct HttpServerOptions {
-  std::string address = "127.0.0.1";
-  std::uint16_t port = 8080;  // 0 picks a free port
+  // Event streams count as connections: well under the usual 1024 descriptors a
+  // process may open.
+  ListenOptions listen{"127.0.0.1", 8080, 512};
   std::chrono::milliseconds header_timeout{10'000};
   std::chrono::milliseconds idle_timeout{60'000};
   std::chrono::milliseconds body_timeout{120'000};
   std::chrono::milliseconds write_timeout{60'000};
   int handler_threads = 4;  // blocking handlers (SQLite) run here, not on io threads
   std::size_t header_limit_bytes = 16 * 1024;
-  // Beyond this many open connections (event streams included) a new one is closed
-  // at once; well under the usual 1024 descriptors a process may open.
-  std::size_t max_connections = 512;
 };
 
 // One answered request, for the access log and the metrics. Views into the

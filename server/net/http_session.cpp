@@ -105,6 +105,7 @@ class Session final : public Connection, public std::enable_shared_from_this<Ses
   asio::awaitable<void> write(api::Response& resp, bool keep_alive, const std::string& request_id);
   asio::awaitable<void> write_streamed(const api::Response& resp, bool keep_alive, const std::string& request_id);
   asio::awaitable<void> write_events(const api::Response& resp, const std::string& request_id);
+  asio::awaitable<bool> write_head(http::response<http::empty_body>& out);
   asio::awaitable<void> write_piece(std::string_view piece, bool chunked);
   asio::awaitable<void> write_last_chunk();
   void record(const api::Request& req, const api::Response& resp, Clock::time_point t0);
@@ -321,11 +322,7 @@ asio::awaitable<void> Session::write_streamed(const api::Response& resp, bool ke
   auto out = response_head<http::empty_body>(resp, request_id);
   out.keep_alive(keep_alive && chunked);
   out.chunked(chunked);
-  http::response_serializer<http::empty_body> sr{out};
-  stream_.expires_after(ctx_->options.write_timeout);
-  auto [hec, hn] = co_await http::async_write_header(stream_, sr, use_tuple);
-  if (hec) throw boost::system::system_error(hec, "write header");
-  if (head_) co_return;
+  if (!co_await write_head(out)) co_return;
   std::string chunk;
   for (bool more = true; more;) {
     chunk.clear();
@@ -335,6 +332,15 @@ asio::awaitable<void> Session::write_streamed(const api::Response& resp, bool ke
     if (!chunk.empty()) co_await write_piece(chunk, chunked);
   }
   if (chunked) co_await write_last_chunk();
+}
+
+// The head of a response whose body follows in pieces; false for HEAD, which has none.
+asio::awaitable<bool> Session::write_head(http::response<http::empty_body>& out) {
+  http::response_serializer<http::empty_body> sr{out};
+  stream_.expires_after(ctx_->options.write_timeout);
+  auto [ec, n] = co_await http::async_write_header(stream_, sr, use_tuple);
+  if (ec) throw boost::system::system_error(ec, "write header");
+  co_return !head_;
 }
 
 asio::awaitable<void> Session::write_piece(std::string_view piece, bool chunked) {
@@ -367,11 +373,7 @@ asio::awaitable<void> Session::write_events(const api::Response& resp, const std
   auto out = response_head<http::empty_body>(resp, request_id);
   out.keep_alive(false);
   out.chunked(chunked);
-  http::response_serializer<http::empty_body> sr{out};
-  stream_.expires_after(ctx_->options.write_timeout);
-  auto [hec, hn] = co_await http::async_write_header(stream_, sr, use_tuple);
-  if (hec) throw boost::system::system_error(hec, "write header");
-  if (head_) co_return;
+  if (!co_await write_head(out)) co_return;
   auto timer = std::make_shared<asio::steady_timer>(stream_.get_executor());
   event_timer_ = timer;
   // The waker runs on the publisher's thread: it only posts to our strand, where it

@@ -36,10 +36,11 @@ bool peer_gone(const boost::system::error_code& ec) {
 
 }  // namespace
 
-Listener::Listener(asio::io_context& io, ListenerOptions options, MakeConnection make,
+Listener::Listener(asio::io_context& io, ListenOptions options, std::string name, MakeConnection make,
                    std::shared_ptr<spdlog::logger> log)
     : io_(io),
       options_(std::move(options)),
+      name_(std::move(name)),
       make_(std::move(make)),
       log_(std::move(log)),
       acceptor_(asio::make_strand(io)),
@@ -61,7 +62,7 @@ asio::awaitable<void> Listener::accept_loop() {
       continue;
     }
     if (peer_gone(ec)) continue;
-    log_->warn("{} accept: {}", options_.name, ec.message());
+    log_->warn("{} accept: {}", name_, ec.message());
     // Backing off frees nothing by itself, but lets connections that are ending
     // give their descriptors back before the next try.
     asio::steady_timer pause(acceptor_.get_executor(), std::chrono::milliseconds(exhausted(ec) ? 100 : 10));
@@ -79,14 +80,14 @@ void Listener::admit(tcp::socket socket) {
   try {
     entry->connection = make_(std::move(socket), peer);
   } catch (const std::exception& e) {
-    log_->error("{} connection {}: {}", options_.name, peer, e.what());
+    log_->error("{} connection {}: {}", name_, peer, e.what());
     return;
   }
   {
     std::lock_guard lock(mutex_);
     if (stopping_) return;  // its socket closes with it
     if (entries_.size() >= options_.max_connections) {
-      log_->warn("{} connection {} refused: {} connections already", options_.name, peer, entries_.size());
+      log_->warn("{} connection {} refused: {} connections already", name_, peer, entries_.size());
       return;
     }
     entries_.emplace(entry.get(), entry);
@@ -147,7 +148,7 @@ void Listener::shutdown(std::chrono::milliseconds grace, std::function<void(bool
       self->grace_timer_.expires_after(std::chrono::seconds(5));
       self->grace_timer_.async_wait([self](const boost::system::error_code& ec2) {
         if (ec2) return;
-        self->log_->warn("{}: {} connections still unwinding 5 s after they were cancelled", self->options_.name,
+        self->log_->warn("{}: {} connections still unwinding 5 s after they were cancelled", self->name_,
                          self->connection_count());
         self->finish(false);
       });

@@ -7,6 +7,8 @@
 // cancels what is left (terminal cancellation of the connection's coroutine, as
 // Beast's awaitable examples do). It learns that the last connection has ended from
 // that connection's completion, not by looking.
+#include <spdlog/fwd.h>
+
 #include <boost/asio/awaitable.hpp>
 #include <boost/asio/cancellation_signal.hpp>
 #include <boost/asio/ip/tcp.hpp>
@@ -20,9 +22,7 @@
 #include <mutex>
 #include <string>
 
-namespace spdlog {
-class logger;
-}
+#include "server/net/listen_options.hpp"
 
 namespace rotary::net {
 
@@ -37,20 +37,14 @@ class Connection {
   virtual void request_close() = 0;
 };
 
-struct ListenerOptions {
-  std::string address = "127.0.0.1";
-  std::uint16_t port = 0;  // 0 picks a free port
-  std::size_t max_connections = 64;
-  std::string name = "listener";  // in log lines: "http", "acquisition"
-};
-
 // The connection for an accepted socket (TCP_NODELAY set), with the peer's address.
 using MakeConnection =
     std::function<std::shared_ptr<Connection>(boost::asio::ip::tcp::socket socket, std::string peer)>;
 
 class Listener : public std::enable_shared_from_this<Listener> {
  public:
-  Listener(boost::asio::io_context& io, ListenerOptions options, MakeConnection make,
+  // `name` is the listener's in log lines: "http", "acquisition".
+  Listener(boost::asio::io_context& io, ListenOptions options, std::string name, MakeConnection make,
            std::shared_ptr<spdlog::logger> log);
   Listener(const Listener&) = delete;
   Listener& operator=(const Listener&) = delete;
@@ -76,7 +70,8 @@ class Listener : public std::enable_shared_from_this<Listener> {
   void finish(bool clean);
 
   boost::asio::io_context& io_;
-  ListenerOptions options_;
+  ListenOptions options_;
+  std::string name_;
   MakeConnection make_;
   std::shared_ptr<spdlog::logger> log_;
   boost::asio::ip::tcp::acceptor acceptor_;

@@ -57,7 +57,7 @@ void IngestSession::handle(Frame&& f, Output& out) {
     const auto* hello = std::get_if<Hello>(&f);
     if (!hello) {
       throw Violation{ErrorCode::malformed,
-                      std::string("the first frame must be hello, not ") + frame_type_name(frame_type(f))};
+                      "the first frame must be hello, not " + std::string(frame_type_name(frame_type(f)))};
     }
     if (hello->rig_id.empty() || hello->rig_id.size() > 64) {
       throw Violation{ErrorCode::malformed, "hello: the rig id must be 1 to 64 bytes"};
@@ -82,7 +82,7 @@ void IngestSession::handle(Frame&& f, Output& out) {
           throw Violation{ErrorCode::malformed, "a second hello on the connection"};
         } else {
           throw Violation{ErrorCode::malformed,
-                          std::string("a rig does not send ") + frame_type_name(frame_type(f)) + " frames"};
+                          "a rig does not send " + std::string(frame_type_name(frame_type(f))) + " frames"};
         }
       },
       f);

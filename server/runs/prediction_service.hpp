@@ -5,6 +5,8 @@
 // thread (so that the announcement does not wait for a commit). Changes that come
 // faster than predictions are computed are coalesced: a dataset is queued at most
 // once, and waits to be stored at most once, whatever the rate of points.
+#include <spdlog/fwd.h>
+
 #include <condition_variable>
 #include <map>
 #include <memory>
@@ -18,14 +20,7 @@
 #include "server/events/event_hub.hpp"
 #include "server/runs/point_cache.hpp"
 #include "server/store/records.hpp"
-
-namespace spdlog {
-class logger;
-}
-namespace rotary::store {
-class Store;
-class Connection;
-}  // namespace rotary::store
+#include "server/store/store_fwd.hpp"
 
 namespace rotary::runs {
 

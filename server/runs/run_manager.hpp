@@ -4,6 +4,8 @@
 // uses); external rigs that connect and stream; abort, resume and re-reduction;
 // recovery after a crash. Every state change and every stored point is announced
 // on the event hub.
+#include <spdlog/fwd.h>
+
 #include <atomic>
 #include <condition_variable>
 #include <functional>
@@ -19,13 +21,7 @@
 #include "server/runs/ingest_session.hpp"
 #include "server/store/records.hpp"
 #include "server/store/run_repository.hpp"
-
-namespace spdlog {
-class logger;
-}
-namespace rotary::store {
-class Store;
-}
+#include "server/store/store_fwd.hpp"
 
 namespace rotary::runs {
 

@@ -2,6 +2,8 @@
 // 6-DOF simulations as a service: a request is stored and queued, a bounded pool of
 // workers integrates it, measures the spin, stores the history and the metrics, and
 // each change of state is announced on the event hub ("simulation" events).
+#include <spdlog/fwd.h>
+
 #include <boost/json/object.hpp>
 
 #include <condition_variable>
@@ -23,14 +25,7 @@
 #include "server/simulations/simulation_request.hpp"
 #include "server/store/records.hpp"
 #include "server/store/run_enums.hpp"
-
-namespace spdlog {
-class logger;
-}
-namespace rotary::store {
-class Store;
-class Connection;
-}  // namespace rotary::store
+#include "server/store/store_fwd.hpp"
 
 namespace rotary::simulations {
 

@@ -1,25 +1,19 @@
 #include "server/store/token_repository.hpp"
 
+#include "analysis/text/enum_names.hpp"
+
 namespace rotary::store {
 
-std::string_view role_name(Role r) {
-  switch (r) {
-    case Role::admin:
-      return "admin";
-    case Role::operator_:
-      return "operator";
-    case Role::engineer:
-      return "engineer";
-  }
-  return "engineer";
-}
+namespace {
 
-std::optional<Role> role_from_name(std::string_view name) {
-  if (name == "admin") return Role::admin;
-  if (name == "operator") return Role::operator_;
-  if (name == "engineer") return Role::engineer;
-  return std::nullopt;
-}
+constexpr analysis::EnumNames<Role, 3> role_names{
+    {{{Role::admin, "admin"}, {Role::operator_, "operator"}, {Role::engineer, "engineer"}}}};
+
+}  // namespace
+
+std::string_view role_name(Role r) { return role_names.name(r); }
+
+std::optional<Role> role_from_name(std::string_view name) { return role_names.value(name); }
 
 namespace {
 

@@ -15,29 +15,18 @@ rounds=${ROUNDS:-3}
 command -v wrk >/dev/null || tools/setup-deps.sh wrk
 cmake --build "$build" --target rotaryd rotaryctl bare_beast_server rotary_bench_import -- --no-print-directory >/dev/null
 
-tmp=$(mktemp -d)
-pids=()
-cleanup() {
-  for p in "${pids[@]}"; do kill -TERM "$p" 2>/dev/null || true; done
-  wait 2>/dev/null || true
-  rm -rf "$tmp"
-}
-trap cleanup EXIT
-
-"$build/server/daemon/rotaryd" --data-dir "$tmp/var" --http 127.0.0.1:0 --console-log-level off ${ROTARYD_ARGS:-} >/dev/null &
-pids+=($!)
-for _ in $(seq 1 200); do [ -s "$tmp/var/rotaryd.port" ] && break; sleep 0.05; done
-ctl=("$build/tools/rotaryctl/rotaryctl" --data-dir "$tmp/var")
+. tests/bench/bench_daemon.sh
+# shellcheck disable=SC2086  # ROTARYD_ARGS is a list of options
+start_bench_daemon ${ROTARYD_ARGS:-}
 "${ctl[@]}" load data/gtm-t2/aircraft.json data/gtm-t2/rb_neutral.csv >/dev/null
-port=$(cat "$tmp/var/rotaryd.port")
 token=$(sed -n 's/.*"engineer":"\([^"]*\)".*/\1/p' "$tmp/var/tokens.json")
 "${ctl[@]}" get /api/v1/datasets/1 | tr -d '\n' > "$tmp/body.json"
 
 "$build/tests/bench/bare_beast_server" 0 "$tmp/body.json" 2 > "$tmp/bare.out" &
-pids+=($!)
+bench_pids+=($!)
 for _ in $(seq 1 100); do grep -q "bare server on" "$tmp/bare.out" 2>/dev/null && break; sleep 0.05; done
 bare_port=$(sed -n 's/.*127.0.0.1:\([0-9]*\).*/\1/p' "$tmp/bare.out")
-bare_pid=${pids[1]}
+bare_pid=${bench_pids[1]}
 hz=$(getconf CLK_TCK)
 
 rate() { sed -n 's/^Requests\/sec: *\([0-9.]*\).*/\1/p'; }
@@ -45,7 +34,7 @@ total() { sed -n 's/^ *\([0-9]*\) requests in.*/\1/p'; }
 # CPU time of a process in clock ticks (user + system), from /proc: the cost per
 # request is steadier than requests per second on a machine whose other load varies.
 cpu_ticks() { awk '{ print $14 + $15 }' "/proc/$1/stat"; }
-rotaryd_pid=${pids[0]}
+rotaryd_pid=${bench_pids[0]}
 echo "HTTP: wrk -t2 -c$connections -d$duration, GET /api/v1/datasets/1 ($(wc -c < "$tmp/body.json") bytes)"
 for r in $(seq 1 "$rounds"); do
   c0=$(cpu_ticks "$rotaryd_pid")

@@ -12,19 +12,9 @@ rate=${SAMPLE_RATE:-10000}
 revs=${REVOLUTIONS:-10}
 cmake --build "$build" --target rotaryd rotaryctl rotary-rig-sim -- --no-print-directory >/dev/null
 
-tmp=$(mktemp -d)
-pid=
-cleanup() {
-  [ -n "$pid" ] && kill -TERM "$pid" 2>/dev/null || true
-  wait 2>/dev/null || true
-  rm -rf "$tmp"
-}
-trap cleanup EXIT
-"$build/server/daemon/rotaryd" --data-dir "$tmp/var" --http 127.0.0.1:0 --acquisition 127.0.0.1:0 \
-  --console-log-level off >/dev/null &
-pid=$!
-for _ in $(seq 1 200); do [ -s "$tmp/var/rotaryd.port" ] && break; sleep 0.05; done
-ctl=("$build/tools/rotaryctl/rotaryctl" --data-dir "$tmp/var")
+. tests/bench/bench_daemon.sh
+start_bench_daemon
+pid=${bench_pids[0]}
 sim=("$build/tools/rig-sim/rotary-rig-sim" --data-dir "$tmp/var" --preload --report)
 "${ctl[@]}" aircraft create data/gtm-t2/aircraft.json >/dev/null
 config=$("${ctl[@]}" --json configuration add --aircraft 1 --components B,W,H,V BWHV-bench |

@@ -18,22 +18,8 @@ revs=${REVOLUTIONS:-2}
 detail=${DETAIL:-}
 cmake --build "$build" --target rotaryd rotaryctl rotary-rig-sim -- --no-print-directory >/dev/null
 
-tmp=$(mktemp -d)
-pid=
-listener=
-cleanup() {
-  [ -n "$listener" ] && kill "$listener" 2>/dev/null || true
-  [ -n "$pid" ] && kill -TERM "$pid" 2>/dev/null || true
-  wait 2>/dev/null || true
-  rm -rf "$tmp"
-}
-trap cleanup EXIT
-"$build/server/daemon/rotaryd" --data-dir "$tmp/var" --http 127.0.0.1:0 --acquisition 127.0.0.1:0 \
-  --console-log-level off >/dev/null &
-pid=$!
-for _ in $(seq 1 200); do [ -s "$tmp/var/rotaryd.port" ] && break; sleep 0.05; done
-port=$(cat "$tmp/var/rotaryd.port")
-ctl=("$build/tools/rotaryctl/rotaryctl" --data-dir "$tmp/var")
+. tests/bench/bench_daemon.sh
+start_bench_daemon
 "${ctl[@]}" load data/gtm-t2/aircraft.json data/gtm-t2/rb_neutral.csv >/dev/null
 aircraft=$("${ctl[@]}" --json aircraft list | python3 -c 'import json,sys; print(json.load(sys.stdin)["aircraft"][0]["id"])')
 full_config=$("${ctl[@]}" --json datasets | python3 -c 'import json,sys; print(json.load(sys.stdin)["datasets"][0]["configuration_id"])')
@@ -71,6 +57,7 @@ measure() {  # label configuration
   rm -f "$tmp/acks" "$tmp/events" "$tmp/connected"
   python3 "$tmp/listen.py" "$port" "$token" "$tmp/events" "$tmp/connected" "$detail" &
   listener=$!
+  bench_pids+=("$listener")
   while [ ! -e "$tmp/connected" ]; do sleep 0.02; done
   local id
   id=$("${ctl[@]}" --json runs start --configuration "$config" --source external --rig "latency-$label" \

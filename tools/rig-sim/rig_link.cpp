@@ -39,7 +39,7 @@ RigLink::RigLink(const std::string& host, std::uint16_t port, const std::string&
           break;
         }
         if (const auto* e = std::get_if<Error>(&*f)) throw Refused(e->message);
-        throw Refused(std::string("the daemon answered hello with ") + frame_type_name(frame_type(*f)));
+        throw Refused("the daemon answered hello with " + std::string(frame_type_name(frame_type(*f))));
       }
     }
   } catch (const boost::system::system_error& e) {

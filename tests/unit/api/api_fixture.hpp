@@ -120,6 +120,20 @@ class ApiFixture : public ::testing::Test {
     return nullptr;
   }
 
+  // The first dataset that importing the coefficient table `csv` into the aircraft made.
+  std::int64_t import_csv(std::int64_t aircraft, const std::string& csv) {
+    const auto r = post_csv("/api/v1/aircraft/" + std::to_string(aircraft) + "/import", csv);
+    EXPECT_EQ(r.status, 201) << r.body;
+    return json_of(r).at("datasets").at(0).at("id").as_int64();
+  }
+
+  std::int64_t create_configuration(std::int64_t aircraft, const std::string& body) {
+    const auto r =
+        post_json("/api/v1/aircraft/" + std::to_string(aircraft) + "/configurations", body, store::Role::operator_);
+    EXPECT_EQ(r.status, 201) << r.body;
+    return json_of(r).at("id").as_int64();
+  }
+
   std::int64_t create_gtm() {
     const auto r = post_json("/api/v1/aircraft", read_text(gtm_dir() / "aircraft.json"), store::Role::operator_);
     EXPECT_EQ(r.status, 201) << r.body;

@@ -15,11 +15,7 @@ class OscillationRoutes : public ApiFixture {
   std::int64_t aircraft_ = 0;
   void SetUp() override { aircraft_ = create_gtm(); }
   std::string base() const { return "/api/v1/aircraft/" + std::to_string(aircraft_); }
-  std::int64_t import_dataset(const std::string& csv) {
-    const auto r = post_csv(base() + "/import", csv);
-    EXPECT_EQ(r.status, 201) << r.body;
-    return json_of(r).at("datasets").at(0).at("id").as_int64();
-  }
+  std::int64_t import_dataset(const std::string& csv) { return import_csv(aircraft_, csv); }
   std::int64_t import_gtm_dataset(const char* table) {
     return import_dataset(test::read_text(test::gtm_dir() / table));
   }

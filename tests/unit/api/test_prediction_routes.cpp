@@ -12,11 +12,7 @@ namespace {
 class PredictionRoutes : public ApiFixture {
  protected:
   std::int64_t import_neutral() {
-    const auto aircraft = create_gtm();
-    const auto r = post_csv("/api/v1/aircraft/" + std::to_string(aircraft) + "/import",
-                            test::read_text(test::gtm_dir() / "rb_neutral.csv"));
-    EXPECT_EQ(r.status, 201) << r.body;
-    return json_of(r).at("datasets").at(0).at("id").as_int64();
+    return import_csv(create_gtm(), test::read_text(test::gtm_dir() / "rb_neutral.csv"));
   }
   static const boost::json::value* stable_right(const boost::json::value& v) {
     for (const auto& m : v.at("modes").as_array()) {

@@ -12,11 +12,7 @@ namespace {
 class RunRoutes : public ApiFixture {
  protected:
   std::int64_t configuration() {
-    const auto aircraft = create_gtm();
-    const auto r = post_json("/api/v1/aircraft/" + std::to_string(aircraft) + "/configurations",
-                             R"({"name":"BWHV","model":{"span_m":0.8,"mass_kg":1.5}})", store::Role::operator_);
-    EXPECT_EQ(r.status, 201) << r.body;
-    return json_of(r).at("id").as_int64();
+    return create_configuration(create_gtm(), R"({"name":"BWHV","model":{"span_m":0.8,"mass_kg":1.5}})");
   }
   std::string run_body(std::int64_t config, const std::string& extra = "") {
     return R"({"configuration_id":)" + std::to_string(config) +

@@ -20,10 +20,7 @@ class SimulationRoutes : public ApiFixture {
   std::int64_t aircraft_ = 0;
   std::int64_t import(const char* table) {
     if (aircraft_ == 0) aircraft_ = create_gtm();
-    const auto r =
-        post_csv("/api/v1/aircraft/" + std::to_string(aircraft_) + "/import", test::read_text(test::gtm_dir() / table));
-    EXPECT_EQ(r.status, 201) << r.body;
-    return json_of(r).at("datasets").at(0).at("id").as_int64();
+    return import_csv(aircraft_, test::read_text(test::gtm_dir() / table));
   }
   std::string on_mode(std::int64_t dataset, double duration_s) {
     return R"({"aircraft_id":)" + std::to_string(aircraft_) + R"(,"initial":{"kind":"mode","dataset_id":)" +

@@ -30,8 +30,8 @@ class AcquisitionServerTest : public ::testing::Test {
   std::unique_ptr<net::AcquisitionServer> start(std::size_t max_connections = 8,
                                                 std::chrono::milliseconds idle = std::chrono::milliseconds(60'000)) {
     net::AcquisitionServerOptions o;
-    o.port = 0;
-    o.max_connections = max_connections;
+    o.listen.port = 0;
+    o.listen.max_connections = max_connections;
     o.idle_timeout = idle;
     o.server_name = "rotaryd test";
     auto s = std::make_unique<net::AcquisitionServer>(io_.io(), sink_, o, test::null_logger());

@@ -39,8 +39,8 @@ class HttpServerTest : public ::testing::Test {
 
   std::unique_ptr<net::HttpServer> start(std::size_t max_connections = 8) {
     net::HttpServerOptions o;
-    o.port = 0;
-    o.max_connections = max_connections;
+    o.listen.port = 0;
+    o.listen.max_connections = max_connections;
     o.handler_threads = 2;
     auto s = std::make_unique<net::HttpServer>(io_.io(), router_, o, nullptr, log_);
     port_ = s->start();
