@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <memory>
 
 #include "analysis/aero/analytic_aircraft.hpp"
 #include "analysis/aero/grid_table.hpp"
@@ -77,6 +78,9 @@ TEST(GridTable, CsvMustFillTheGrid) {
 // composed tables: same composition, same data, to the 6 digits they are printed with.
 TEST(BuildupModel, ReproducesTheFourComposedGtmTables) {
   const auto model = gtm();
+  // Each term alone, built once: a term holds its whole table.
+  std::vector<std::unique_ptr<const BuildupModel>> singles;
+  for (const auto& term : model->terms()) singles.push_back(std::make_unique<const BuildupModel>(std::vector{term}));
   for (const char* name : {"rb_neutral.csv", "rb_prospin_right.csv", "rb_recovery_right.csv", "rb_rudder_right.csv"}) {
     const auto table = parse_coefficient_table(rotary::test::read_text(rotary::test::gtm_dir() / name));
     double worst = 0.0;
@@ -87,9 +91,8 @@ TEST(BuildupModel, ReproducesTheFourComposedGtmTables) {
       const auto want = p.coefficients.as_array();
       // Each of the five terms and the total were rounded to 6 significant digits.
       std::array<double, 6> magnitude{};
-      for (const auto& term : model->terms()) {
-        const BuildupModel single({term});
-        const auto part = single.coefficients(f).as_array();
+      for (const auto& single : singles) {
+        const auto part = single->coefficients(f).as_array();
         for (std::size_t k = 0; k < 6; ++k) magnitude[k] += std::abs(part[k]);
       }
       for (std::size_t k = 0; k < 6; ++k) {
