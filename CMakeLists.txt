@@ -6,6 +6,7 @@ option(ROTARY_BUILD_BENCHMARKS "Build the benchmarks" ON)
 option(ROTARY_WARNINGS_AS_ERRORS "Treat compiler warnings on our code as errors" ON)
 option(ROTARY_SANITIZE "Build our targets with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(ROTARY_BUILD_FUZZERS "Build the libFuzzer targets (needs clang)" OFF)
+option(ROTARY_UNITY_BUILD "Compile each target's sources in batches (faster builds; see cmake/RotaryTarget.cmake)" ON)
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 include(RotaryTarget)

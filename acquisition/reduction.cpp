@@ -5,11 +5,12 @@
 #include <numbers>
 
 #include "analysis/aircraft/coefficients.hpp"
+#include "analysis/aircraft/units.hpp"
 
 namespace rotary::acquisition {
 namespace {
 
-constexpr double two_pi = 2.0 * std::numbers::pi;
+using analysis::two_pi;
 constexpr double static_bin_s = 0.01;  // a static point is kept in 10 ms bins, then sliced in ten
 constexpr std::size_t static_slices = 10;
 

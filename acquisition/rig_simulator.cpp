@@ -8,10 +8,12 @@
 #include <cmath>
 #include <numbers>
 
+#include "analysis/aircraft/units.hpp"
+
 namespace rotary::acquisition {
 namespace {
 
-constexpr double two_pi = 2.0 * std::numbers::pi;
+using analysis::two_pi;
 
 std::uint64_t splitmix64(std::uint64_t x) {
   x += 0x9E3779B97F4A7C15ULL;

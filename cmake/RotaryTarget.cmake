@@ -1,8 +1,21 @@
 # Per-target settings: the language level, our warnings and the sanitizers are set
 # on each of our targets, never globally, so third-party code is left alone.
+#
+# ROTARY_UNITY_BUILD compiles each target's sources in batches of up to 8 (CMake's
+# unity build): the headers every file of a folder includes (Boost.JSON, spdlog,
+# Beast, gtest) are parsed, and their templates instantiated and optimised, once
+# per batch instead of once per file. On a 2-core machine it halves the build. A
+# file's anonymous namespace is then shared with the others of its batch: names in
+# it must not clash across the folder.
 function(rotary_configure_target target)
   target_compile_features(${target} PUBLIC cxx_std_20)
   set_target_properties(${target} PROPERTIES CXX_EXTENSIONS OFF)
+  if(ROTARY_UNITY_BUILD)
+    set_target_properties(${target} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
+    # GCC warns of a type from an included file's anonymous namespace used as a base
+    # (gtest fixtures in test files): in a batch every file is "included".
+    target_compile_options(${target} PRIVATE -Wno-subobject-linkage)
+  endif()
   target_compile_options(${target} PRIVATE
     -Wall -Wextra -Wpedantic -Wconversion -Wsign-conversion -Wshadow
     -Wnon-virtual-dtor -Wold-style-cast -Wcast-align -Woverloaded-virtual

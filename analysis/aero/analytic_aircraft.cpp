@@ -5,10 +5,10 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "analysis/aircraft/units.hpp"
+
 namespace rotary::analysis {
 namespace {
-
-constexpr double deg = std::numbers::pi / 180.0;
 
 // 0 below `from`, 1 above `to`, smooth in between.
 double smoothstep(double x, double from, double to) {
@@ -48,8 +48,8 @@ AnalyticAircraft::AnalyticAircraft(std::vector<std::string> components) : compon
 }
 
 BodyCoefficients AnalyticAircraft::coefficients(const FlowState& f) const {
-  const double a = f.alpha_deg * deg;
-  const double b = f.beta_deg * deg;
+  const double a = f.alpha_deg * rad_per_deg;
+  const double b = f.beta_deg * rad_per_deg;
   const double sa = std::sin(a);
   const double ca = std::cos(a);
   const double sb = std::sin(b);
@@ -78,14 +78,14 @@ BodyCoefficients AnalyticAircraft::coefficients(const FlowState& f) const {
     c.cl += (-0.45 * (1.0 - sigma) + 0.9 * band) * p_hat;
     c.cn += 0.06 * band * w;  // the stalled wing's pro-spin yawing moment
     // Right aileron (TE down +): less roll on the right, adverse yaw.
-    const double da = f.controls.da_deg * deg;
+    const double da = f.controls.da_deg * rad_per_deg;
     c.cl += -0.08 * da * (1.0 - 0.6 * sigma);
     c.cn += 0.01 * da;
   }
   if (htail_) {
     const double sigma_w = stall_blend(f.alpha_deg, 16.0);
-    const double alpha_t = a - 0.4 * a * (1.0 - sigma_w) + 0.5 * f.controls.de_deg * deg;
-    const double sigma_t = stall_blend(alpha_t / deg, 20.0);
+    const double alpha_t = a - 0.4 * a * (1.0 - sigma_w) + 0.5 * f.controls.de_deg * rad_per_deg;
+    const double sigma_t = stall_blend(alpha_t / rad_per_deg, 20.0);
     const double cn_h = 0.2 * normal_force(alpha_t, 4.0, sigma_t);
     c.cz += -cn_h;
     c.cx += -0.004;
@@ -96,7 +96,7 @@ BodyCoefficients AnalyticAircraft::coefficients(const FlowState& f) const {
     const double fin = 1.0 - 0.7 * shield;
     const double rudder = 1.0 - 0.8 * shield;
     const double beta_v = b - 2.0 * 0.4 * r_hat;  // sidewash from the yaw rate at the tail
-    const double cy_v = 0.15 * 3.0 * (-fin * std::sin(beta_v) + rudder * 0.5 * f.controls.dr_deg * deg);
+    const double cy_v = 0.15 * 3.0 * (-fin * std::sin(beta_v) + rudder * 0.5 * f.controls.dr_deg * rad_per_deg);
     c.cy += cy_v;
     c.cn += -0.4 * cy_v;
     c.cl += 0.1 * cy_v;

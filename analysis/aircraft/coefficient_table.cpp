@@ -5,6 +5,7 @@
 #include <numbers>
 #include <optional>
 
+#include "analysis/aircraft/units.hpp"
 #include "analysis/aircraft/validation.hpp"
 #include "analysis/text/csv_reader.hpp"
 #include "analysis/text/number_text.hpp"
@@ -40,8 +41,6 @@ enum Col : std::size_t {
 constexpr std::array<std::string_view, col_count> col_names = {
     "config", "alpha_deg", "beta_deg", "omega_b_2v", "de_deg", "da_deg", "dr_deg", "CX",   "CY",   "CZ",  "Cl",
     "Cm",     "Cn",        "CL",       "CD",         "u_CX",   "u_CY",   "u_CZ",   "u_Cl", "u_Cm", "u_Cn"};
-
-constexpr double deg = std::numbers::pi / 180.0;
 
 // Half a unit in the 6th significant digit, relative: the precision of a table printed
 // with 6 significant digits (the GTM tables and our exports of measured data).
@@ -153,8 +152,8 @@ Col column_of_field(std::string_view field) {
 
 // Both force pairs given: they must describe the same force to the table's precision.
 void check_pair_agreement(const RowReader& r, const TestPoint& p, double cx, double cz) {
-  const double a = p.alpha_deg * deg;
-  const double b = p.beta_deg * deg;
+  const double a = p.alpha_deg * rad_per_deg;
+  const double b = p.beta_deg * rad_per_deg;
   const LiftDrag from_body = lift_drag_from_body(a, b, cx, p.coefficients.cy, cz);
   const double sa = std::abs(std::sin(a));
   const double ca = std::abs(std::cos(a));
@@ -217,15 +216,15 @@ TableRow read_row(const Header& h, const CsvRecord& rec) {
   if (!std::isfinite(cz)) r.value_error(c_cz, "must be a finite number");
   if (auto problem = check_test_point(p)) r.value_error(column_of_field(problem->field), problem->message);
 
-  const double a = p.alpha_deg * deg;
-  const double b = p.beta_deg * deg;
+  const double a = p.alpha_deg * rad_per_deg;
+  const double b = p.beta_deg * rad_per_deg;
   if (h.body_pair && h.wind_pair) {
     check_pair_agreement(r, p, cx, cz);
   } else if (h.body_pair) {
     p.lift_drag = lift_drag_from_body(a, b, cx, p.coefficients.cy, cz);
   } else {
     const auto xz = axial_normal_from_lift_drag(a, b, p.lift_drag.c_lift, p.lift_drag.c_drag, p.coefficients.cy);
-    if (!xz) r.value_error(c_beta, "CX, CZ cannot be recovered from CL, CD at |beta| = 90 deg; give CX and CZ");
+    if (!xz) r.value_error(c_beta, "CX, CZ cannot be recovered from CL, CD at |beta| = 90 rad_per_deg; give CX and CZ");
     p.coefficients.cx = xz->cx;
     p.coefficients.cz = xz->cz;
   }

@@ -8,10 +8,10 @@
 #include <tuple>
 #include <utility>
 
+#include "analysis/aircraft/units.hpp"
+
 namespace rotary::analysis::spin {
 namespace {
-
-constexpr double deg = std::numbers::pi / 180.0;
 
 // Repeated points are averaged; keys are rounded so that 10 and 10.0000000001 are one.
 double key(double v) { return std::round(v * 1e6) / 1e6; }
@@ -93,14 +93,14 @@ void add_directionless(Grid& g) {
   }
   std::vector<std::pair<double, double>> trig;  // cos β, sin β, as g.betas
   trig.reserve(g.betas.size());
-  for (const double b : g.betas) trig.emplace_back(std::cos(b * deg), std::sin(b * deg));
+  for (const double b : g.betas) trig.emplace_back(std::cos(b * rad_per_deg), std::sin(b * rad_per_deg));
   for (auto& c : g.columns) {
     c.beta_index =
         static_cast<std::size_t>(std::lower_bound(g.betas.begin(), g.betas.end(), c.beta_deg) - g.betas.begin());
     std::tie(c.cos_b, c.sin_b) = trig[c.beta_index];
   }
   for (auto& r : g.rows) {
-    const double a = r.alpha_deg * deg;
+    const double a = r.alpha_deg * rad_per_deg;
     r.sin_a = std::sin(a);
     r.cos_a = std::cos(a);
     r.sin_2a = std::sin(2.0 * a);

@@ -7,6 +7,7 @@
 #include <span>
 #include <utility>
 
+#include "analysis/aircraft/units.hpp"
 #include "analysis/atmosphere/atmosphere.hpp"
 #include "analysis/prediction/spin_grid.hpp"
 
@@ -18,7 +19,6 @@ using spin::Grid;
 using spin::Row;
 using spin::Sample;
 
-constexpr double deg = std::numbers::pi / 180.0;
 constexpr double g0 = 9.80665;
 
 struct Physics {
@@ -177,7 +177,7 @@ SpinMode make_mode(const Physics& ph, SpinDirection dir, double alpha_deg, doubl
   m.rate_rad_s = 2.0 * m.velocity_m_s * s.omega / ph.span;
   m.rate_rpm = m.rate_rad_s * 60.0 / (2.0 * std::numbers::pi);
   const double sigma = ph.sigma(s.omega, s.c_lift);
-  m.sigma_deg = sigma / deg;
+  m.sigma_deg = sigma / rad_per_deg;
   m.radius_m = m.rate_rad_s != 0.0 ? std::abs(m.velocity_m_s * std::tan(sigma) / m.rate_rad_s) : 0.0;
   m.turn_period_s = m.rate_rad_s != 0.0 ? 2.0 * std::numbers::pi / std::abs(m.rate_rad_s) : 0.0;
   m.descent_rate_m_s = m.velocity_m_s * std::cos(sigma);
@@ -330,7 +330,7 @@ void predict_direction(const Physics& ph, const Grid& grid, SpinDirection dir, S
     const RollEquilibrium& best = kept_roll_root(roots, dir, row.alpha_deg, out.notes);
     equilibria.push_back({r, best});
     curves.equilibria.push_back({row.alpha_deg, best.beta_deg, best.at.omega, best.at.cn,
-                                 ph.cn_i(row.cos_a, best.beta_deg * deg, best.at.omega, best.at.c_lift)});
+                                 ph.cn_i(row.cos_a, best.beta_deg * rad_per_deg, best.at.omega, best.at.c_lift)});
   }
   for (auto& f3 : fig3) {
     if (!f3.alpha_deg.empty()) curves.fig3.push_back(std::move(f3));

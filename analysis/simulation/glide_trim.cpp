@@ -3,13 +3,12 @@
 #include <Eigen/Dense>
 #include <cmath>
 
+#include "analysis/aircraft/units.hpp"
 #include "analysis/atmosphere/atmosphere.hpp"
 
 namespace rotary::analysis {
 namespace {
 
-constexpr double rad_per_deg = M_PI / 180.0;
-constexpr double deg_per_rad = 180.0 / M_PI;
 constexpr int max_iterations = 50;
 constexpr double residual_tolerance = 1e-10;  // of O(1) residuals: far below any table's accuracy
 constexpr double fd_step_deg = 1e-5;

@@ -11,13 +11,12 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "analysis/aircraft/units.hpp"
+
 namespace rotary::analysis {
 namespace {
 
 namespace odeint = boost::numeric::odeint;
-
-constexpr double rad_per_deg = M_PI / 180.0;
-constexpr double deg_per_rad = 180.0 / M_PI;
 
 Eigen::Vector3d velocity_direction_body(double alpha_rad, double beta_rad) {
   return {std::cos(alpha_rad) * std::cos(beta_rad), std::sin(beta_rad), std::sin(alpha_rad) * std::cos(beta_rad)};

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "analysis/aircraft/units.hpp"
 #include "analysis/atmosphere/atmosphere.hpp"
 
 namespace rotary::analysis {
@@ -13,7 +14,6 @@ namespace {
 using Vec3 = Eigen::Vector3d;
 using Mat3 = Eigen::Matrix3d;
 
-constexpr double deg_per_rad = 180.0 / M_PI;
 // Below this airspeed α, β and Ω̄ are undefined; the body then has no aerodynamics
 // rather than a division by zero (only a test starting from rest gets here).
 constexpr double min_airspeed_m_s = 1e-6;

@@ -6,12 +6,11 @@
 #include <numeric>
 #include <stdexcept>
 
+#include "analysis/aircraft/units.hpp"
 #include "analysis/text/enum_names.hpp"
 
 namespace rotary::analysis {
 namespace {
-
-constexpr double deg = std::numbers::pi / 180.0;
 
 void check(const SpinTrace& tr) {
   const std::size_t n = tr.t_s.size();
@@ -80,8 +79,8 @@ Turning turning(const SpinTrace& tr) {
   out.rate_rad_s.resize(n);
   out.turns.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
-    out.rate_rad_s[i] = vertical_turn_rate_rad_s(tr.phi_deg[i] * deg, tr.theta_deg[i] * deg, tr.p_rad_s[i],
-                                                 tr.q_rad_s[i], tr.r_rad_s[i]);
+    out.rate_rad_s[i] = vertical_turn_rate_rad_s(tr.phi_deg[i] * rad_per_deg, tr.theta_deg[i] * rad_per_deg,
+                                                 tr.p_rad_s[i], tr.q_rad_s[i], tr.r_rad_s[i]);
   }
   for (std::size_t i = 1; i < n; ++i) {
     const double d_rad = 0.5 * (out.rate_rad_s[i] + out.rate_rad_s[i - 1]) * (tr.t_s[i] - tr.t_s[i - 1]);
@@ -188,7 +187,7 @@ SpinMetrics spin_metrics(const SpinMetricsInputs& in) {
     // threshold, which a rate that reverses (a spin the other way) does as well.
     const double sense = at(tr.t_s, tu.turns, rs) >= 0.0 ? 1.0 : -1.0;
     std::optional<double> done;
-    const double below = in.recovered_below_deg_s * deg;
+    const double below = in.recovered_below_deg_s * rad_per_deg;
     for (std::size_t i = 1; i < tr.t_s.size() && !done; ++i) {
       if (tr.t_s[i] <= rs || sense * tu.rate_rad_s[i] >= below) continue;
       // Where the rate crossed the threshold between the samples.

@@ -2,6 +2,7 @@
 #include <charconv>
 
 #include "server/api/handler_support.hpp"
+#include "server/json/json_text.hpp"
 #include "server/store/store.hpp"
 #include "server/store/token_repository.hpp"
 
@@ -73,7 +74,7 @@ Response list_audit(Services& s, const RouteContext& ctx) {
     boost::json::array items;
     for (const auto& a : store::list_audit(c, limit)) {
       boost::json::object o{{"id", a.id}, {"at", a.at}, {"action", a.entry.action}, {"target", a.entry.target}};
-      o["token_id"] = a.entry.token_id ? boost::json::value(*a.entry.token_id) : boost::json::value(nullptr);
+      o["token_id"] = json::or_null(a.entry.token_id);
       o["role"] = a.entry.role ? boost::json::value(store::role_name(*a.entry.role)) : boost::json::value(nullptr);
       o["detail"] = json::parse_json_text(a.entry.detail_json);
       items.push_back(std::move(o));

@@ -88,7 +88,7 @@ Response import(Services& s, const RouteContext& ctx) {
                  "/api/v1/oscillation-tables/" + std::to_string(id));
 }
 
-Response list(Services& s, const RouteContext& ctx) {
+Response list_tables(Services& s, const RouteContext& ctx) {
   const Id aircraft_id = ctx.id("id");
   return s.store.read([&](Connection& c) {
     store::require(store::find_aircraft(c, aircraft_id), "aircraft", aircraft_id);
@@ -98,7 +98,7 @@ Response list(Services& s, const RouteContext& ctx) {
   });
 }
 
-Response show(Services& s, const RouteContext& ctx) {
+Response show_table(Services& s, const RouteContext& ctx) {
   const Id id = ctx.id("id");
   const std::string format(ctx.query("format").value_or("json"));
   if (format != "json" && format != "csv") throw json::FieldError("format", "must be json or csv");
@@ -120,9 +120,9 @@ void add_oscillation_routes(std::vector<Route>& routes) {
   routes.push_back({Method::post, "/api/v1/aircraft/{id}/oscillation-tables", writers, import_body_limit,
                     "Import a forced-oscillation table CSV (?name=)", import});
   routes.push_back({Method::get, "/api/v1/aircraft/{id}/oscillation-tables", any, 0,
-                    "An aircraft's forced-oscillation tables", list});
-  routes.push_back(
-      {Method::get, "/api/v1/oscillation-tables/{id}", any, 0, "A forced-oscillation table (?format=json|csv)", show});
+                    "An aircraft's forced-oscillation tables", list_tables});
+  routes.push_back({Method::get, "/api/v1/oscillation-tables/{id}", any, 0,
+                    "A forced-oscillation table (?format=json|csv)", show_table});
 }
 
 }  // namespace rotary::api

@@ -8,6 +8,7 @@
 #include "analysis/prediction/sensitivity.hpp"
 #include "analysis/prediction/spin_prediction.hpp"
 #include "server/api/handler_support.hpp"
+#include "server/json/json_text.hpp"
 #include "server/runs/prediction_json.hpp"
 #include "server/runs/prediction_service.hpp"
 #include "server/store/aircraft_repository.hpp"
@@ -129,7 +130,7 @@ boost::json::object recovery_json(const analysis::DirectionRecovery& d) {
   return {{"direction", analysis::direction_name(d.direction)},
           {"controls", std::move(roles)},
           {"verdict", analysis::verdict_text(d.verdict)},
-          {"pro_spin_alpha_deg", d.pro_spin_alpha_deg ? boost::json::value(*d.pro_spin_alpha_deg) : nullptr},
+          {"pro_spin_alpha_deg", json::or_null(d.pro_spin_alpha_deg)},
           {"recovery_cn_map", std::move(cn_map)}};
 }
 

@@ -34,9 +34,9 @@ boost::json::object to_json(const store::SimulationRecord& r, bool with_request)
                         {"state", store::name(r.state)},
                         {"rows", r.history_rows},
                         {"created_at", r.created_at},
-                        {"started_at", r.started_at ? boost::json::value(*r.started_at) : nullptr},
-                        {"finished_at", r.finished_at ? boost::json::value(*r.finished_at) : nullptr},
-                        {"error", r.error ? boost::json::value(*r.error) : nullptr}};
+                        {"started_at", json::or_null(r.started_at)},
+                        {"finished_at", json::or_null(r.finished_at)},
+                        {"error", json::or_null(r.error)}};
   o["metrics"] = r.metrics_json ? boost::json::parse(*r.metrics_json) : boost::json::value(nullptr);
   if (with_request) o["request"] = boost::json::parse(r.request_json);
   return o;
@@ -59,7 +59,7 @@ Response submit(Services& s, const RouteContext& ctx) {
   return r;
 }
 
-Response list(Services& s, const RouteContext& ctx) {
+Response list_simulations(Services& s, const RouteContext& ctx) {
   std::int64_t limit = 50;
   if (const auto q = ctx.query("limit")) {
     try {
@@ -76,7 +76,7 @@ Response list(Services& s, const RouteContext& ctx) {
   });
 }
 
-Response show(Services& s, const RouteContext& ctx) {
+Response show_simulation(Services& s, const RouteContext& ctx) {
   const Id id = ctx.id("id");
   return s.store.read([&](store::Connection& c) {
     return json_response(200, to_json(store::require(store::find_simulation(c, id), "simulation", id), true));
@@ -137,8 +137,10 @@ void add_simulation_routes(std::vector<Route>& routes) {
   const auto any = Permission::any_role();
   const auto eng = Permission::only({role_engineer});
   routes.push_back({Method::post, "/api/v1/simulations", eng, default_body_limit, "Queue a 6-DOF simulation", submit});
-  routes.push_back({Method::get, "/api/v1/simulations", any, 0, "Simulations, newest first (?limit=N)", list});
-  routes.push_back({Method::get, "/api/v1/simulations/{id}", any, 0, "A simulation: state, request, metrics", show});
+  routes.push_back(
+      {Method::get, "/api/v1/simulations", any, 0, "Simulations, newest first (?limit=N)", list_simulations});
+  routes.push_back(
+      {Method::get, "/api/v1/simulations/{id}", any, 0, "A simulation: state, request, metrics", show_simulation});
   routes.push_back({Method::get, "/api/v1/simulations/{id}/history", any, 0,
                     "A completed simulation's time history (?format=json|csv)", history});
   routes.push_back({Method::post, "/api/v1/simulations/{id}/card", any, default_body_limit,

@@ -10,6 +10,7 @@
 #include <boost/asio/write.hpp>
 #include <boost/beast/core/tcp_stream.hpp>
 
+#include "server/net/asio_support.hpp"
 #include "server/net/listener.hpp"
 
 namespace rotary::net {
@@ -19,8 +20,6 @@ namespace beast = boost::beast;
 using tcp = asio::ip::tcp;
 
 namespace {
-
-constexpr auto use_tuple = asio::as_tuple(asio::use_awaitable);
 
 // What the rig connections of one server share.
 struct RigContext {

@@ -2,7 +2,9 @@
 // What the HTTP and the rig listeners share. Private to server/net: it includes Asio.
 #include <spdlog/spdlog.h>
 
+#include <boost/asio/as_tuple.hpp>
 #include <boost/asio/ip/tcp.hpp>
+#include <boost/asio/use_awaitable.hpp>
 
 #include <cstdint>
 #include <exception>
@@ -10,6 +12,10 @@
 #include <string>
 
 namespace rotary::net {
+
+// Completions as (error_code, results...) tuples: errors are values to look at, not
+// exceptions, where a socket's errors are ordinary.
+inline constexpr auto use_tuple = boost::asio::as_tuple(boost::asio::use_awaitable);
 
 // The completion of a coroutine that nobody awaits: what it threw is logged, never
 // rethrown into the io_context (which would end the thread running it).

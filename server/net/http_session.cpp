@@ -18,6 +18,7 @@
 #include <random>
 
 #include "server/api/problem.hpp"
+#include "server/net/asio_support.hpp"
 
 namespace rotary::net {
 
@@ -28,8 +29,6 @@ using tcp = asio::ip::tcp;
 using Clock = std::chrono::steady_clock;
 
 namespace {
-
-constexpr auto use_tuple = asio::as_tuple(asio::use_awaitable);
 
 std::string random_hex8() {
   std::random_device rd;

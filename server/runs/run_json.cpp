@@ -4,13 +4,9 @@
 
 #include "acquisition/reduction.hpp"
 #include "acquisition/run_spec.hpp"
+#include "server/json/json_text.hpp"
 
 namespace rotary::runs {
-namespace {
-
-boost::json::value id_or_null(const std::optional<store::Id>& id) { return id ? boost::json::value(*id) : nullptr; }
-
-}  // namespace
 
 void add_coefficients(boost::json::object& o, const analysis::TestPoint& p) {
   const auto& c = p.coefficients;
@@ -60,10 +56,10 @@ boost::json::object to_json(const store::RunRecord& r) {
       {"next_point", r.points_done < r.points_total ? boost::json::value(r.points_done) : nullptr},
       {"message", r.message},
       {"created_at", r.created_at}};
-  o["dataset_id"] = id_or_null(r.dataset_id);
-  o["started_by_token_id"] = id_or_null(r.token_id);
-  o["started_at"] = r.started_at ? boost::json::value(*r.started_at) : nullptr;
-  o["finished_at"] = r.finished_at ? boost::json::value(*r.finished_at) : nullptr;
+  o["dataset_id"] = json::or_null(r.dataset_id);
+  o["started_by_token_id"] = json::or_null(r.token_id);
+  o["started_at"] = json::or_null(r.started_at);
+  o["finished_at"] = json::or_null(r.finished_at);
   return o;
 }
 
@@ -84,14 +80,14 @@ boost::json::object to_json(const store::RunPointRecord& p) {
                         {"loads", six(p.loads)},
                         {"load_uncertainty", six(p.load_uncertainty)},
                         {"stored_at", p.stored_at}};
-  o["test_point_id"] = id_or_null(p.test_point_id);
+  o["test_point_id"] = json::or_null(p.test_point_id);
   return o;
 }
 
 boost::json::object point_event(const StoredOutcome& out, const store::RunRecord& run) {
   boost::json::object ev = to_json(out.run_point);
   ev.erase("stored_at");
-  ev["dataset_id"] = id_or_null(run.dataset_id);
+  ev["dataset_id"] = json::or_null(run.dataset_id);
   ev["points_done"] = out.run_point.seq + 1;
   ev["points_total"] = run.points_total;
   if (out.point) add_coefficients(ev, *out.point);
@@ -101,7 +97,7 @@ boost::json::object point_event(const StoredOutcome& out, const store::RunRecord
 boost::json::object reduced_event(store::Id run_id, std::optional<store::Id> dataset_id,
                                   const RereductionSummary& summary) {
   return {{"run_id", run_id},
-          {"dataset_id", id_or_null(dataset_id)},
+          {"dataset_id", json::or_null(dataset_id)},
           {"points_reduced", summary.reduced},
           {"points_without_raw", summary.without_raw}};
 }

@@ -1,6 +1,7 @@
 #include "server/simulations/card_json.hpp"
 
 #include "server/json/field_reader.hpp"
+#include "server/json/json_text.hpp"
 
 namespace rotary::simulations {
 namespace {
@@ -42,10 +43,6 @@ analysis::CardItem read_item(const boost::json::value& v, const std::string& pat
   return item;
 }
 
-boost::json::value optional(const std::optional<double>& v) {
-  return v ? boost::json::value(*v) : boost::json::value(nullptr);
-}
-
 boost::json::value to_json(const analysis::Measured& m) {
   if (const auto* d = std::get_if<double>(&m)) return *d;
   if (const auto* s = std::get_if<std::string>(&m)) return boost::json::value(*s);
@@ -79,8 +76,8 @@ boost::json::object to_json(const analysis::CardResult& r) {
     boost::json::array checks;
     for (const auto& c : it.checks) {
       boost::json::object o{{"quantity", c.check.quantity},
-                            {"min", optional(c.check.min)},
-                            {"max", optional(c.check.max)},
+                            {"min", json::or_null(c.check.min)},
+                            {"max", json::or_null(c.check.max)},
                             {"measured", to_json(c.measured)},
                             {"passed", c.passed}};
       if (c.check.equals) o["equals"] = *c.check.equals;

@@ -1,15 +1,16 @@
 #include "server/simulations/metrics_json.hpp"
 
+#include "server/json/json_text.hpp"
+
 namespace rotary::simulations {
 namespace {
 
-boost::json::value optional(const std::optional<double>& v) {
-  return v ? boost::json::value(*v) : boost::json::value(nullptr);
-}
-
 boost::json::object to_json(const analysis::Oscillation& o) {
-  return {
-      {"mean", o.mean}, {"min", o.min}, {"max", o.max}, {"amplitude", o.amplitude}, {"period_s", optional(o.period_s)}};
+  return {{"mean", o.mean},
+          {"min", o.min},
+          {"max", o.max},
+          {"amplitude", o.amplitude},
+          {"period_s", json::or_null(o.period_s)}};
 }
 
 boost::json::object to_json(const analysis::PhaseMetrics& p) {
@@ -17,9 +18,9 @@ boost::json::object to_json(const analysis::PhaseMetrics& p) {
           {"start_s", p.start_s},
           {"end_s", p.end_s},
           {"turns", p.turns},
-          {"seconds_per_turn", optional(p.seconds_per_turn)},
+          {"seconds_per_turn", json::or_null(p.seconds_per_turn)},
           {"height_loss_m", p.height_loss_m},
-          {"height_loss_per_turn_m", optional(p.height_loss_per_turn_m)},
+          {"height_loss_per_turn_m", json::or_null(p.height_loss_per_turn_m)},
           {"turn_rate_deg_s", p.mean_turn_rate_deg_s},
           {"alpha_deg", to_json(p.alpha_deg)},
           {"beta_deg", to_json(p.beta_deg)},
@@ -35,10 +36,10 @@ boost::json::object to_json(const analysis::SpinMetrics& m) {
   for (const auto& p : m.phases) phases.push_back(to_json(p));
   return {{"kind", analysis::spin_kind_name(m.kind)},
           {"phases", std::move(phases)},
-          {"recovered_at_s", optional(m.recovered_at_s)},
-          {"turns_to_recover", optional(m.turns_to_recover)},
-          {"height_to_recover_m", optional(m.height_to_recover_m)},
-          {"seconds_to_recover", optional(m.seconds_to_recover)}};
+          {"recovered_at_s", json::or_null(m.recovered_at_s)},
+          {"turns_to_recover", json::or_null(m.turns_to_recover)},
+          {"height_to_recover_m", json::or_null(m.height_to_recover_m)},
+          {"seconds_to_recover", json::or_null(m.seconds_to_recover)}};
 }
 
 }  // namespace rotary::simulations

@@ -107,7 +107,7 @@ void SimulationService::run(store::Id id, const PreparedSimulation& sim) {
     boost::json::object metrics =
         to_json(rows.size() >= 2 ? metrics_of(rows, sim.recovery_at_s) : analysis::SpinMetrics{});
     metrics["steps"] = history.steps;
-    metrics["diverged_at_s"] = history.diverged_at_s ? boost::json::value(*history.diverged_at_s) : nullptr;
+    metrics["diverged_at_s"] = json::or_null(history.diverged_at_s);
     const std::string text = json::to_json_text(metrics);
     const auto packed = pack_history(rows);
     store_.write([&](store::Connection& c) {

@@ -7,7 +7,7 @@
 namespace rotary::store {
 namespace {
 
-const std::string& point_select() {
+const std::string& test_point_select() {
   static const std::string sql =
       "SELECT id, seq, " + test_point_columns() + ", source, measured_at, flags FROM test_point ";
   return sql;
@@ -156,14 +156,14 @@ void for_each_point(Connection& c, Id dataset_id, const std::function<void(const
 void for_each_point_after(Connection& c, Id dataset_id, std::int64_t after_seq,
                           const std::function<void(const StoredPoint&)>& fn) {
   // Lent, not cached: `fn` may read the store on this connection while it steps.
-  const auto st = c.take_cached(point_select() + "WHERE dataset_id = ? AND seq > ? ORDER BY seq");
+  const auto st = c.take_cached(test_point_select() + "WHERE dataset_id = ? AND seq > ? ORDER BY seq");
   st->bind_all(dataset_id, after_seq);
   StoredPoint sp;
   while (st->step()) fn(read_stored_point(*st, sp));
 }
 
 PointCursor::PointCursor(std::unique_ptr<Connection> conn, Id dataset_id) : conn_(std::move(conn)) {
-  st_ = Statement(*conn_, point_select() + "WHERE dataset_id = ? ORDER BY seq");
+  st_ = Statement(*conn_, test_point_select() + "WHERE dataset_id = ? ORDER BY seq");
   st_.bind_all(dataset_id);
 }
 

@@ -83,7 +83,7 @@ RunRecord read_run(const Statement& st) {
   return r;
 }
 
-constexpr const char* point_select =
+constexpr const char* run_point_select =
     "SELECT id, run_id, seq, kind, alpha_deg, beta_deg, omega_b_2v, omega_rad_s, flags, slices, samples, q_pa, "
     "velocity_m_s, bridges_json, loads_json, load_uncertainty_json, test_point_id, stored_at FROM run_point ";
 
@@ -205,17 +205,18 @@ void link_test_point(Connection& c, Id run_point_id, Id test_point_id) {
 }
 
 std::optional<RunPointRecord> find_run_point(Connection& c, Id run_id, std::int64_t seq) {
-  return first_row(c.cached(std::string(point_select) + "WHERE run_id = ? AND seq = ?").bind_all(run_id, seq),
+  return first_row(c.cached(std::string(run_point_select) + "WHERE run_id = ? AND seq = ?").bind_all(run_id, seq),
                    read_point);
 }
 
 std::vector<RunPointRecord> list_run_points(Connection& c, Id run_id) {
-  return all_rows(c.cached(std::string(point_select) + "WHERE run_id = ? ORDER BY seq").bind_all(run_id), read_point);
+  return all_rows(c.cached(std::string(run_point_select) + "WHERE run_id = ? ORDER BY seq").bind_all(run_id),
+                  read_point);
 }
 
 std::vector<RunPointRecord> tare_points(Connection& c, Id configuration_id) {
   return all_rows(
-      c.cached(std::string(point_select) +
+      c.cached(std::string(run_point_select) +
                "WHERE kind = 'tare' AND run_id IN (SELECT id FROM run WHERE configuration_id = ? AND kind = "
                "'tare') ORDER BY run_id, seq")
           .bind_all(configuration_id),

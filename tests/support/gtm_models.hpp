@@ -6,6 +6,7 @@
 #include <string>
 
 #include "analysis/aero/gtm_t2_model.hpp"
+#include "analysis/aircraft/coefficient_table.hpp"
 #include "tests/support/test_paths.hpp"
 
 namespace rotary::test {
@@ -32,6 +33,13 @@ inline std::shared_ptr<const analysis::BuildupModel> gtm_predictor_model() {
   static const std::string a = read_text(gtm_dir() / "right_aileron_increment.csv");
   static const auto model = analysis::make_gtm_t2_model({s, r, e, u, a});
   return model;
+}
+
+// The points of one of the composed rotary-balance tables (rb_neutral.csv, …).
+inline std::vector<analysis::TestPoint> gtm_table_points(const std::string& name) {
+  std::vector<analysis::TestPoint> out;
+  for (const auto& r : analysis::parse_coefficient_table(read_text(gtm_dir() / name)).rows) out.push_back(r.point);
+  return out;
 }
 
 inline analysis::ReferenceGeometry gtm_reference() { return {2.08751424, 0.5482951614720001, 0.27898344, 0.25}; }

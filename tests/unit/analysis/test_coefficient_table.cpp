@@ -4,6 +4,7 @@
 #include <numbers>
 
 #include "analysis/aircraft/coefficient_table.hpp"
+#include "analysis/aircraft/units.hpp"
 #include "analysis/text/number_text.hpp"
 #include "tests/support/test_paths.hpp"
 
@@ -11,8 +12,6 @@ using namespace rotary::analysis;
 using Kind = TableError::Kind;
 
 namespace {
-
-constexpr double deg = std::numbers::pi / 180.0;
 
 const std::string header = "alpha_deg,beta_deg,omega_b_2v,CX,CY,CZ,Cl,Cm,Cn\n";
 
@@ -57,14 +56,14 @@ TEST(CoefficientTable, AllGtmTablesPassTheForcePairAgreementCheck) {
 TEST(CoefficientTable, ComputesLiftAndDragFromBodyForces) {
   const auto t = parse_coefficient_table(header + "30,10,0.1,-0.2,0.05,-1.1,0.01,-0.02,0.003\n");
   const auto& p = t.rows.at(0).point;
-  const LiftDrag expected = lift_drag_from_body(30 * deg, 10 * deg, -0.2, 0.05, -1.1);
+  const LiftDrag expected = lift_drag_from_body(30 * rad_per_deg, 10 * rad_per_deg, -0.2, 0.05, -1.1);
   EXPECT_DOUBLE_EQ(p.lift_drag.c_lift, expected.c_lift);
   EXPECT_DOUBLE_EQ(p.lift_drag.c_drag, expected.c_drag);
   EXPECT_DOUBLE_EQ(p.controls.de_deg, 0.0);  // absent controls default to 0
 }
 
 TEST(CoefficientTable, RecoversBodyForcesFromLiftAndDrag) {
-  const LiftDrag w = lift_drag_from_body(40 * deg, -5 * deg, -0.15, 0.02, -1.3);
+  const LiftDrag w = lift_drag_from_body(40 * rad_per_deg, -5 * rad_per_deg, -0.15, 0.02, -1.3);
   const std::string csv = "alpha_deg,beta_deg,omega_b_2v,CL,CD,CY,Cl,Cm,Cn,de_deg\n40,-5,0.2," +
                           format_shortest(w.c_lift) + "," + format_shortest(w.c_drag) + ",0.02,0,0,0,-10\n";
   const auto t = parse_coefficient_table(csv);
@@ -95,7 +94,7 @@ TEST(CoefficientTable, UncertaintyColumnsRoundTripAndMayBeEmptyPerRow) {
   TestPoint p;
   p.alpha_deg = 20;
   p.coefficients = {0.1, 0.2, -0.3, 0.01, -0.02, 0.03};
-  p.lift_drag = lift_drag_from_body(20 * deg, 0, 0.1, 0.2, -0.3);
+  p.lift_drag = lift_drag_from_body(20 * rad_per_deg, 0, 0.1, 0.2, -0.3);
   p.uncertainty = std::array<double, 6>{1e-3, 2e-3, 3e-3, 1e-4, 2e-4, 3e-4};
   TestPoint q = p;
   q.uncertainty.reset();

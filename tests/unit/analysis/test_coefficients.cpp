@@ -4,12 +4,11 @@
 #include <numbers>
 
 #include "analysis/aircraft/coefficients.hpp"
+#include "analysis/aircraft/units.hpp"
 
 using namespace rotary::analysis;
 
-namespace {
-constexpr double deg = std::numbers::pi / 180.0;
-}
+namespace {}
 
 // At zero incidence the wind and body axes coincide up to sign: lift is −CZ, drag −CX.
 TEST(WindAxes, ZeroIncidenceIsASignChange) {
@@ -21,7 +20,7 @@ TEST(WindAxes, ZeroIncidenceIsASignChange) {
 // Nose straight into the wind from below (α = 90°): the axial force is the lift and
 // the normal force is the drag.
 TEST(WindAxes, NinetyDegreesSwapsAxialAndNormal) {
-  const LiftDrag w = lift_drag_from_body(90.0 * deg, 0.0, 0.2, 0.0, -1.1);
+  const LiftDrag w = lift_drag_from_body(90.0 * rad_per_deg, 0.0, 0.2, 0.0, -1.1);
   EXPECT_NEAR(w.c_lift, 0.2, 1e-15);
   EXPECT_NEAR(w.c_drag, 1.1, 1e-15);
 }
@@ -31,7 +30,7 @@ TEST(WindAxes, MagnitudeIsPreservedAtZeroSideslip) {
   for (double a = -170.0; a <= 170.0; a += 10.0) {
     const double cx = 0.12;
     const double cz = -0.9;
-    const LiftDrag w = lift_drag_from_body(a * deg, 0.0, cx, 0.0, cz);
+    const LiftDrag w = lift_drag_from_body(a * rad_per_deg, 0.0, cx, 0.0, cz);
     EXPECT_NEAR(std::hypot(w.c_lift, w.c_drag), std::hypot(cx, cz), 1e-14) << "alpha " << a;
   }
 }
@@ -42,8 +41,8 @@ TEST(WindAxes, InverseRecoversBodyForcesOverTheEnvelope) {
       const double cx = -0.07 + 0.001 * a;
       const double cy = 0.3 - 0.002 * b;
       const double cz = -1.2 + 0.004 * b;
-      const LiftDrag w = lift_drag_from_body(a * deg, b * deg, cx, cy, cz);
-      const auto back = axial_normal_from_lift_drag(a * deg, b * deg, w.c_lift, w.c_drag, cy);
+      const LiftDrag w = lift_drag_from_body(a * rad_per_deg, b * rad_per_deg, cx, cy, cz);
+      const auto back = axial_normal_from_lift_drag(a * rad_per_deg, b * rad_per_deg, w.c_lift, w.c_drag, cy);
       ASSERT_TRUE(back.has_value());
       // cos β ≥ cos 85° ≈ 0.087 amplifies rounding by at most ~12×.
       EXPECT_NEAR(back->cx, cx, 1e-13) << a << " " << b;
@@ -53,5 +52,5 @@ TEST(WindAxes, InverseRecoversBodyForcesOverTheEnvelope) {
 }
 
 TEST(WindAxes, InverseRefusesNinetyDegreesSideslip) {
-  EXPECT_FALSE(axial_normal_from_lift_drag(0.3, 90.0 * deg, 0.5, 0.2, 0.1).has_value());
+  EXPECT_FALSE(axial_normal_from_lift_drag(0.3, 90.0 * rad_per_deg, 0.5, 0.2, 0.1).has_value());
 }

@@ -138,15 +138,10 @@ TEST(Recovery, TheLastDatasetOfARoleCountsInThePlaceTheRoleFirstTook) {
 TEST(Recovery, GtmT2PrespinNeutralAndRecoveryTables) {
   // docs/DESIGN.md: rb_recovery_right predicts no right spin, only a left one; the neutral
   // table a right spin at α 37.6°; the pro-spin table a right spin.
-  const auto table = [](const char* name) {
-    std::vector<TestPoint> out;
-    for (const auto& r : parse_coefficient_table(test::read_text(test::gtm_dir() / name)).rows) out.push_back(r.point);
-    return out;
-  };
   RecoveryInputs in;
   std::vector<std::vector<TestPoint>> points;
   for (const char* name : {"rb_neutral.csv", "rb_prospin_right.csv", "rb_recovery_right.csv"})
-    points.push_back(table(name));
+    points.push_back(test::gtm_table_points(name));
   for (std::size_t i = 0; i < points.size(); ++i) {
     SpinPredictionInputs p{points[i], test::gtm_reference(), test::gtm_full_fuel()};
     in.datasets.push_back(

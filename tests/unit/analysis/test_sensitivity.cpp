@@ -15,11 +15,7 @@ using namespace rotary::analysis;
 namespace {
 
 SpinPredictionInputs gtm_neutral() {
-  SpinPredictionInputs in{{}, test::gtm_reference(), test::gtm_full_fuel()};
-  for (const auto& r : parse_coefficient_table(test::read_text(test::gtm_dir() / "rb_neutral.csv")).rows) {
-    in.points.push_back(r.point);
-  }
-  return in;
+  return {test::gtm_table_points("rb_neutral.csv"), test::gtm_reference(), test::gtm_full_fuel()};
 }
 
 }  // namespace

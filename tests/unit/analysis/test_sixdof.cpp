@@ -7,14 +7,13 @@
 #include <algorithm>
 #include <cmath>
 
+#include "analysis/aircraft/units.hpp"
 #include "analysis/atmosphere/atmosphere.hpp"
 #include "analysis/simulation/sixdof.hpp"
 
 using namespace rotary::analysis;
 
 namespace {
-
-constexpr double deg = M_PI / 180.0;
 
 class ZeroAero final : public AeroModel {
  public:
@@ -26,7 +25,7 @@ class DragOnly final : public AeroModel {
  public:
   explicit DragOnly(double cd) : cd_(cd) {}
   [[nodiscard]] BodyCoefficients coefficients(const FlowState& s) const override {
-    const double a = s.alpha_deg * deg, b = s.beta_deg * deg;
+    const double a = s.alpha_deg * rad_per_deg, b = s.beta_deg * rad_per_deg;
     return {-cd_ * std::cos(a) * std::cos(b), -cd_ * std::sin(b), -cd_ * std::sin(a) * std::cos(b), 0, 0, 0};
   }
 
@@ -190,8 +189,8 @@ TEST(SixDof, AnInitialStateOnAModeFallsStraightDownSpinningAboutItsVelocity) {
   const double omega = 2.0 * 30.0 * 0.15 / 2.0;
   EXPECT_NEAR((w_body - omega * v_body / 30.0).norm(), 0.0, 1e-12);
   EXPECT_NEAR(x[sx::omega_filtered_rad_s], omega, 1e-12);
-  EXPECT_NEAR(std::atan2(v_body.z(), v_body.x()) / deg, 40.0, 1e-12);
-  EXPECT_NEAR(std::asin(v_body.y() / 30.0) / deg, -6.0, 1e-12);
+  EXPECT_NEAR(std::atan2(v_body.z(), v_body.x()) / rad_per_deg, 40.0, 1e-12);
+  EXPECT_NEAR(std::asin(v_body.y() / 30.0) / rad_per_deg, -6.0, 1e-12);
   EXPECT_NEAR(s.psi_deg, 70.0, 0.0);
   EXPECT_NEAR(-x[sx::down_m], 1000.0, 0.0);
 }

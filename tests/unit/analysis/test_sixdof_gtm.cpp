@@ -20,13 +20,6 @@ using namespace rotary::analysis;
 
 namespace {
 
-std::vector<TestPoint> gtm_table(const std::string& name) {
-  const auto t = parse_coefficient_table(test::read_text(test::gtm_dir() / name));
-  std::vector<TestPoint> out;
-  for (const auto& r : t.rows) out.push_back(r.point);
-  return out;
-}
-
 struct Stats {
   double mean = 0.0, min = 1e300, max = -1e300;
   void add(double x, std::size_t n) {
@@ -79,7 +72,8 @@ TEST(GtmSimulationModel, AddsOnlyTheForcedOscillationIncrements) {
 // it need not sit exactly on the mode; what must hold is that it stays a developed
 // right spin at a spin's angle of attack.
 TEST(SixDofGtm, ProSpinControlsKeepTheAircraftInTheDevelopedRightSpin) {
-  SpinPredictionInputs pin{gtm_table("rb_prospin_right.csv"), test::gtm_reference(), test::gtm_full_fuel()};
+  SpinPredictionInputs pin{test::gtm_table_points("rb_prospin_right.csv"), test::gtm_reference(),
+                           test::gtm_full_fuel()};
   const SpinPrediction pred = predict_spins(pin);
   const auto mode = std::find_if(pred.modes.begin(), pred.modes.end(),
                                  [](const SpinMode& m) { return m.direction == SpinDirection::right && m.stable; });

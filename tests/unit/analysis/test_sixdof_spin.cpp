@@ -6,13 +6,12 @@
 #include <cmath>
 #include <iostream>
 
+#include "analysis/aircraft/units.hpp"
 #include "analysis/simulation/sixdof.hpp"
 
 using namespace rotary::analysis;
 
 namespace {
-
-constexpr double deg = M_PI / 180.0;
 
 // The equilibrium: a vertical spin (σ = 0) at α0, β = 0, Ω̄0, speed V0, Ixz = 0 and
 // the cg at the MRC. With σ = 0 Eq. 13 needs CL = 0, so the only force is drag along
@@ -35,7 +34,8 @@ struct SpinDesign {
   [[nodiscard]] double cm0() const {
     const double b = reference.span_m;
     const double km = 4.0 / (density_kg_m3 * reference.area_m2 * reference.chord_m * b * b);
-    return km * omega_b_2v0 * omega_b_2v0 * (mass.ixx_kg_m2 - mass.izz_kg_m2) * std::sin(2.0 * alpha0_deg * deg);
+    return km * omega_b_2v0 * omega_b_2v0 * (mass.ixx_kg_m2 - mass.izz_kg_m2) *
+           std::sin(2.0 * alpha0_deg * rad_per_deg);
   }
 };
 
@@ -46,8 +46,8 @@ class ManufacturedSpin final : public AeroModel {
  public:
   explicit ManufacturedSpin(const SpinDesign& d) : d_(d), cd_(d.c_drag()), cm0_(d.cm0()) {}
   [[nodiscard]] BodyCoefficients coefficients(const FlowState& s) const override {
-    const double a = s.alpha_deg * deg, b = s.beta_deg * deg;
-    const double da = a - d_.alpha0_deg * deg;
+    const double a = s.alpha_deg * rad_per_deg, b = s.beta_deg * rad_per_deg;
+    const double da = a - d_.alpha0_deg * rad_per_deg;
     const double dw = s.omega_b_2v - d_.omega_b_2v0;
     BodyCoefficients c;
     c.cx = -cd_ * std::cos(a) * std::cos(b);
@@ -111,8 +111,8 @@ TEST(SixDofSpin, StartedOnAKnownSteadySpinItStaysThere) {
   const auto& end = h.rows.back();
   EXPECT_NEAR(h.rows.front().altitude_m - end.altitude_m, d.velocity0_m_s * 30.0, 1e-6);
   EXPECT_NEAR(end.omega_rad_s, 2.0 * d.velocity0_m_s * d.omega_b_2v0 / d.reference.span_m, 1e-9);
-  std::cout << "on the spin: worst |dalpha| " << worst_alpha << " deg, |beta| " << worst_beta << " deg, |dOmega_bar| "
-            << worst_w << ", |dV|/V " << worst_v << "\n";
+  std::cout << "on the spin: worst |dalpha| " << worst_alpha << " rad_per_deg, |beta| " << worst_beta
+            << " rad_per_deg, |dOmega_bar| " << worst_w << ", |dV|/V " << worst_v << "\n";
 }
 
 // Started beside it (α 5° high, Ω̄ 15% low, β 3°, a 10% slower fall) it must come

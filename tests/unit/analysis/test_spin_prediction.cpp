@@ -9,7 +9,7 @@
 #include "analysis/aircraft/coefficient_table.hpp"
 #include "analysis/atmosphere/atmosphere.hpp"
 #include "analysis/prediction/spin_prediction.hpp"
-#include "tests/support/test_paths.hpp"
+#include "tests/support/gtm_models.hpp"
 
 using namespace rotary;
 using namespace rotary::analysis;
@@ -20,13 +20,6 @@ const ReferenceGeometry gtm_reference{2.08751424, 0.5482951614720001, 0.27898344
 MassCase gtm_mass() {
   return {"full fuel, gear up", 26.1949593675,       1.65545371695, 6.311332557250001,
           7.57495488665,        0.37149411830000006, 0.2199,        1219.2};
-}
-
-std::vector<TestPoint> gtm_table(const std::string& name) {
-  const auto t = parse_coefficient_table(test::read_text(test::gtm_dir() / name));
-  std::vector<TestPoint> out;
-  for (const auto& r : t.rows) out.push_back(r.point);
-  return out;
 }
 
 const SpinMode* find_mode(const SpinPrediction& p, SpinDirection d, bool stable) {
@@ -114,7 +107,7 @@ TEST(SpinPrediction, AManufacturedDatasetGivesItsKnownEquilibrium) {
 // ones mirrored.
 TEST(SpinPrediction, ASymmetricAircraftHasMirroredModes) {
   std::vector<TestPoint> sym;
-  for (auto p : gtm_table("rb_neutral.csv")) {
+  for (auto p : test::gtm_table_points("rb_neutral.csv")) {
     if (p.omega_b_2v < 0.0 || (p.omega_b_2v == 0.0 && p.beta_deg < 0.0)) continue;
     if (p.omega_b_2v == 0.0 && p.beta_deg == 0.0) {
       p.coefficients.cy = p.coefficients.cl = p.coefficients.cn = 0.0;
@@ -144,7 +137,7 @@ TEST(SpinPrediction, ASymmetricAircraftHasMirroredModes) {
 }
 
 TEST(SpinPrediction, PointsInAnyOrderAndRepeatedGiveTheSameModes) {
-  const auto points = gtm_table("rb_neutral.csv");
+  const auto points = test::gtm_table_points("rb_neutral.csv");
   const auto base = predict_spins({points, gtm_reference, gtm_mass()});
   auto shuffled = points;
   std::mt19937 rng(7);
@@ -179,7 +172,7 @@ TEST(SpinPrediction, AnIncompleteGridPredictsWhatItCanAndNothingFromNothing) {
   // The grid of a run still filling up: α up to 35° only. No crossing is invented
   // beyond the tested points.
   std::vector<TestPoint> part;
-  for (const auto& p : gtm_table("rb_neutral.csv")) {
+  for (const auto& p : test::gtm_table_points("rb_neutral.csv")) {
     if (p.alpha_deg <= 35.0) part.push_back(p);
   }
   const auto pred = predict_spins({part, gtm_reference, gtm_mass()});
@@ -193,7 +186,7 @@ TEST(SpinPrediction, AnIncompleteGridPredictsWhatItCanAndNothingFromNothing) {
 // rounding and for the order in which two implementations interpolate (a few tenths
 // of a degree between tested α 35° and 40°).
 TEST(SpinPrediction, GtmNeutralTableGivesTheWorkedExample) {
-  const auto p = predict_spins({gtm_table("rb_neutral.csv"), gtm_reference, gtm_mass()});
+  const auto p = predict_spins({test::gtm_table_points("rb_neutral.csv"), gtm_reference, gtm_mass()});
   const auto* r = find_mode(p, SpinDirection::right, true);
   const auto* ru = find_mode(p, SpinDirection::right, false);
   const auto* l = find_mode(p, SpinDirection::left, true);
@@ -217,7 +210,7 @@ TEST(SpinPrediction, GtmNeutralTableGivesTheWorkedExample) {
 
 // Recovery controls for a right spin are pro-spin for a left one.
 TEST(SpinPrediction, GtmRecoveryRightControlsStopTheRightSpin) {
-  const auto p = predict_spins({gtm_table("rb_recovery_right.csv"), gtm_reference, gtm_mass()});
+  const auto p = predict_spins({test::gtm_table_points("rb_recovery_right.csv"), gtm_reference, gtm_mass()});
   EXPECT_EQ(find_mode(p, SpinDirection::right, true), nullptr);
   const auto* l = find_mode(p, SpinDirection::left, true);
   ASSERT_NE(l, nullptr);

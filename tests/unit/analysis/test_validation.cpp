@@ -8,7 +8,7 @@ using namespace rotary::analysis;
 
 namespace {
 
-MassCase gtm() {
+MassCase gtm_mass_case() {
   return {"full fuel",   26.1949593675,       1.65545371695, 6.311332557250001,
           7.57495488665, 0.37149411830000006, 0.2199,        1219.2};
 }
@@ -17,27 +17,27 @@ std::string field_of(const std::optional<FieldProblem>& p) { return p ? p->field
 
 }  // namespace
 
-TEST(Validation, TheGtmMassCaseIsPlausible) { EXPECT_FALSE(check_mass_case(gtm()).has_value()); }
+TEST(Validation, TheGtmMassCaseIsPlausible) { EXPECT_FALSE(check_mass_case(gtm_mass_case()).has_value()); }
 
 TEST(Validation, MassCaseProblemsNameTheirField) {
-  auto m = gtm();
+  auto m = gtm_mass_case();
   m.mass_kg = 0;
   EXPECT_EQ(field_of(check_mass_case(m)), "mass_kg");
-  m = gtm();
+  m = gtm_mass_case();
   m.iyy_kg_m2 = -1;
   auto p = check_mass_case(m);
   EXPECT_EQ(field_of(p), "iyy_kg_m2");
   EXPECT_EQ(p->message, "must not be negative");
-  m = gtm();
+  m = gtm_mass_case();
   m.izz_kg_m2 = 9.0;  // > Ixx + Iyy = 7.97: no rigid body
   EXPECT_EQ(field_of(check_mass_case(m)), "izz_kg_m2");
-  m = gtm();
+  m = gtm_mass_case();
   m.ixz_kg_m2 = 4.0;  // Ixz² > Ixx·Izz: not positive definite
   EXPECT_EQ(field_of(check_mass_case(m)), "ixz_kg_m2");
-  m = gtm();
+  m = gtm_mass_case();
   m.altitude_m = 25000;
   EXPECT_EQ(field_of(check_mass_case(m)), "altitude_m");
-  m = gtm();
+  m = gtm_mass_case();
   m.name.clear();
   EXPECT_EQ(field_of(check_mass_case(m)), "name");
 }

@@ -10,7 +10,7 @@ using acquisition::ErrorCode;
 
 namespace {
 
-acquisition::RunSpec spec() {
+acquisition::RunSpec admission_spec() {
   acquisition::RunSpec s;
   s.kind = acquisition::PointKind::wind_on;
   s.controls = {-20.0, 0.0, -30.0};
@@ -22,22 +22,22 @@ acquisition::RunSpec spec() {
   return s;
 }
 
-store::RunRecord run(store::RunSource source = store::RunSource::external) {
+store::RunRecord admission_run(store::RunSource source = store::RunSource::external) {
   store::RunRecord r;
   r.id = 5;
   r.rig = "tunnel-a";
   r.source = source;
   r.state = store::RunState::running;
-  r.points_total = static_cast<std::int64_t>(acquisition::run_point_count(spec()));
+  r.points_total = static_cast<std::int64_t>(acquisition::run_point_count(admission_spec()));
   return r;
 }
 
 // Point `seq` of the run as the rig should begin it: 0 is the zero reading.
-acquisition::PointBegin begin(std::uint32_t seq) {
+acquisition::PointBegin begin_of(std::uint32_t seq) {
   acquisition::PointBegin b;
   b.run_id = 5;
   b.point = seq;
-  const auto s = spec();
+  const auto s = admission_spec();
   b.de_deg = s.controls.de_deg;
   b.da_deg = s.controls.da_deg;
   b.dr_deg = s.controls.dr_deg;
@@ -56,63 +56,66 @@ acquisition::PointBegin begin(std::uint32_t seq) {
 }  // namespace
 
 TEST(Admission, TheNextPointOfTheRigsOwnRunIsAccepted) {
-  EXPECT_EQ(run().points_total, 5);
-  EXPECT_EQ(runs::check_point_begin(run(), spec(), 0, "tunnel-a", begin(0)).kind, Kind::accept);
-  EXPECT_EQ(runs::check_point_begin(run(), spec(), 3, "tunnel-a", begin(3)).kind, Kind::accept);
+  EXPECT_EQ(admission_run().points_total, 5);
+  EXPECT_EQ(runs::check_point_begin(admission_run(), admission_spec(), 0, "tunnel-a", begin_of(0)).kind, Kind::accept);
+  EXPECT_EQ(runs::check_point_begin(admission_run(), admission_spec(), 3, "tunnel-a", begin_of(3)).kind, Kind::accept);
 }
 
 TEST(Admission, AnEarlierPointIsAlreadyStoredALaterOneOutOfOrder) {
-  EXPECT_EQ(runs::check_point_begin(run(), spec(), 3, "tunnel-a", begin(1)).kind, Kind::already_stored);
-  const auto ahead = runs::check_point_begin(run(), spec(), 3, "tunnel-a", begin(4));
+  EXPECT_EQ(runs::check_point_begin(admission_run(), admission_spec(), 3, "tunnel-a", begin_of(1)).kind,
+            Kind::already_stored);
+  const auto ahead = runs::check_point_begin(admission_run(), admission_spec(), 3, "tunnel-a", begin_of(4));
   EXPECT_EQ(ahead.kind, Kind::refuse);
   EXPECT_EQ(ahead.code, ErrorCode::out_of_order);
   EXPECT_EQ(ahead.message, "run 5 needs point 3 next, not 4");
 }
 
 TEST(Admission, AnotherRigOrTheInProcessRigsNameIsRefused) {
-  const auto other = runs::check_point_begin(run(), spec(), 0, "tunnel-b", begin(0));
+  const auto other = runs::check_point_begin(admission_run(), admission_spec(), 0, "tunnel-b", begin_of(0));
   EXPECT_EQ(other.kind, Kind::refuse);
   EXPECT_EQ(other.code, ErrorCode::unknown_run);
   // A simulated run is streamed by rotaryd's own rig only: a TCP rig naming the same
   // rig cannot slip points into it.
-  const auto simulated = run(store::RunSource::simulated);
+  const auto simulated = admission_run(store::RunSource::simulated);
   EXPECT_EQ(runs::expected_rig_id(simulated), "tunnel-a@in-process");
-  EXPECT_EQ(runs::check_point_begin(simulated, spec(), 0, "tunnel-a", begin(0)).kind, Kind::refuse);
-  EXPECT_EQ(runs::check_point_begin(simulated, spec(), 0, "tunnel-a@in-process", begin(0)).kind, Kind::accept);
+  EXPECT_EQ(runs::check_point_begin(simulated, admission_spec(), 0, "tunnel-a", begin_of(0)).kind, Kind::refuse);
+  EXPECT_EQ(runs::check_point_begin(simulated, admission_spec(), 0, "tunnel-a@in-process", begin_of(0)).kind,
+            Kind::accept);
 }
 
 TEST(Admission, APointTheRunDoesNotHaveOrAnotherSetPointIsRefused) {
-  EXPECT_EQ(runs::check_point_begin(run(), spec(), 4, "tunnel-a", begin(4)).kind, Kind::accept) << "the last point";
-  auto b = begin(1);
+  EXPECT_EQ(runs::check_point_begin(admission_run(), admission_spec(), 4, "tunnel-a", begin_of(4)).kind, Kind::accept)
+      << "the last point";
+  auto b = begin_of(1);
   b.point = 5;
-  const auto none = runs::check_point_begin(run(), spec(), 5, "tunnel-a", b);
+  const auto none = runs::check_point_begin(admission_run(), admission_spec(), 5, "tunnel-a", b);
   EXPECT_EQ(none.code, ErrorCode::unknown_point);
   EXPECT_EQ(none.message, "run 5 has 5 points; there is no point 5");
   for (const auto change : {+1e-6, -1e-6}) {
-    auto moved = begin(2);
+    auto moved = begin_of(2);
     moved.alpha_deg += change;
-    const auto a = runs::check_point_begin(run(), spec(), 2, "tunnel-a", moved);
+    const auto a = runs::check_point_begin(admission_run(), admission_spec(), 2, "tunnel-a", moved);
     EXPECT_EQ(a.code, ErrorCode::unknown_point) << change;
   }
-  auto rudder = begin(2);
+  auto rudder = begin_of(2);
   rudder.dr_deg = 30.0;
-  EXPECT_EQ(runs::check_point_begin(run(), spec(), 2, "tunnel-a", rudder).kind, Kind::refuse);
-  auto tare = begin(2);
+  EXPECT_EQ(runs::check_point_begin(admission_run(), admission_spec(), 2, "tunnel-a", rudder).kind, Kind::refuse);
+  auto tare = begin_of(2);
   tare.kind = acquisition::PointKind::tare;
-  EXPECT_EQ(runs::check_point_begin(run(), spec(), 2, "tunnel-a", tare).kind, Kind::refuse);
+  EXPECT_EQ(runs::check_point_begin(admission_run(), admission_spec(), 2, "tunnel-a", tare).kind, Kind::refuse);
   // The rounding of a set-point through text (1e-9 relative) is still the same point.
-  auto rounded = begin(3);
+  auto rounded = begin_of(3);
   rounded.alpha_deg *= 1.0 + 1e-12;
-  EXPECT_EQ(runs::check_point_begin(run(), spec(), 3, "tunnel-a", rounded).kind, Kind::accept);
+  EXPECT_EQ(runs::check_point_begin(admission_run(), admission_spec(), 3, "tunnel-a", rounded).kind, Kind::accept);
 }
 
 TEST(Admission, ARunNobodyStreamsOnlyAcknowledgesWhatItHas) {
-  auto r = run();
+  auto r = admission_run();
   r.state = store::RunState::interrupted;
   r.points_done = 3;
-  EXPECT_EQ(runs::check_point_begin_idle(r, "tunnel-a", begin(2)).kind, Kind::already_stored);
-  const auto next = runs::check_point_begin_idle(r, "tunnel-a", begin(3));
+  EXPECT_EQ(runs::check_point_begin_idle(r, "tunnel-a", begin_of(2)).kind, Kind::already_stored);
+  const auto next = runs::check_point_begin_idle(r, "tunnel-a", begin_of(3));
   EXPECT_EQ(next.kind, Kind::refuse);
   EXPECT_EQ(next.message, "run 5 is interrupted, not running");
-  EXPECT_EQ(runs::check_point_begin_idle(r, "tunnel-b", begin(2)).kind, Kind::refuse);
+  EXPECT_EQ(runs::check_point_begin_idle(r, "tunnel-b", begin_of(2)).kind, Kind::refuse);
 }
