@@ -1,32 +1,57 @@
 #!/usr/bin/env bash
 # Builds everything and runs every test: the RelWithDebInfo build (unit and
-# integration tests against the real rotaryd), the dashboard (its unit tests, then
+# integration tests against the real rotaryd), the dashboard (lint, unit tests, then
 # browser tests in Debian's headless Chromium), then the C++ tests under
-# AddressSanitizer + UndefinedBehaviorSanitizer, then the libFuzzer targets for a
-# minute. Set ROTARY_SKIP_ASAN=1 to skip the second pass on a slow machine.
+# AddressSanitizer + UndefinedBehaviorSanitizer, then the libFuzzer target for a
+# minute. Prints how long each step took.
+#   ROTARY_SKIP_ASAN=1     skip the sanitizer pass on a slow machine
+#   ROTARY_FUZZ_SECONDS=N  fuzz for N seconds instead of 60
+#   ROTARY_CCACHE=0        do not use ccache even if it is installed
+# ccache, when installed, only speeds up a rebuild: nothing here needs it.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
 # Chromium (Debian's, never a downloaded one) runs the dashboard's browser tests.
 tools/setup-deps.sh clang-14 libclang-rt-14-dev chromium
 
-start=$(date +%s)
-cmake --preset default
-cmake --build --preset default
-ctest --preset default
+launcher=-DCMAKE_CXX_COMPILER_LAUNCHER=
+if [ "${ROTARY_CCACHE:-1}" != 0 ] && command -v ccache >/dev/null 2>&1; then
+  launcher=-DCMAKE_CXX_COMPILER_LAUNCHER=ccache
+fi
 
-# The dashboard: its bundle, the unit tests of its data transforms, then the browser
-# tests in headless Chromium against the rotaryd just built (web/README.md).
-(cd web && npm ci --no-audit --no-fund && npm run build && npm test && npm run test:browser)
+tools/check-function-size.sh
+
+start=$(date +%s)
+step_start=$start
+step() {  # the step just finished
+  local now
+  now=$(date +%s)
+  echo "rotary: $1 in $((now - step_start)) s"
+  step_start=$now
+}
+
+cmake --preset default "$launcher"
+cmake --build --preset default
+step "default build"
+ctest --preset default
+step "default tests"
+
+# The dashboard: its lint, bundle and the unit tests of its modules, then the
+# browser tests in headless Chromium against the rotaryd just built (web/README.md).
+(cd web && npm ci --no-audit --no-fund && npm run lint && npm run build && npm test && npm run test:browser)
+step "dashboard tests"
 
 if [ "${ROTARY_SKIP_ASAN:-0}" != 1 ]; then
-  cmake --preset asan
+  cmake --preset asan "$launcher"
   cmake --build --preset asan
+  step "ASan+UBSan build"
   ctest --preset asan
+  step "ASan+UBSan tests"
 fi
 
 # The stream decoder under libFuzzer (clang), about a minute.
-cmake --preset fuzz
+cmake --preset fuzz "$launcher"
 cmake --build --preset fuzz
 tools/run-fuzzers.sh "${ROTARY_FUZZ_SECONDS:-60}"
-echo "rotary: all tests passed in $(( $(date +%s) - start )) s"
+step "fuzzing"
+echo "rotary: all tests passed in $(($(date +%s) - start)) s"
