@@ -1,7 +1,6 @@
 #pragma once
 // Small helpers shared by the handler files.
 #include <boost/json/object.hpp>
-#include "server/json/json_text.hpp"
 
 #include <string>
 #include <vector>
@@ -9,6 +8,7 @@
 #include "server/api/json_codec.hpp"
 #include "server/api/problem.hpp"
 #include "server/api/router.hpp"
+#include "server/json/json_text.hpp"
 #include "server/store/records.hpp"
 #include "server/store/require.hpp"
 

@@ -1,9 +1,9 @@
 #include "server/api/json_codec.hpp"
 
+#include "server/json/json_text.hpp"
 #include "server/runs/run_json.hpp"
 
 #include "server/json/analysis_json.hpp"
-#include "server/json/json_text.hpp"
 
 #include <algorithm>
 

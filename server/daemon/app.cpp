@@ -3,7 +3,6 @@
 #include <spdlog/spdlog.h>
 
 #include <boost/json/object.hpp>
-#include "server/json/json_text.hpp"
 
 #include <csignal>
 #include <cstdio>
@@ -15,6 +14,7 @@
 #include "server/daemon/data_dir.hpp"
 #include "server/daemon/logging.hpp"
 #include "server/events/event_hub.hpp"
+#include "server/json/json_text.hpp"
 #include "server/net/acquisition_server.hpp"
 #include "server/net/http_server.hpp"
 #include "server/net/io_runtime.hpp"

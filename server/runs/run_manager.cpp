@@ -2,13 +2,12 @@
 
 #include <spdlog/spdlog.h>
 
-#include "server/json/json_text.hpp"
-
 #include <chrono>
 #include <cmath>
 #include <ctime>
 
 #include "acquisition/rig_simulator.hpp"
+#include "server/json/json_text.hpp"
 #include "server/runs/admission.hpp"
 #include "server/runs/in_process_rig.hpp"
 #include "server/runs/run_json.hpp"

@@ -80,6 +80,11 @@ TEST_F(RunRoutes, ARunIsQueuedRunAndItsPointsJoinTheDataset) {
   EXPECT_EQ(json_of(r).at("points_reduced").as_int64(), 5);
   const auto listed = json_of(get("/api/v1/runs?state=completed"));
   EXPECT_EQ(listed.at("runs").as_array().size(), 2u);
+  EXPECT_TRUE(json_of(get("/api/v1/runs?state=failed")).at("runs").as_array().empty());
+  // A state no run can be in is a mistake to say, not an empty list to return.
+  const auto bad_state = get("/api/v1/runs?state=done");
+  expect_problem(bad_state, 400);
+  EXPECT_NE(bad_state.body.find("not 'done'"), std::string::npos) << bad_state.body;
   expect_problem(get("/api/v1/runs/999"), 404);
 }
 
