@@ -48,9 +48,14 @@ void BM_PlainSqliteInsert(benchmark::State& state) {
   c.exec("INSERT INTO aircraft(name, span_m, area_m2, chord_m, mrc_x_frac_chord) VALUES ('b', 1, 1, 1, 0.25)");
   c.exec("INSERT INTO configuration(aircraft_id, name) VALUES (1, 'complete')");
   std::size_t rows = 0;
+  // A dataset is one configuration at one control setting: each round its own.
+  double elevator_deg = 0.0;
   for (auto _ : state) {
     store::Transaction tx(c);
-    c.exec("INSERT INTO dataset(configuration_id, source) VALUES (1, 'bench')");
+    elevator_deg += 1e-3;
+    store::Statement(c, "INSERT INTO dataset(configuration_id, de_deg, source) VALUES (1, ?, 'bench')")
+        .bind(1, elevator_deg)
+        .run();
     const auto ds = c.last_insert_rowid();
     store::Statement st(c,
                         "INSERT INTO test_point(dataset_id, seq, alpha_deg, beta_deg, omega_b_2v, de_deg, da_deg, "
