@@ -56,68 +56,13 @@ struct Physics {
   }
 };
 
-// Cm − Cm_i along the segment t ∈ [0, 1] between two tested rates of one column, where
-// Ω̄, CL and Cm are linear in t. With Physics::turned, Cm_i = C Ω̄² n²/d for
-// C = K_m (Ix − Iz) sin 2α, so P = Cm d − C Ω̄² n² has the sign of Cm − Cm_i (d > 0
-// inside the segment, where Ω̄ ≠ 0). n is linear in t and d quadratic, so P is a quartic,
-// not linear: no closed form worth its length, but P and its exact derivative take a
-// few multiplications.
-struct PitchSegment {
-  double w0, dw, y0, dy, m0, dm, cb, sb, c;
-
-  PitchSegment(const Physics& ph, const Row& row, const Column& col, const Sample& s0, const Sample& s1)
-      : w0(s0.omega),
-        dw(s1.omega - s0.omega),
-        y0(ph.k * s0.c_lift),
-        dy(ph.k * (s1.c_lift - s0.c_lift)),
-        m0(s0.cm),
-        dm(s1.cm - s0.cm),
-        cb(col.cos_b),
-        sb(col.sin_b),
-        c(ph.km * (ph.ix - ph.iz) * row.sin_2a) {}
-
-  [[nodiscard]] std::pair<double, double> operator()(double t) const {
-    const double w = w0 + t * dw;
-    const double y = y0 + t * dy;
-    const double m = m0 + t * dm;
-    const double n = w * cb - y * sb;
-    const double dn = dw * cb - dy * sb;
-    const double d = w * w + y * y;
-    const double dd = 2.0 * (w * dw + y * dy);
-    return {m * d - c * w * w * n * n, dm * d + m * dd - 2.0 * c * w * n * (dw * n + w * dn)};
-  }
-};
-
-// Newton's method from the secant guess, kept inside the sign change [lo, hi] that it
-// narrows at every evaluation: a step that would leave it bisects instead. So it
-// converges whatever the shape of P, and on the sign change of f, not on a zero of P
-// that f does not have (P(0) = 0 where Ω̄ = CL = 0). boost::math::tools::
-// newton_raphson_iterate infers its bracket from the step directions and throws when
-// the inference fails, which a non-monotonic P could cause. f0 and f1 are f at t = 0
-// and 1, of opposite signs.
-template <class F>
-double bracketed_newton(const F& p, double f0, double f1) {
-  double lo = 0.0;
-  double hi = 1.0;
-  double t = f0 / (f0 - f1);
-  if (!(t > lo && t < hi)) t = 0.5;
-  for (int i = 0; i < 100; ++i) {
-    const auto [v, dv] = p(t);
-    if (v == 0.0) return t;
-    ((v > 0.0) == (f0 > 0.0) ? lo : hi) = t;
-    double next = t - v / dv;
-    const bool newton = next > lo && next < hi;
-    if (!newton) next = 0.5 * (lo + hi);
-    // Done when the step is small: a Newton step of δ leaves an error of order δ², a
-    // bisection one of δ.
-    if (std::abs(next - t) <= (newton ? 1e-8 : 1e-12)) return next;
-    t = next;
-  }
-  return t;
-}
-
 // Pitch equilibrium on one (α, β) column: the first root out from Ω̄ = 0 of
-// Cm(Ω̄) − Cm_i(Ω̄), Cm and CL linear between tested rates.
+// f = Cm − Cm_i, with f taken at the tested rates and linear between them — the
+// paper's graphical method read off the plotted points, and the convention of the
+// independent implementation behind docs/DESIGN.md's worked example. (Evaluating
+// Cm_i exactly at rates between the tested ones, which grows as Ω̄², moves a root
+// by up to 0.007 in Ω̄ where the tested rates are 0.15 apart, 0.3° in the spin's α.)
+// The coefficients at the root are interpolated at the same fraction of the segment.
 struct PitchRoot {
   Sample at;        // coefficients at the root
   double lo = 0.0;  // the tested rates around it
@@ -144,7 +89,7 @@ std::optional<PitchRoot> pitch_root(const Physics& ph, const Row& row, const Col
     if (f0 == 0.0 && s0.omega != 0.0) return PitchRoot{s0, s0.omega, s0.omega};
     if (f0 * f1 > 0.0 || (f0 == 0.0 && f1 == 0.0)) continue;
     // A zero at an end is the root itself (f0 = 0 only at Ω̄ = 0 here).
-    const double t = f0 == 0.0 ? 0.0 : f1 == 0.0 ? 1.0 : bracketed_newton(PitchSegment(ph, row, col, s0, s1), f0, f1);
+    const double t = f0 == 0.0 ? 0.0 : f1 == 0.0 ? 1.0 : f0 / (f0 - f1);
     return PitchRoot{lerp(s0, s1, t), s0.omega, s1.omega};
   }
   return std::nullopt;

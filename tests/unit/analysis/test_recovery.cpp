@@ -155,10 +155,10 @@ TEST(Recovery, GtmT2PrespinNeutralAndRecoveryTables) {
   EXPECT_LT(*right.pro_spin_alpha_deg, 80.0);
   ASSERT_FALSE(right.recovery_cn_map.empty());
   for (const auto& column : right.recovery_cn_map) EXPECT_LE(column.alpha_deg, *right.pro_spin_alpha_deg);
-  // Left: recovery-right is pro-spin-left and spins (docs/DESIGN.md: α 42.8°, within the
-  // half degree test_spin_prediction allows); pro-spin-right is recovery-left and does not.
+  // Left: recovery-right is pro-spin-left and spins (docs/DESIGN.md: α 42.8°, to 0.1°);
+  // pro-spin-right is recovery-left and does not.
   const auto& left = left_of(out);
   EXPECT_EQ(left.verdict, RecoveryVerdict::recoverable_with_recovery_controls);
   ASSERT_TRUE(left.pro_spin_alpha_deg);
-  EXPECT_NEAR(*left.pro_spin_alpha_deg, 42.8, 0.5);
+  EXPECT_NEAR(*left.pro_spin_alpha_deg, 42.8, 0.051);
 }

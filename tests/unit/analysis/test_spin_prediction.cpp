@@ -182,9 +182,8 @@ TEST(SpinPrediction, AnIncompleteGridPredictsWhatItCanAndNothingFromNothing) {
 
 // docs/DESIGN.md's worked example, from an independent implementation of the same
 // method (linear interpolation, first Ω̄ root out from zero, smallest-|β| roll
-// root). Its figures are given to 0.1° and 0.001: the tolerances allow for that
-// rounding and for the order in which two implementations interpolate (a few tenths
-// of a degree between tested α 35° and 40°).
+// root). Its figures are given to 0.1°, 0.001 and 0.1 m/s: the tolerances are that
+// rounding, half a unit of the last digit and a little for the last bit.
 TEST(SpinPrediction, GtmNeutralTableGivesTheWorkedExample) {
   const auto p = predict_spins({test::gtm_table_points("rb_neutral.csv"), gtm_reference, gtm_mass()});
   const auto* r = find_mode(p, SpinDirection::right, true);
@@ -192,15 +191,18 @@ TEST(SpinPrediction, GtmNeutralTableGivesTheWorkedExample) {
   const auto* l = find_mode(p, SpinDirection::left, true);
   const auto* lu = find_mode(p, SpinDirection::left, false);
   ASSERT_TRUE(r && ru && l && lu);
-  EXPECT_NEAR(ru->alpha_deg, 33.8, 0.3);
-  EXPECT_NEAR(r->alpha_deg, 37.6, 0.3);
-  EXPECT_NEAR(r->beta_deg, -6.3, 0.3);
-  EXPECT_NEAR(r->omega_b_2v, 0.149, 0.003);
-  EXPECT_NEAR(r->velocity_m_s, 30.1, 0.5);
-  EXPECT_NEAR(lu->alpha_deg, 33.6, 0.3);
-  EXPECT_NEAR(l->alpha_deg, 36.7, 0.3);
-  EXPECT_NEAR(l->beta_deg, 5.9, 0.3);
-  EXPECT_NEAR(l->omega_b_2v, -0.153, 0.003);
+  constexpr double kDeg = 0.051;     // figures to 0.1°
+  constexpr double kRate = 0.00051;  // to 0.001
+  constexpr double kSpeed = 0.051;   // to 0.1 m/s
+  EXPECT_NEAR(ru->alpha_deg, 33.8, kDeg);
+  EXPECT_NEAR(r->alpha_deg, 37.6, kDeg);
+  EXPECT_NEAR(r->beta_deg, -6.3, kDeg);
+  EXPECT_NEAR(r->omega_b_2v, 0.149, kRate);
+  EXPECT_NEAR(r->velocity_m_s, 30.1, kSpeed);
+  EXPECT_NEAR(lu->alpha_deg, 33.6, kDeg);
+  EXPECT_NEAR(l->alpha_deg, 36.7, kDeg);
+  EXPECT_NEAR(l->beta_deg, 5.9, kDeg);
+  EXPECT_NEAR(l->omega_b_2v, -0.153, kRate);
   EXPECT_LT(r->slope_per_deg, 0.0);
   EXPECT_GT(ru->slope_per_deg, 0.0);
   EXPECT_EQ(p.points_used, 4347u);
@@ -214,5 +216,5 @@ TEST(SpinPrediction, GtmRecoveryRightControlsStopTheRightSpin) {
   EXPECT_EQ(find_mode(p, SpinDirection::right, true), nullptr);
   const auto* l = find_mode(p, SpinDirection::left, true);
   ASSERT_NE(l, nullptr);
-  EXPECT_NEAR(l->alpha_deg, 42.8, 0.5);
+  EXPECT_NEAR(l->alpha_deg, 42.8, 0.051);  // docs/DESIGN.md, to 0.1°
 }

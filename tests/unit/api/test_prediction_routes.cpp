@@ -32,7 +32,7 @@ TEST_F(PredictionRoutes, TheLivePredictionOfAnImportedTable) {
   EXPECT_EQ(v.at("points_used").as_int64(), 4347);
   const auto* m = stable_right(v);
   ASSERT_NE(m, nullptr);
-  EXPECT_NEAR(m->at("alpha_deg").as_double(), 37.6, 0.3);  // docs/DESIGN.md's worked example
+  EXPECT_NEAR(m->at("alpha_deg").as_double(), 37.6, 0.051);  // docs/DESIGN.md's worked example, to 0.1°
   EXPECT_GT(m->at("velocity_m_s").as_double(), 0.0);
   EXPECT_FALSE(v.at("curves").at("right").at("equilibria").as_array().empty());
   EXPECT_TRUE(v.at("computed_at").is_string());
