@@ -8,5 +8,6 @@ rotary_embed_files(rotary_schema
     0003_prediction.sql
     0004_dataset_revision.sql
     0005_simulation.sql
-    0006_oscillation_table.sql)
+    0006_oscillation_table.sql
+    0007_simulation_cancel.sql)
 add_library(rotary::schema ALIAS rotary_schema)

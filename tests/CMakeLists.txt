@@ -20,6 +20,7 @@ rotary_unit_test(rotary_analysis_tests
     unit/analysis/test_control_interpolation.cpp
     unit/analysis/test_csv_reader.cpp
     unit/analysis/test_dataset_aero_model.cpp
+    unit/analysis/test_envelope.cpp
     unit/analysis/test_grid_and_buildup.cpp
     unit/analysis/test_recovery.cpp
     unit/analysis/test_sensitivity.cpp

@@ -3,6 +3,7 @@
 # tables, the analytic trainer.
 rotary_library(analysis_aero
   SOURCES
+    aero_envelope.cpp
     analytic_aircraft.cpp
     buildup_model.cpp
     control_interpolation.cpp

@@ -2,23 +2,13 @@
 // Aerodynamic models: whatever gives body-axis coefficients about the MRC for a flow
 // state. The rig uses one as its truth, the 6-DOF as its aerodynamics.
 #include <memory>
+#include <vector>
 
-#include "analysis/aircraft/aircraft.hpp"
+#include "analysis/aero/aero_envelope.hpp"
+#include "analysis/aero/flow_state.hpp"
 #include "analysis/aircraft/coefficients.hpp"
 
 namespace rotary::analysis {
-
-struct FlowState {
-  double alpha_deg = 0.0;
-  double beta_deg = 0.0;
-  double omega_b_2v = 0.0;  // steady rotation about the velocity vector (rotary balance)
-  ControlSetting controls;
-  double stab_deg = 0.0;  // horizontal stabilizer setting, where the model has one
-  // Oscillatory rates for forced-oscillation data: p_osc b/2V, q_osc c/2V, r_osc b/2V.
-  double p_hat = 0.0;
-  double q_hat = 0.0;
-  double r_hat = 0.0;
-};
 
 class AeroModel {
  public:
@@ -27,6 +17,9 @@ class AeroModel {
   AeroModel& operator=(const AeroModel&) = delete;
   virtual ~AeroModel() = default;
   [[nodiscard]] virtual BodyCoefficients coefficients(const FlowState& s) const = 0;
+  // The tables the coefficients come from and the ranges they were tested over.
+  // Empty for a model that is a formula over every flow state (nothing to leave).
+  [[nodiscard]] virtual std::vector<TableEnvelope> envelope() const { return {}; }
 };
 
 using AeroModelPtr = std::shared_ptr<const AeroModel>;

@@ -1,25 +1,15 @@
 #include "analysis/aero/buildup_model.hpp"
 
+#include <algorithm>
 #include <array>
 
 namespace rotary::analysis {
 namespace {
 
 FlowVariable variable_named(const std::string& name, const std::string& term) {
-  static const std::array<std::pair<const char*, FlowVariable>, 11> names = {{{"alpha_deg", FlowVariable::alpha_deg},
-                                                                              {"beta_deg", FlowVariable::beta_deg},
-                                                                              {"omega_b_2v", FlowVariable::omega_b_2v},
-                                                                              {"de_deg", FlowVariable::de_deg},
-                                                                              {"da_deg", FlowVariable::da_deg},
-                                                                              {"da_right_deg", FlowVariable::da_deg},
-                                                                              {"dr_deg", FlowVariable::dr_deg},
-                                                                              {"stab_deg", FlowVariable::stab_deg},
-                                                                              {"p_hat", FlowVariable::p_hat},
-                                                                              {"q_hat", FlowVariable::q_hat},
-                                                                              {"r_hat", FlowVariable::r_hat}}};
-  for (const auto& [n, v] : names) {
-    if (name == n) return v;
-  }
+  // GTM's aileron table names its axis after the one surface it tested.
+  if (name == "da_right_deg") return FlowVariable::da_deg;
+  if (const auto v = flow_variable_from_name(name)) return *v;
   throw GridError(term + ": '" + name + "' is not a flow variable");
 }
 
@@ -40,32 +30,6 @@ Coefficient coefficient_named(std::string name, const std::string& term) {
 bool is_lateral(Coefficient c) { return c == Coefficient::cy || c == Coefficient::cl || c == Coefficient::cn; }
 
 }  // namespace
-
-double flow_value(const FlowState& s, FlowVariable v) {
-  switch (v) {
-    case FlowVariable::alpha_deg:
-      return s.alpha_deg;
-    case FlowVariable::beta_deg:
-      return s.beta_deg;
-    case FlowVariable::omega_b_2v:
-      return s.omega_b_2v;
-    case FlowVariable::de_deg:
-      return s.controls.de_deg;
-    case FlowVariable::da_deg:
-      return s.controls.da_deg;
-    case FlowVariable::dr_deg:
-      return s.controls.dr_deg;
-    case FlowVariable::stab_deg:
-      return s.stab_deg;
-    case FlowVariable::p_hat:
-      return s.p_hat;
-    case FlowVariable::q_hat:
-      return s.q_hat;
-    case FlowVariable::r_hat:
-      return s.r_hat;
-  }
-  return 0.0;
-}
 
 BuildupModel::BuildupModel(std::vector<BuildupTerm> terms) : terms_(std::move(terms)) {
   for (const auto& t : terms_) {
@@ -93,6 +57,26 @@ BodyCoefficients BuildupModel::coefficients(const FlowState& s) const {
     }
   }
   return BodyCoefficients::from_array(sum);
+}
+
+std::vector<TableEnvelope> BuildupModel::envelope() const {
+  std::vector<TableEnvelope> out;
+  out.reserve(terms_.size());
+  for (const auto& t : terms_) {
+    TableEnvelope e{t.name, {}, std::nullopt};
+    for (std::size_t d = 0; d < t.axes.size(); ++d) {
+      const auto& grid = t.table.axis(d);
+      double lo = grid.front(), hi = grid.back();
+      // Evaluated at −δ and −β beyond the tabulated side: the union of both signs.
+      if (t.mirror_when_positive && (t.axes[d] == *t.mirror_when_positive || t.axes[d] == FlowVariable::beta_deg)) {
+        lo = std::min(lo, -hi);
+        hi = std::max(hi, -grid.front());
+      }
+      e.axes.push_back({t.axes[d], lo, hi});
+    }
+    out.push_back(std::move(e));
+  }
+  return out;
 }
 
 BuildupTerm parse_buildup_term(std::string_view csv, std::size_t axis_count, const std::string& name) {

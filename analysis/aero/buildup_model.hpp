@@ -12,10 +12,6 @@
 
 namespace rotary::analysis {
 
-enum class FlowVariable { alpha_deg, beta_deg, omega_b_2v, de_deg, da_deg, dr_deg, stab_deg, p_hat, q_hat, r_hat };
-
-double flow_value(const FlowState& s, FlowVariable v);
-
 struct BuildupTerm {
   std::string name;  // "static", "rotary", "rudder", …
   GridTable table;
@@ -31,6 +27,9 @@ class BuildupModel final : public AeroModel {
  public:
   explicit BuildupModel(std::vector<BuildupTerm> terms);
   [[nodiscard]] BodyCoefficients coefficients(const FlowState& s) const override;
+  // A table per term over its axes' tested ranges; a mirrored term covers both
+  // signs of its deflection (and of β).
+  [[nodiscard]] std::vector<TableEnvelope> envelope() const override;
   [[nodiscard]] const std::vector<BuildupTerm>& terms() const { return terms_; }
 
  private:

@@ -19,7 +19,7 @@ double cross(double ax, double ay, double bx, double by) { return ax * by - ay *
 
 }  // namespace
 
-ControlInterpolation::ControlInterpolation(const std::vector<ControlSetting>& settings) {
+ControlInterpolation::ControlInterpolation(const std::vector<ControlSetting>& settings) : settings_(settings) {
   const std::size_t n = settings.size();
   if (n == 0) throw ControlSpaceError("no control settings to interpolate between");
   if (n > max_settings) {
@@ -211,6 +211,19 @@ ControlWeights ControlInterpolation::weights(const ControlSetting& c) const {
   if (dimension_ == 0) return {{{{0, 1.0}}}, 1};
   const Point2 p = project(c);
   return dimension_ == 1 ? on_line(p.x) : on_plane(p);
+}
+
+double ControlInterpolation::distance_outside_deg(const ControlSetting& c) const {
+  // The weights interpolate at the held setting (the projection, moved onto the
+  // hull where it falls outside): its distance from c is what was not tested.
+  const ControlWeights w = weights(c);
+  std::array<double, 3> held{};
+  for (std::size_t i = 0; i < w.count; ++i) {
+    const auto s = as_array(settings_[w.terms[i].index]);
+    for (std::size_t k = 0; k < 3; ++k) held[k] += w.terms[i].weight * s[k];
+  }
+  const auto a = as_array(c);
+  return std::hypot(a[0] - held[0], a[1] - held[1], a[2] - held[2]);
 }
 
 ControlWeights ControlInterpolation::on_line(double t) const {

@@ -51,6 +51,10 @@ class ControlInterpolation {
   explicit ControlInterpolation(const std::vector<ControlSetting>& settings);
 
   [[nodiscard]] ControlWeights weights(const ControlSetting& c) const;
+  // How far (degrees, Euclidean in δe, δa, δr) a setting is from the tested ones:
+  // from the nearest point of their line segment or triangulated hull, counting
+  // what is off the line or plane too. Zero at and between tested settings.
+  [[nodiscard]] double distance_outside_deg(const ControlSetting& c) const;
   [[nodiscard]] std::size_t dimension() const { return dimension_; }  // 0, 1 or 2
   [[nodiscard]] const std::vector<std::array<std::size_t, 3>>& triangles() const { return triangles_; }
 
@@ -61,6 +65,7 @@ class ControlInterpolation {
   [[nodiscard]] ControlWeights on_line(double t) const;
   [[nodiscard]] ControlWeights on_plane(Point2 p) const;
 
+  std::vector<ControlSetting> settings_;
   std::size_t dimension_ = 0;
   std::array<double, 3> origin_{};
   std::array<std::array<double, 3>, 2> basis_{};  // orthonormal directions of the span

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 
 #include "analysis/text/number_text.hpp"
@@ -122,6 +123,29 @@ BodyCoefficients DatasetAeroModel::coefficients(const FlowState& s) const {
     for (std::size_t k = 0; k < coefficient_count; ++k) sum[k] += w.terms[i].weight * out[k];
   }
   return BodyCoefficients::from_array(sum);
+}
+
+}  // namespace rotary::analysis
+
+namespace rotary::analysis {
+
+std::vector<TableEnvelope> DatasetAeroModel::envelope() const {
+  TableEnvelope tables{
+      "rotary datasets",
+      {{FlowVariable::alpha_deg, 0.0, 0.0}, {FlowVariable::beta_deg, 0.0, 0.0}, {FlowVariable::omega_b_2v, 0.0, 0.0}},
+      controls_};
+  for (std::size_t d = 0; d < 3; ++d) {
+    auto& range = tables.axes[d];
+    range.lo = -std::numeric_limits<double>::infinity();
+    range.hi = std::numeric_limits<double>::infinity();
+    for (const auto& g : grids_) {
+      range.lo = std::max(range.lo, g.axis(d).front());
+      range.hi = std::min(range.hi, g.axis(d).back());
+    }
+  }
+  std::vector<TableEnvelope> out{std::move(tables)};
+  for (auto& e : increments_.envelope()) out.push_back(std::move(e));
+  return out;
 }
 
 }  // namespace rotary::analysis

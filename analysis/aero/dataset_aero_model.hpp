@@ -46,6 +46,10 @@ class DatasetAeroModel final : public AeroModel {
   // setting, or settings that vary all three controls independently.
   explicit DatasetAeroModel(DatasetAeroInputs in);
   [[nodiscard]] BodyCoefficients coefficients(const FlowState& s) const override;
+  // "rotary datasets": the α, β and Ω̄ every dataset tested (the intersection of
+  // their grids: a blend is only as good as its weakest table) and the hull of the
+  // tested settings; then each increment term's table.
+  [[nodiscard]] std::vector<TableEnvelope> envelope() const override;
   [[nodiscard]] const ControlInterpolation& controls() const { return controls_; }
 
  private:

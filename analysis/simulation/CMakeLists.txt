@@ -1,6 +1,7 @@
 # 6-DOF spin time histories (Boost.Odeint), glide trim, spin metrics and test cards.
 rotary_library(analysis_simulation
   SOURCES
+    envelope_tracker.cpp
     glide_trim.cpp
     sixdof.cpp
     sixdof_dynamics.cpp

@@ -9,9 +9,11 @@
 #include <boost/numeric/odeint.hpp>
 #pragma GCC diagnostic pop
 #include <cmath>
+#include <functional>
 #include <stdexcept>
 
 #include "analysis/aircraft/units.hpp"
+#include "analysis/text/enum_names.hpp"
 
 namespace rotary::analysis {
 namespace {
@@ -62,13 +64,13 @@ TimeHistoryRow make_row(const SixDofSystem& sys, const SixDofState& x, double t_
   return r;
 }
 
-// Thrown by an observer to stop Odeint at the first non-finite state.
-struct NotFinite {
-  double t_s;
+// Thrown by the monitor to end Odeint's loop where the run stops.
+struct Stopped {
+  StopReason reason;
 };
 
-void require_finite(const SixDofState& x, double t_s) {
-  if (!std::all_of(x.begin(), x.end(), [](double v) { return std::isfinite(v); })) throw NotFinite{t_s};
+bool finite(const SixDofState& x) {
+  return std::all_of(x.begin(), x.end(), [](double v) { return std::isfinite(v); });
 }
 
 // Odeint copies the system it is given; a lambda holding a reference keeps that
@@ -84,31 +86,92 @@ std::size_t intervals_in(double duration_s, double interval_s) {
   return static_cast<std::size_t>(std::floor(duration_s / interval_s * (1.0 + 1e-12)));
 }
 
-std::size_t run_rk4(const SimulationInputs& in, const SixDofSystem& sys, SixDofState& x, TimeHistory& h) {
-  // Odeint observes every step; keep every n-th, n the output interval in steps.
-  const auto every = std::max<std::size_t>(1, static_cast<std::size_t>(std::lround(in.output_interval_s / in.step_s)));
-  std::size_t seen = 0;
-  const auto observe = [&](const SixDofState& s, double t) {
-    require_finite(s, t);
-    if (seen++ % every == 0) h.rows.push_back(make_row(sys, s, t));
-  };
+// Sees every state Odeint reports, in time order: keeps every n-th as a row, tracks
+// the aerodynamic envelope, and ends the run (by throwing Stopped) on divergence,
+// cancellation, the ground or, when asked, the first exit from the data.
+class Monitor {
+ public:
+  Monitor(const SimulationInputs& in, const SixDofSystem& sys, TimeHistory& h, std::size_t every)
+      : in_(in), sys_(sys), h_(h), every_(every), tracker_(in.aero->envelope()) {}
+
+  void operator()(const SixDofState& x, double t_s) {
+    if (!finite(x)) {
+      h_.diverged_at_s = t_s;
+      throw Stopped{StopReason::diverged};
+    }
+    if (in_.cancel != nullptr && in_.cancel->load(std::memory_order_relaxed)) {
+      last_row(x, t_s, tracker_.observe(sys_.flow(x, t_s), t_s));
+      throw Stopped{StopReason::cancelled};
+    }
+    if (in_.ground_altitude_m && -x[sx::down_m] < *in_.ground_altitude_m) stop_at_ground(x, t_s);
+    const std::uint32_t mask = tracker_.observe(sys_.flow(x, t_s), t_s);
+    if (mask != 0 && in_.outside_data == OutsideData::stop) {
+      last_row(x, t_s, mask);
+      h_.stopped_outside = tracker_.last_exit();
+      throw Stopped{StopReason::outside_data};
+    }
+    if (seen_++ % every_ == 0) h_.rows.push_back(row(x, t_s, mask));
+    previous_ = x;
+    previous_t_s_ = t_s;
+  }
+
+  [[nodiscard]] EnvelopeSummary summary() const { return tracker_.summary(); }
+
+ private:
+  // The state where the altitude crosses the ground, linear between the last step
+  // above it and this one (a step is 1/120 s: well under a metre at spin speeds).
+  [[noreturn]] void stop_at_ground(const SixDofState& x, double t_s) {
+    const double ground = *in_.ground_altitude_m;
+    const double above = -previous_[sx::down_m] - ground;
+    const double below = -x[sx::down_m] - ground;
+    const double f = above / (above - below);
+    SixDofState at{};
+    for (std::size_t k = 0; k < at.size(); ++k) at[k] = previous_[k] + f * (x[k] - previous_[k]);
+    at[sx::down_m] = -ground;
+    const double at_t_s = previous_t_s_ + f * (t_s - previous_t_s_);
+    last_row(at, at_t_s, tracker_.observe(sys_.flow(at, at_t_s), at_t_s));
+    throw Stopped{StopReason::ground};
+  }
+
+  TimeHistoryRow row(const SixDofState& x, double t_s, std::uint32_t mask) const {
+    TimeHistoryRow r = make_row(sys_, x, t_s);
+    r.outside_tables = mask;
+    return r;
+  }
+
+  // The row a stop ends on, whatever the output interval; it takes the place of a
+  // row already at that time.
+  void last_row(const SixDofState& x, double t_s, std::uint32_t mask) {
+    if (!h_.rows.empty() && h_.rows.back().t_s >= t_s) h_.rows.pop_back();
+    h_.rows.push_back(row(x, t_s, mask));
+  }
+
+  const SimulationInputs& in_;
+  const SixDofSystem& sys_;
+  TimeHistory& h_;
+  std::size_t every_;
+  std::size_t seen_ = 0;
+  EnvelopeTracker tracker_;
+  SixDofState previous_{};
+  double previous_t_s_ = 0.0;
+};
+
+std::size_t run_rk4(const SimulationInputs& in, const SixDofSystem& sys, SixDofState& x, Monitor& monitor) {
   const std::size_t steps = intervals_in(in.duration_s, in.step_s);
-  odeint::integrate_n_steps(odeint::runge_kutta4<SixDofState>(), rhs_of(sys), x, 0.0, in.step_s, steps, observe);
+  odeint::integrate_n_steps(odeint::runge_kutta4<SixDofState>(), rhs_of(sys), x, 0.0, in.step_s, steps,
+                            std::ref(monitor));
   return steps;
 }
 
-std::size_t run_dopri5(const SimulationInputs& in, const SixDofSystem& sys, SixDofState& x, TimeHistory& h) {
+std::size_t run_dopri5(const SimulationInputs& in, const SixDofSystem& sys, SixDofState& x, Monitor& monitor) {
   // Dense output: the stepper takes the steps its error control allows and the
   // observer gets the state interpolated at each output time.
   auto stepper =
       odeint::make_dense_output(in.abs_tolerance, in.rel_tolerance, odeint::runge_kutta_dopri5<SixDofState>());
-  const auto observe = [&](const SixDofState& s, double t) {
-    require_finite(s, t);
-    h.rows.push_back(make_row(sys, s, t));
-  };
   std::vector<double> times(intervals_in(in.duration_s, in.output_interval_s) + 1);
   for (std::size_t i = 0; i < times.size(); ++i) times[i] = static_cast<double>(i) * in.output_interval_s;
-  return odeint::integrate_times(stepper, rhs_of(sys), x, times.begin(), times.end(), in.output_interval_s, observe);
+  return odeint::integrate_times(stepper, rhs_of(sys), x, times.begin(), times.end(), in.output_interval_s,
+                                 std::ref(monitor));
 }
 
 void check(const SimulationInputs& in) {
@@ -117,6 +180,9 @@ void check(const SimulationInputs& in) {
   if (!(in.output_interval_s > 0.0)) throw std::invalid_argument("6-DOF: output interval must be positive");
   if (in.stepper == Stepper::dopri5 && !(in.abs_tolerance > 0.0 && in.rel_tolerance > 0.0)) {
     throw std::invalid_argument("6-DOF: tolerances must be positive");
+  }
+  if (in.ground_altitude_m && !(in.initial.altitude_m >= *in.ground_altitude_m)) {
+    throw std::invalid_argument("6-DOF: the start is below the ground");
   }
 }
 
@@ -169,6 +235,15 @@ InitialState initial_state_on_mode(const SpinMode& mode, const ReferenceGeometry
   return s;
 }
 
+std::string_view stop_reason_name(StopReason r) {
+  constexpr EnumNames<StopReason, 5> names{{{{StopReason::duration, "duration"},
+                                             {StopReason::diverged, "diverged"},
+                                             {StopReason::outside_data, "outside_data"},
+                                             {StopReason::ground, "ground"},
+                                             {StopReason::cancelled, "cancelled"}}}};
+  return names.name(r);
+}
+
 TimeHistory simulate(const SimulationInputs& in) {
   check(in);
   const SixDofSystem sys(
@@ -176,11 +251,18 @@ TimeHistory simulate(const SimulationInputs& in) {
   SixDofState x = initial_vector(in.initial);
   TimeHistory h;
   h.rows.reserve(static_cast<std::size_t>(in.duration_s / in.output_interval_s) + 2);
+  // Odeint observes every step; keep every n-th, n the output interval in steps.
+  const std::size_t every =
+      in.stepper == Stepper::rk4
+          ? std::max<std::size_t>(1, static_cast<std::size_t>(std::lround(in.output_interval_s / in.step_s)))
+          : 1;
+  Monitor monitor(in, sys, h, every);
   try {
-    h.steps = in.stepper == Stepper::rk4 ? run_rk4(in, sys, x, h) : run_dopri5(in, sys, x, h);
-  } catch (const NotFinite& e) {
-    h.diverged_at_s = e.t_s;
+    h.steps = in.stepper == Stepper::rk4 ? run_rk4(in, sys, x, monitor) : run_dopri5(in, sys, x, monitor);
+  } catch (const Stopped& s) {
+    h.stopped = s.reason;
   }
+  h.envelope = monitor.summary();
   return h;
 }
 

@@ -3,11 +3,15 @@
 // freedom time histories"): SimulationInputs → simulate → TimeHistory, integrated
 // with Boost.Odeint. The equations of motion are in sixdof_dynamics.hpp.
 #include <array>
+#include <atomic>
 #include <cstddef>
+#include <cstdint>
 #include <optional>
+#include <string_view>
 #include <vector>
 
 #include "analysis/prediction/spin_prediction.hpp"
+#include "analysis/simulation/envelope_tracker.hpp"
 #include "analysis/simulation/sixdof_dynamics.hpp"
 
 namespace rotary::analysis {
@@ -37,6 +41,16 @@ struct InitialState {
 InitialState initial_state_on_mode(const SpinMode& mode, const ReferenceGeometry& reference, double altitude_m,
                                    double psi_deg = 0.0);
 
+// What the run does when the motion leaves the aerodynamic data (issue 14).
+enum class OutsideData {
+  continue_flagged,  // fly on, every row and the summary saying which tables are left
+  stop,              // end at the first exit
+};
+
+// Why a history ends where it does.
+enum class StopReason { duration, diverged, outside_data, ground, cancelled };
+std::string_view stop_reason_name(StopReason r);
+
 enum class Stepper {
   rk4,     // classical Runge–Kutta, fixed step (real-time-like runs, benchmarks)
   dopri5,  // Dormand–Prince 5(4) with error control and dense output
@@ -56,6 +70,13 @@ struct SimulationInputs {
   double abs_tolerance = 1e-8;  // dopri5 only
   double rel_tolerance = 1e-8;
   std::optional<double> fixed_density_kg_m3;  // see SixDofParameters
+  OutsideData outside_data = OutsideData::continue_flagged;
+  // The run ends where the cg reaches this altitude (the last row on it, linear
+  // between the steps around it); none: the flat earth and ISA go on below 0.
+  std::optional<double> ground_altitude_m;
+  // Set by another thread to end the run; read once per step (RK4) or per output
+  // (dopri5). Not owned: it must outlive the call.
+  const std::atomic<bool>* cancel = nullptr;
 };
 
 struct TimeHistoryRow {
@@ -79,6 +100,7 @@ struct TimeHistoryRow {
   double load_factor = 0.0;            // −Z_aero / weight, g
   std::array<double, 4> quaternion{};  // body → NED, scalar first, normalised
   double quaternion_norm_error = 0.0;  // |q| − 1 of the integrated state
+  std::uint32_t outside_tables = 0;    // bit i: outside TimeHistory::envelope.tables[i]
 };
 
 struct TimeHistory {
@@ -87,11 +109,16 @@ struct TimeHistory {
   // Set when the state stopped being finite (a model returning NaN, a divergence):
   // the time of the first bad output; the rows end before it.
   std::optional<double> diverged_at_s;
+  StopReason stopped = StopReason::duration;
+  // For a stop at the data's edge: the table and variable left, `worst` the value.
+  std::optional<EnvelopeExcursion> stopped_outside;
+  // Tracked at every RK4 step (dopri5: at every output time).
+  EnvelopeSummary envelope;
 };
 
 // Throws std::invalid_argument on inputs that cannot be integrated (non-positive
-// step, duration or output interval, unusable mass case, no aero model). The
-// ground is not modelled: the flat earth and ISA go on below altitude 0.
+// step, duration or output interval, unusable mass case, no aero model, a start
+// below the ground).
 TimeHistory simulate(const SimulationInputs& in);
 
 // The integrated state for an initial state (for tests and callers of SixDofSystem).

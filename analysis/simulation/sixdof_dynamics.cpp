@@ -94,27 +94,16 @@ double SixDofSystem::density_at(double altitude_m) const {
 FlightCondition SixDofSystem::condition(const SixDofState& x, double t_s) const {
   FlightCondition c;
   const Vec3 vel(x[sx::u_m_s], x[sx::v_m_s], x[sx::w_m_s]);
-  const Vec3 omega(x[sx::p_rad_s], x[sx::q_rad_s], x[sx::r_rad_s]);
   c.density_kg_m3 = density_at(-x[sx::down_m]);
   c.velocity_m_s = vel.norm();
-  c.flow.controls = p_.controls.at(t_s);
+  c.flow = flow(x, t_s);
   if (c.velocity_m_s < min_airspeed_m_s) return c;
   const double speed = c.velocity_m_s;
-  c.alpha_rad = std::atan2(vel.z(), vel.x());
-  c.beta_rad = std::asin(std::clamp(vel.y() / speed, -1.0, 1.0));
+  const Vec3 omega(x[sx::p_rad_s], x[sx::q_rad_s], x[sx::r_rad_s]);
+  c.alpha_rad = c.flow.alpha_deg * rad_per_deg;
+  c.beta_rad = c.flow.beta_deg * rad_per_deg;
   c.omega_wind_rad_s = omega.dot(vel) / speed;
   const auto& ref = p_.reference;
-  const double omega_f = x[sx::omega_filtered_rad_s];
-  const double ca = std::cos(c.alpha_rad), sa = std::sin(c.alpha_rad);
-  const double cb = std::cos(c.beta_rad), sb = std::sin(c.beta_rad);
-  c.flow.alpha_deg = c.alpha_rad * deg_per_rad;
-  c.flow.beta_deg = c.beta_rad * deg_per_rad;
-  c.flow.omega_b_2v = omega_f * ref.span_m / (2.0 * speed);
-  // Eqs. 14–16: the dynamic derivatives see only what is left of the body rates
-  // once the steady (filtered) rotation about the velocity vector is taken out.
-  c.flow.p_hat = (omega.x() - omega_f * cb * ca) * ref.span_m / (2.0 * speed);
-  c.flow.q_hat = (omega.y() - omega_f * sb) * ref.chord_m / (2.0 * speed);
-  c.flow.r_hat = (omega.z() - omega_f * cb * sa) * ref.span_m / (2.0 * speed);
   const BodyCoefficients k = coefficients_about_cg(*p_.aero, c.flow, ref, p_.mass_case);
   c.coefficients = k;
   const double qs = 0.5 * c.density_kg_m3 * speed * speed * ref.area_m2;
@@ -122,6 +111,30 @@ FlightCondition SixDofSystem::condition(const SixDofState& x, double t_s) const 
   c.aero_moment_n_m = {qs * ref.span_m * k.cl, qs * ref.chord_m * k.cm, qs * ref.span_m * k.cn};
   c.load_factor = -c.aero_force_n[2] / (p_.mass_case.mass_kg * standard_gravity_m_s2);
   return c;
+}
+
+FlowState SixDofSystem::flow(const SixDofState& x, double t_s) const {
+  FlowState f;
+  f.controls = p_.controls.at(t_s);
+  const Vec3 vel(x[sx::u_m_s], x[sx::v_m_s], x[sx::w_m_s]);
+  const double speed = vel.norm();
+  if (speed < min_airspeed_m_s) return f;
+  const Vec3 omega(x[sx::p_rad_s], x[sx::q_rad_s], x[sx::r_rad_s]);
+  const double alpha_rad = std::atan2(vel.z(), vel.x());
+  const double beta_rad = std::asin(std::clamp(vel.y() / speed, -1.0, 1.0));
+  const auto& ref = p_.reference;
+  const double omega_f = x[sx::omega_filtered_rad_s];
+  const double ca = std::cos(alpha_rad), sa = std::sin(alpha_rad);
+  const double cb = std::cos(beta_rad), sb = std::sin(beta_rad);
+  f.alpha_deg = alpha_rad * deg_per_rad;
+  f.beta_deg = beta_rad * deg_per_rad;
+  f.omega_b_2v = omega_f * ref.span_m / (2.0 * speed);
+  // Eqs. 14–16: the dynamic derivatives see only what is left of the body rates
+  // once the steady (filtered) rotation about the velocity vector is taken out.
+  f.p_hat = (omega.x() - omega_f * cb * ca) * ref.span_m / (2.0 * speed);
+  f.q_hat = (omega.y() - omega_f * sb) * ref.chord_m / (2.0 * speed);
+  f.r_hat = (omega.z() - omega_f * cb * sa) * ref.span_m / (2.0 * speed);
+  return f;
 }
 
 void SixDofSystem::operator()(const SixDofState& x, SixDofState& dxdt, double t_s) const {

@@ -99,6 +99,8 @@ class SixDofSystem {
   explicit SixDofSystem(SixDofParameters p);  // throws std::invalid_argument on an unusable mass case
   void operator()(const SixDofState& x, SixDofState& dxdt, double t_s) const;
   [[nodiscard]] FlightCondition condition(const SixDofState& x, double t_s) const;
+  // What the aero model is asked at (x, t), without asking it (the envelope check).
+  [[nodiscard]] FlowState flow(const SixDofState& x, double t_s) const;
   [[nodiscard]] const SixDofParameters& parameters() const { return p_; }
   [[nodiscard]] double density_at(double altitude_m) const;
 

@@ -18,6 +18,9 @@ void check(const SpinTrace& tr) {
                         &tr.p_rad_s, &tr.q_rad_s, &tr.r_rad_s}) {
     if (c->size() != n) throw std::invalid_argument("spin_metrics: the trace's columns differ in length");
   }
+  if (!tr.outside_data.empty() && tr.outside_data.size() != n) {
+    throw std::invalid_argument("spin_metrics: the trace's columns differ in length");
+  }
   if (n < 2) throw std::invalid_argument("spin_metrics: a trace needs at least two samples");
   for (std::size_t i = 1; i < n; ++i) {
     if (!(tr.t_s[i] > tr.t_s[i - 1])) {
@@ -89,6 +92,18 @@ Turning turning(const SpinTrace& tr) {
   return out;
 }
 
+bool outside_at(const SpinTrace& tr, std::size_t i) { return !tr.outside_data.empty() && tr.outside_data[i] != 0; }
+
+// Seconds of [t0, t1] outside the data, each sample counting until the next.
+double outside_s(const SpinTrace& tr, double t0, double t1) {
+  double sum = 0.0;
+  for (std::size_t i = 0; i + 1 < tr.t_s.size() && !tr.outside_data.empty(); ++i) {
+    if (!outside_at(tr, i)) continue;
+    sum += std::max(0.0, std::min(t1, tr.t_s[i + 1]) - std::max(t0, tr.t_s[i]));
+  }
+  return sum;
+}
+
 PhaseMetrics phase_metrics(const std::string& name, const SpinTrace& tr, const Turning& tu, double t0, double t1) {
   PhaseMetrics p;
   p.name = name;
@@ -113,6 +128,8 @@ PhaseMetrics phase_metrics(const std::string& name, const SpinTrace& tr, const T
   p.theta_deg = oscillation(t, tr.theta_deg, i0, i1);
   p.phi_deg = oscillation(t, tr.phi_deg, i0, i1);
   p.velocity_m_s = oscillation(t, tr.velocity_m_s, i0, i1);
+  p.outside_s = outside_s(tr, t0, t1);
+  p.beyond_data = p.outside_s > 0.5 * duration;
   return p;
 }
 
@@ -146,8 +163,10 @@ std::optional<double> developed_start(const SpinMetricsInputs& in, const Turning
 }  // namespace
 
 std::string_view spin_kind_name(SpinKind k) {
-  constexpr EnumNames<SpinKind, 3> names{
-      {{{SpinKind::none, "none"}, {SpinKind::steady, "steady"}, {SpinKind::oscillatory, "oscillatory"}}}};
+  constexpr EnumNames<SpinKind, 4> names{{{{SpinKind::none, "none"},
+                                           {SpinKind::steady, "steady"},
+                                           {SpinKind::oscillatory, "oscillatory"},
+                                           {SpinKind::beyond_data, "beyond_data"}}}};
   return names.name(k);
 }
 
@@ -164,6 +183,38 @@ const PhaseMetrics* SpinMetrics::phase(const std::string& name) const {
   return nullptr;
 }
 
+namespace {
+
+// When the turn rate in the spin's sense fell below the threshold after `from` and
+// stayed there for the hold time, inside the data all along: the recovery.
+std::optional<double> recovered_at(const SpinMetricsInputs& in, const Turning& tu, double from) {
+  const auto& tr = in.trace;
+  const auto& t = tr.t_s;
+  // The turn rate in the spin's own sense: recovered once it falls below the
+  // threshold, which a rate that reverses (a spin the other way) does as well.
+  const double sense = at(t, tu.turns, from) >= 0.0 ? 1.0 : -1.0;
+  const double below = in.recovered_below_deg_s * rad_per_deg;
+  for (std::size_t i = 1; i < t.size(); ++i) {
+    if (t[i] <= from || sense * tu.rate_rad_s[i] >= below || outside_at(tr, i)) continue;
+    // Where the rate crossed the threshold between the samples.
+    const double a = sense * tu.rate_rad_s[i - 1];
+    const double b = sense * tu.rate_rad_s[i];
+    const double f = a > below ? (a - below) / (a - b) : 0.0;
+    // Coming back into the data with the rate already down: from the first sample inside.
+    const double crossed = outside_at(tr, i - 1) ? t[i] : std::max(from, t[i - 1] + f * (t[i] - t[i - 1]));
+    // A dip of an oscillating spin is not a recovery: the rate must stay down, and
+    // a rate read off held table edges is no evidence that it does.
+    std::size_t j = i;
+    while (j < t.size() && t[j] < crossed + in.recovered_hold_s && sense * tu.rate_rad_s[j] < below &&
+           !outside_at(tr, j))
+      ++j;
+    if (j < t.size() && t[j] >= crossed + in.recovered_hold_s) return crossed;
+  }
+  return std::nullopt;
+}
+
+}  // namespace
+
 SpinMetrics spin_metrics(const SpinMetricsInputs& in) {
   const auto& tr = in.trace;
   check(tr);
@@ -173,34 +224,24 @@ SpinMetrics spin_metrics(const SpinMetricsInputs& in) {
   const double spin_end = in.recovery_start_s ? std::clamp(*in.recovery_start_s, t_begin, t_end) : t_end;
 
   SpinMetrics out;
+  out.duration_s = t_end - t_begin;
+  out.outside_s = outside_s(tr, t_begin, t_end);
   const auto developed = developed_start(in, tu, spin_end);
   const double entry_end = developed.value_or(spin_end);
-  if (entry_end > t_begin) out.phases.push_back(phase_metrics("entry", tr, tu, t_begin, entry_end));
+  if (entry_end > t_begin) {
+    out.phases.push_back(phase_metrics("entry", tr, tu, t_begin, entry_end));
+    if (!developed && out.phases.back().beyond_data) out.kind = SpinKind::beyond_data;
+  }
   if (developed && spin_end > *developed) {
     out.phases.push_back(phase_metrics("developed", tr, tu, *developed, spin_end));
-    const double a = out.phases.back().alpha_deg.amplitude;
-    out.kind = a < in.steady_alpha_amplitude_deg ? SpinKind::steady : SpinKind::oscillatory;
+    const auto& d = out.phases.back();
+    out.kind = d.beyond_data                                           ? SpinKind::beyond_data
+               : d.alpha_deg.amplitude < in.steady_alpha_amplitude_deg ? SpinKind::steady
+                                                                       : SpinKind::oscillatory;
   }
   if (in.recovery_start_s && *in.recovery_start_s < t_end) {
     const double rs = spin_end;
-    // The turn rate in the spin's own sense: recovered once it falls below the
-    // threshold, which a rate that reverses (a spin the other way) does as well.
-    const double sense = at(tr.t_s, tu.turns, rs) >= 0.0 ? 1.0 : -1.0;
-    std::optional<double> done;
-    const double below = in.recovered_below_deg_s * rad_per_deg;
-    for (std::size_t i = 1; i < tr.t_s.size() && !done; ++i) {
-      if (tr.t_s[i] <= rs || sense * tu.rate_rad_s[i] >= below) continue;
-      // Where the rate crossed the threshold between the samples.
-      const double a = sense * tu.rate_rad_s[i - 1];
-      const double b = sense * tu.rate_rad_s[i];
-      const double f = a > below ? (a - below) / (a - b) : 0.0;
-      const double crossed = std::max(rs, tr.t_s[i - 1] + f * (tr.t_s[i] - tr.t_s[i - 1]));
-      // A dip of an oscillating spin is not a recovery: the rate must stay down.
-      std::size_t j = i;
-      while (j < tr.t_s.size() && tr.t_s[j] < crossed + in.recovered_hold_s && sense * tu.rate_rad_s[j] < below) ++j;
-      const bool held = j < tr.t_s.size() ? tr.t_s[j] >= crossed + in.recovered_hold_s : false;
-      if (held) done = crossed;
-    }
+    const std::optional<double> done = recovered_at(in, tu, rs);
     out.phases.push_back(phase_metrics("recovery", tr, tu, rs, done.value_or(t_end)));
     if (done) {
       out.recovered_at_s = done;

@@ -4,6 +4,7 @@
 // turn, α and β, the pitch and roll attitude oscillation, airspeed, and the turns
 // and height it took to recover; and whether the spin was steady, oscillatory or
 // no spin at all.
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -23,6 +24,9 @@ struct SpinTrace {
   std::vector<double> p_rad_s;    // body rates
   std::vector<double> q_rad_s;
   std::vector<double> r_rad_s;
+  // 1 where the sample is outside the aerodynamic data (any table); empty when the
+  // source declares no envelope (all inside).
+  std::vector<std::uint8_t> outside_data;
 };
 
 struct SpinMetricsInputs {
@@ -33,7 +37,8 @@ struct SpinMetricsInputs {
   double developed_tolerance = 0.10;
   int developed_min_turns = 2;
   // Recovered when the turn rate in the spin's sense falls below this (deg/s) after
-  // the recovery input (a rate that reverses has fallen below it too).
+  // the recovery input (a rate that reverses has fallen below it too), inside the
+  // aerodynamic data then and for the hold time after.
   double recovered_below_deg_s = 5.0;
   double recovered_hold_s = 1.0;  // … and stays below it this long
   // Steady rather than oscillatory when α varies less than this about its mean.
@@ -57,10 +62,17 @@ struct PhaseMetrics {
   std::optional<double> height_loss_per_turn_m;
   double height_loss_m = 0.0;
   double mean_turn_rate_deg_s = 0.0;
+  // Time outside the aerodynamic data (each sample counting until the next), and
+  // whether that is more than half the phase: its figures are then the held table
+  // edges' more than the aircraft's.
+  double outside_s = 0.0;
+  bool beyond_data = false;
   Oscillation alpha_deg, beta_deg, theta_deg, phi_deg, velocity_m_s;
 };
 
-enum class SpinKind { none, steady, oscillatory };
+// beyond_data: the developed spin (or, with none, the whole spin before any
+// recovery input) is more than half outside the aerodynamic data.
+enum class SpinKind { none, steady, oscillatory, beyond_data };
 std::string_view spin_kind_name(SpinKind k);
 
 struct SpinMetrics {
@@ -70,6 +82,8 @@ struct SpinMetrics {
   std::optional<double> turns_to_recover;  // from the recovery input to the end of the turn rate
   std::optional<double> height_to_recover_m;
   std::optional<double> seconds_to_recover;
+  double duration_s = 0.0;  // of the whole trace
+  double outside_s = 0.0;   // of it, outside the aerodynamic data
 
   [[nodiscard]] const PhaseMetrics* phase(const std::string& name) const;
 };

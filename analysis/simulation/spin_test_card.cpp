@@ -48,6 +48,14 @@ std::string path(std::size_t item, std::size_t check, const char* field) {
 
 CheckResult check_one(const CardCheck& c, const SpinMetrics& m, const std::string& phase) {
   CheckResult r{c, measure(m, phase, c.quantity), false, ""};
+  // Figures read off held table edges say nothing about the aircraft.
+  const auto* stretch = m.phase(phase);
+  const bool mostly_outside =
+      phase == "spin" ? m.outside_s > 0.5 * m.duration_s : stretch != nullptr && stretch->beyond_data;
+  if (mostly_outside) {
+    r.why = "measured outside the aerodynamic data";
+    return r;
+  }
   if (std::holds_alternative<std::monostate>(r.measured)) {
     if (phase != "spin" && m.phase(phase) == nullptr) {
       r.why = "the simulation has no " + phase + " phase";
@@ -107,8 +115,9 @@ void validate_card(const TestCard& card) {
       if (!textual && c.equals) throw CardError(path(i, j, "equals"), "a number is checked with min and max");
       if (!textual && !c.min && !c.max) throw CardError(path(i, j, "min"), "give min, max or both");
       if (c.min && c.max && *c.min > *c.max) throw CardError(path(i, j, "max"), "is below min");
-      if (textual && *c.equals != "steady" && *c.equals != "oscillatory" && *c.equals != "none") {
-        throw CardError(path(i, j, "equals"), "must be steady, oscillatory or none");
+      if (textual && *c.equals != "steady" && *c.equals != "oscillatory" && *c.equals != "none" &&
+          *c.equals != "beyond_data") {
+        throw CardError(path(i, j, "equals"), "must be steady, oscillatory, none or beyond_data");
       }
     }
   }

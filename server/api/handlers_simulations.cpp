@@ -10,6 +10,7 @@
 #include "server/json/json_text.hpp"
 #include "server/simulations/card_json.hpp"
 #include "server/simulations/history_codec.hpp"
+#include "server/simulations/metrics_json.hpp"
 #include "server/simulations/simulation_request.hpp"
 #include "server/simulations/simulation_service.hpp"
 #include "server/store/require.hpp"
@@ -83,14 +84,19 @@ Response show_simulation(Services& s, const RouteContext& ctx) {
   });
 }
 
-// The completed simulation's rows; 409 while it is not.
+// A completed or cancelled simulation has a history (the cancelled one's up to the cancel).
+bool has_history(store::SimulationState s) {
+  return s == store::SimulationState::completed || s == store::SimulationState::cancelled;
+}
+
+// The simulation's rows; 409 while it has none.
 std::vector<simulations::HistoryRow> completed_rows(Services& s, Id id, store::SimulationRecord& rec) {
   std::vector<std::uint8_t> bytes;
   s.store.read([&](store::Connection& c) {
     rec = store::require(store::find_simulation(c, id), "simulation", id);
-    if (rec.state == store::SimulationState::completed) bytes = store::simulation_history(c, id);
+    if (has_history(rec.state)) bytes = store::simulation_history(c, id);
   });
-  if (rec.state != store::SimulationState::completed) {
+  if (!has_history(rec.state)) {
     const auto state = store::name(rec.state);
     throw conflict("simulation " + std::to_string(id) + " is " + std::string(state) + ", not completed",
                    {{"state", state}});
@@ -103,7 +109,10 @@ Response history(Services& s, const RouteContext& ctx) {
   const std::string format(ctx.query("format").value_or("json"));
   if (format != "json" && format != "csv") throw json::FieldError("format", "must be json or csv");
   store::SimulationRecord rec;
-  auto writer = std::make_shared<simulations::HistoryWriter>(completed_rows(s, id, rec), format == "csv");
+  auto rows = completed_rows(s, id, rec);
+  auto tables = rec.metrics_json ? simulations::envelope_tables(boost::json::parse(*rec.metrics_json))
+                                 : std::vector<std::string>{};
+  auto writer = std::make_shared<simulations::HistoryWriter>(std::move(rows), format == "csv", std::move(tables));
   Response r;
   r.stream = [writer](std::string& out) { return writer->next(out); };
   if (format == "csv") {
@@ -131,6 +140,22 @@ Response card(Services& s, const RouteContext& ctx) {
   return json_response(200, out);
 }
 
+Response cancel(Services& s, const RouteContext& ctx) {
+  const Id id = ctx.id("id");
+  auto& sims = service(s);
+  const auto before = s.store.read(
+      [&](store::Connection& c) { return store::require(store::find_simulation(c, id), "simulation", id); });
+  if (sims.cancel(id) == simulations::SimulationService::CancelOutcome::not_active) {
+    const auto state = store::name(before.state);
+    throw conflict("simulation " + std::to_string(id) + " is " + std::string(state) +
+                       ": only a queued or running one can be cancelled",
+                   {{"state", state}});
+  }
+  return s.store.read([&](store::Connection& c) {
+    return json_response(200, to_json(store::require(store::find_simulation(c, id), "simulation", id), false));
+  });
+}
+
 }  // namespace
 
 void add_simulation_routes(std::vector<Route>& routes) {
@@ -143,6 +168,8 @@ void add_simulation_routes(std::vector<Route>& routes) {
       {Method::get, "/api/v1/simulations/{id}", any, 0, "A simulation: state, request, metrics", show_simulation});
   routes.push_back({Method::get, "/api/v1/simulations/{id}/history", any, 0,
                     "A completed simulation's time history (?format=json|csv)", history});
+  routes.push_back({Method::post, "/api/v1/simulations/{id}/cancel", eng, 0,
+                    "Cancel a queued or running simulation (its history up to the cancel is kept)", cancel});
   routes.push_back({Method::post, "/api/v1/simulations/{id}/card", any, default_body_limit,
                     "Evaluate a spin test card against a completed simulation", card});
 }

@@ -1,8 +1,13 @@
 #include "server/simulations/history_codec.hpp"
 
+#include <boost/json/serialize.hpp>
+#include <boost/json/string.hpp>
+
+#include <algorithm>
 #include <bit>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <stdexcept>
 
 #include "analysis/text/number_text.hpp"
@@ -14,10 +19,28 @@ namespace rotary::simulations {
 static_assert(std::endian::native == std::endian::little, "history blobs are little-endian doubles");
 
 HistoryRow row_of(const analysis::TimeHistoryRow& r) {
-  return {r.t_s,        r.north_m,         r.east_m,          r.altitude_m,      r.velocity_m_s,
-          r.alpha_deg,  r.beta_deg,        r.phi_deg,         r.theta_deg,       r.psi_deg,
-          r.p_rad_s,    r.q_rad_s,         r.r_rad_s,         r.omega_rad_s,     r.omega_filtered_rad_s,
-          r.omega_b_2v, r.controls.de_deg, r.controls.da_deg, r.controls.dr_deg, r.load_factor};
+  return {r.t_s,
+          r.north_m,
+          r.east_m,
+          r.altitude_m,
+          r.velocity_m_s,
+          r.alpha_deg,
+          r.beta_deg,
+          r.phi_deg,
+          r.theta_deg,
+          r.psi_deg,
+          r.p_rad_s,
+          r.q_rad_s,
+          r.r_rad_s,
+          r.omega_rad_s,
+          r.omega_filtered_rad_s,
+          r.omega_b_2v,
+          r.controls.de_deg,
+          r.controls.da_deg,
+          r.controls.dr_deg,
+          r.load_factor,
+          r.outside_tables != 0 ? 1.0 : 0.0,
+          static_cast<double>(r.outside_tables)};
 }
 
 std::vector<HistoryRow> rows_of(const analysis::TimeHistory& h) {
@@ -34,12 +57,23 @@ std::vector<std::uint8_t> pack_history(const std::vector<HistoryRow>& rows) {
 }
 
 std::vector<HistoryRow> unpack_history(std::span<const std::uint8_t> bytes, std::int64_t rows) {
-  if (rows < 0 || bytes.size() != static_cast<std::size_t>(rows) * sizeof(HistoryRow)) {
+  const auto n = static_cast<std::size_t>(std::max<std::int64_t>(rows, 0));
+  const std::size_t legacy_row_bytes = legacy_history_width * sizeof(double);
+  const bool current = bytes.size() == n * sizeof(HistoryRow);
+  if (rows < 0 || (!current && bytes.size() != n * legacy_row_bytes)) {
     throw std::invalid_argument("a stored history of " + std::to_string(bytes.size()) + " bytes is not " +
                                 std::to_string(rows) + " rows");
   }
-  std::vector<HistoryRow> out(static_cast<std::size_t>(rows));
-  if (!out.empty()) std::memcpy(out.data(), bytes.data(), bytes.size());
+  std::vector<HistoryRow> out(n);
+  if (current) {
+    if (!out.empty()) std::memcpy(out.data(), bytes.data(), bytes.size());
+    return out;
+  }
+  // Stored before the envelope was tracked: whether it left its data is unknown.
+  for (std::size_t i = 0; i < n; ++i) {
+    out[i].fill(std::numeric_limits<double>::quiet_NaN());
+    std::memcpy(out[i].data(), bytes.data() + i * legacy_row_bytes, legacy_row_bytes);
+  }
   return out;
 }
 
@@ -55,9 +89,45 @@ void append_value(std::string& out, double v, const char* missing) {
   }
 }
 
+constexpr std::size_t outside_tables_column = history_columns.size() - 1;
+
+// RFC 4180: a field with a comma, quote or line break is quoted, quotes doubled.
+void append_csv_field(std::string& out, const std::string& text) {
+  if (text.find_first_of(",\"\r\n") == std::string::npos) {
+    out += text;
+    return;
+  }
+  out += '"';
+  for (const char ch : text) {
+    if (ch == '"') out += '"';
+    out += ch;
+  }
+  out += '"';
+}
+
 }  // namespace
 
-HistoryWriter::HistoryWriter(std::vector<HistoryRow> rows, bool csv) : rows_(std::move(rows)), csv_(csv) {}
+HistoryWriter::HistoryWriter(std::vector<HistoryRow> rows, bool csv, std::vector<std::string> tables)
+    : rows_(std::move(rows)), csv_(csv), tables_(std::move(tables)) {}
+
+void HistoryWriter::append_tables(std::string& out, double mask) const {
+  if (!std::isfinite(mask)) {
+    out += csv_ ? "" : "null";
+    return;
+  }
+  const auto bits = static_cast<std::uint32_t>(mask);
+  std::string names;
+  for (std::size_t i = 0; i < tables_.size() && i < 32; ++i) {
+    if ((bits & (1U << i)) == 0) continue;
+    if (!names.empty()) names += ';';
+    names += tables_[i];
+  }
+  if (csv_) {
+    append_csv_field(out, names);
+  } else {
+    out += boost::json::serialize(boost::json::string(names));
+  }
+}
 
 bool HistoryWriter::next(std::string& out) {
   if (!begun_) {
@@ -77,7 +147,11 @@ bool HistoryWriter::next(std::string& out) {
     if (!csv_) out += next_row_ > 0 ? ",[" : "[";
     for (std::size_t k = 0; k < r.size(); ++k) {
       if (k > 0) out += ',';
-      append_value(out, r[k], csv_ ? "" : "null");
+      if (k == outside_tables_column) {
+        append_tables(out, r[k]);
+      } else {
+        append_value(out, r[k], csv_ ? "" : "null");
+      }
     }
     out += csv_ ? "\n" : "]";
   }
@@ -109,6 +183,12 @@ analysis::SpinTrace spin_trace_of(const std::vector<HistoryRow>& rows) {
   take(tr.p_rad_s, "p_rad_s");
   take(tr.q_rad_s, "q_rad_s");
   take(tr.r_rad_s, "r_rad_s");
+  // Unknown (a legacy history) counts as inside: nothing is claimed either way.
+  const std::size_t outside = col("outside_data");
+  if (std::any_of(rows.begin(), rows.end(), [&](const HistoryRow& r) { return r[outside] == 1.0; })) {
+    tr.outside_data.reserve(rows.size());
+    for (const auto& r : rows) tr.outside_data.push_back(r[outside] == 1.0 ? 1 : 0);
+  }
   return tr;
 }
 

@@ -1,5 +1,9 @@
 #include "server/simulations/metrics_json.hpp"
 
+#include <boost/json/array.hpp>
+
+#include <cmath>
+
 #include "server/json/json_text.hpp"
 
 namespace rotary::simulations {
@@ -22,6 +26,8 @@ boost::json::object to_json(const analysis::PhaseMetrics& p) {
           {"height_loss_m", p.height_loss_m},
           {"height_loss_per_turn_m", json::or_null(p.height_loss_per_turn_m)},
           {"turn_rate_deg_s", p.mean_turn_rate_deg_s},
+          {"outside_s", p.outside_s},
+          {"beyond_data", p.beyond_data},
           {"alpha_deg", to_json(p.alpha_deg)},
           {"beta_deg", to_json(p.beta_deg)},
           {"theta_deg", to_json(p.theta_deg)},
@@ -29,7 +35,55 @@ boost::json::object to_json(const analysis::PhaseMetrics& p) {
           {"velocity_m_s", to_json(p.velocity_m_s)}};
 }
 
+boost::json::value finite_or_null(double v) {
+  return std::isfinite(v) ? boost::json::value(v) : boost::json::value(nullptr);
+}
+
+boost::json::object to_json(const analysis::EnvelopeExcursion& x) {
+  return {{"table", x.table},
+          {"variable", x.variable},
+          {"range", boost::json::array{x.lo, x.hi}},
+          {"first_exit_s", x.first_exit_s},
+          {"outside_s", x.outside_s},
+          {"worst", finite_or_null(x.worst)}};
+}
+
+boost::json::object to_json(const analysis::EnvelopeSummary& e) {
+  boost::json::array tables;
+  for (const auto& t : e.tables) tables.emplace_back(t);
+  boost::json::array excursions;
+  for (const auto& x : e.excursions) excursions.push_back(to_json(x));
+  return {{"tables", std::move(tables)},
+          {"outside_s", e.outside_s},
+          {"first_exit_s", json::or_null(e.first_exit_s)},
+          {"excursions", std::move(excursions)}};
+}
+
 }  // namespace
+
+void add_integration(boost::json::object& metrics, const analysis::TimeHistory& h) {
+  metrics["steps"] = h.steps;
+  metrics["diverged_at_s"] = json::or_null(h.diverged_at_s);
+  metrics["stopped"] = analysis::stop_reason_name(h.stopped);
+  if (h.stopped_outside) {
+    metrics["stopped_outside"] = {{"table", h.stopped_outside->table},
+                                  {"variable", h.stopped_outside->variable},
+                                  {"value", finite_or_null(h.stopped_outside->worst)}};
+  } else {
+    metrics["stopped_outside"] = nullptr;
+  }
+  metrics["envelope"] = to_json(h.envelope);
+}
+
+std::vector<std::string> envelope_tables(const boost::json::value& metrics) {
+  std::vector<std::string> out;
+  const auto* o = metrics.if_object();
+  const auto* e = o != nullptr ? o->if_contains("envelope") : nullptr;
+  const auto* t = e != nullptr && e->is_object() ? e->as_object().if_contains("tables") : nullptr;
+  if (t == nullptr || !t->is_array()) return out;
+  for (const auto& name : t->as_array()) out.emplace_back(name.is_string() ? name.as_string().c_str() : "?");
+  return out;
+}
 
 boost::json::object to_json(const analysis::SpinMetrics& m) {
   boost::json::array phases;
@@ -39,7 +93,8 @@ boost::json::object to_json(const analysis::SpinMetrics& m) {
           {"recovered_at_s", json::or_null(m.recovered_at_s)},
           {"turns_to_recover", json::or_null(m.turns_to_recover)},
           {"height_to_recover_m", json::or_null(m.height_to_recover_m)},
-          {"seconds_to_recover", json::or_null(m.seconds_to_recover)}};
+          {"seconds_to_recover", json::or_null(m.seconds_to_recover)},
+          {"outside_s", m.outside_s}};
 }
 
 }  // namespace rotary::simulations

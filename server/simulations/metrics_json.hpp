@@ -2,10 +2,25 @@
 // Spin metrics as JSON (kept with a simulation, and answered by the API).
 #include <boost/json/object.hpp>
 
+#include <string>
+#include <vector>
+
+#include "analysis/simulation/sixdof.hpp"
 #include "analysis/simulation/spin_metrics.hpp"
 
 namespace rotary::simulations {
 
 boost::json::object to_json(const analysis::SpinMetrics& m);
+
+// What the integration adds to the metrics: "steps", "diverged_at_s", "stopped"
+// (duration, diverged, outside_data, ground or cancelled), "stopped_outside"
+// ({table, variable, value} for a stop at the data's edge, else null) and
+// "envelope": {tables, outside_s, first_exit_s, excursions: [{table, variable,
+// range: [lo, hi], first_exit_s, outside_s, worst}]}.
+void add_integration(boost::json::object& metrics, const analysis::TimeHistory& h);
+
+// The envelope's table names in the order of a history row's outside_tables bits;
+// empty for metrics stored before they were tracked.
+std::vector<std::string> envelope_tables(const boost::json::value& metrics);
 
 }  // namespace rotary::simulations

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "analysis/simulation/glide_trim.hpp"
+#include "analysis/text/number_text.hpp"
 #include "server/json/analysis_json.hpp"
 #include "server/json/field_reader.hpp"
 #include "server/runs/prediction_service.hpp"
@@ -130,6 +131,20 @@ analysis::InitialState initial_state(json::FieldReader& i) {
   return s;
 }
 
+// What ends the run besides its duration: the data's edge (when asked) and the ground.
+void stop_options(json::FieldReader& r, analysis::SimulationInputs& in) {
+  const std::string outside = r.optional_string("outside_data").value_or("continue");
+  if (outside != "continue" && outside != "stop") throw json::FieldError("outside_data", "must be continue or stop");
+  in.outside_data = outside == "stop" ? analysis::OutsideData::stop : analysis::OutsideData::continue_flagged;
+  const double ground = bounded(r, "ground_altitude_m", 0.0, -1000, 20000, "an altitude from -1000 to 20000 m");
+  if (in.initial.altitude_m < ground) {
+    throw json::FieldError("ground_altitude_m", "is above the start (" +
+                                                    analysis::format_shortest(in.initial.altitude_m) +
+                                                    " m): the simulation would begin underground");
+  }
+  in.ground_altitude_m = ground;
+}
+
 }  // namespace
 
 PreparedSimulation prepare_simulation(store::Connection& c, const boost::json::value& body) {
@@ -182,6 +197,7 @@ PreparedSimulation prepare_simulation(store::Connection& c, const boost::json::v
   }
   i.finish();
   in.controls = controls_of(r, held);
+  stop_options(r, in);
   r.finish();
   return out;
 }

@@ -37,6 +37,10 @@ void SimulationService::stop() {
   {
     std::lock_guard lock(mutex_);
     stopping_ = true;
+    for (auto& [id, r] : running_) {
+      r->by_shutdown = true;
+      r->cancel = true;
+    }
   }
   cv_.notify_all();
   for (auto& w : workers_) {
@@ -97,23 +101,50 @@ std::size_t SimulationService::recover() {
   return queued;
 }
 
+SimulationService::CancelOutcome SimulationService::cancel(store::Id id, std::chrono::milliseconds wait) {
+  std::unique_lock lock(mutex_);
+  const auto queued = std::find_if(queue_.begin(), queue_.end(), [&](const Job& j) { return j.id == id; });
+  if (queued != queue_.end()) {
+    queue_.erase(queued);
+    lock.unlock();
+    store_.write([&](store::Connection& c) { store::cancel_queued_simulation(c, id); });
+    publish(id, store::SimulationState::cancelled);
+    return CancelOutcome::cancelled;
+  }
+  const auto running = running_.find(id);
+  if (running == running_.end()) return CancelOutcome::not_active;
+  running->second->cancel = true;
+  finished_cv_.wait_for(lock, wait, [&] { return !running_.contains(id); });
+  return CancelOutcome::cancelled;
+}
+
 void SimulationService::run(store::Id id, const PreparedSimulation& sim) {
+  auto running = std::make_shared<Running>();
+  {
+    std::lock_guard lock(mutex_);
+    running_[id] = running;
+  }
+  execute(id, sim, running);
+}
+
+void SimulationService::execute(store::Id id, const PreparedSimulation& sim, const std::shared_ptr<Running>& running) {
   try {
     store_.write([&](store::Connection& c) { store::mark_simulation_running(c, id); });
     publish(id, store::SimulationState::running);
-    const auto history = analysis::simulate(sim.inputs);
-    const auto rows = rows_of(history);
-    // Too short a history to measure (it diverged at once) is no spin, said the same way.
-    boost::json::object metrics =
-        to_json(rows.size() >= 2 ? metrics_of(rows, sim.recovery_at_s) : analysis::SpinMetrics{});
-    metrics["steps"] = history.steps;
-    metrics["diverged_at_s"] = json::or_null(history.diverged_at_s);
-    const std::string text = json::to_json_text(metrics);
-    const auto packed = pack_history(rows);
-    store_.write([&](store::Connection& c) {
-      store::finish_simulation(c, id, text, static_cast<std::int64_t>(rows.size()), packed);
-    });
-    publish(id, store::SimulationState::completed, {{"kind", metrics.at("kind")}, {"rows", rows.size()}});
+    analysis::SimulationInputs inputs = sim.inputs;
+    inputs.cancel = &running->cancel;
+    const auto history = analysis::simulate(inputs);
+    bool by_shutdown = false;
+    {
+      std::lock_guard lock(mutex_);
+      by_shutdown = running->by_shutdown;
+    }
+    if (history.stopped == analysis::StopReason::cancelled && by_shutdown) {
+      store_.write([&](store::Connection& c) { store::requeue_simulation(c, id); });
+      publish(id, store::SimulationState::queued, {{"reason", "shutdown"}});
+    } else {
+      store_history(id, sim, history);
+    }
   } catch (const std::exception& e) {
     log_->warn("simulation {} failed: {}", id, e.what());
     try {
@@ -123,19 +154,52 @@ void SimulationService::run(store::Id id, const PreparedSimulation& sim) {
     }
     publish(id, store::SimulationState::failed, {{"error", e.what()}});
   }
+  finished(id);
+}
+
+void SimulationService::store_history(store::Id id, const PreparedSimulation& sim,
+                                      const analysis::TimeHistory& history) {
+  const auto rows = rows_of(history);
+  // Too short a history to measure (it diverged at once) is no spin, said the same way.
+  boost::json::object metrics =
+      to_json(rows.size() >= 2 ? metrics_of(rows, sim.recovery_at_s) : analysis::SpinMetrics{});
+  add_integration(metrics, history);
+  const std::string text = json::to_json_text(metrics);
+  const auto packed = pack_history(rows);
+  const auto state = history.stopped == analysis::StopReason::cancelled ? store::SimulationState::cancelled
+                                                                        : store::SimulationState::completed;
+  store_.write([&](store::Connection& c) {
+    store::finish_simulation(c, id, state, text, static_cast<std::int64_t>(rows.size()), packed);
+  });
+  publish(id, state,
+          {{"kind", metrics.at("kind")},
+           {"rows", rows.size()},
+           {"stopped", metrics.at("stopped")},
+           {"outside_s", metrics.at("envelope").at("outside_s")}});
+}
+
+void SimulationService::finished(store::Id id) {
+  {
+    std::lock_guard lock(mutex_);
+    running_.erase(id);
+  }
+  finished_cv_.notify_all();
 }
 
 void SimulationService::worker_loop() {
   for (;;) {
     Job job;
+    auto running = std::make_shared<Running>();
     {
       std::unique_lock lock(mutex_);
       cv_.wait(lock, [&] { return stopping_ || !queue_.empty(); });
       if (stopping_) return;
       job = std::move(queue_.front());
       queue_.pop_front();
+      // Registered as it leaves the queue, so that a cancel always finds it.
+      running_[job.id] = running;
     }
-    run(job.id, job.sim);
+    execute(job.id, job.sim, running);
   }
 }
 

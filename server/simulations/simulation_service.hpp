@@ -6,10 +6,13 @@
 
 #include <boost/json/object.hpp>
 
+#include <atomic>
+#include <chrono>
 #include <condition_variable>
 #include <cstdint>
 #include <deque>
 #include <functional>
+#include <map>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -51,9 +54,16 @@ class SimulationService {
   ~SimulationService();
 
   void start();
-  // Lets the running simulations finish; those still waiting stay queued in the
-  // store and are taken up again by recover() at the next start.
+  // Interrupts the running simulations (within a step) and puts them back in the
+  // queue, where those still waiting stay: recover() takes them all up again at the
+  // next start, from their beginning. Shutdown does not wait out a 600 s run.
   void stop();
+
+  enum class CancelOutcome { cancelled, not_active };
+  // A queued simulation is taken out of the queue; a running one is stopped within
+  // a step and stored as cancelled with its history up to there (this waits up to
+  // `wait` for it). not_active: it is not queued or running here.
+  CancelOutcome cancel(store::Id id, std::chrono::milliseconds wait = std::chrono::milliseconds(2000));
 
   // Stores the request and queues it. Throws QueueFull when max_waiting wait already.
   store::Id submit(PreparedSimulation sim, const std::string& request_json, std::optional<store::Id> token_id);
@@ -70,7 +80,15 @@ class SimulationService {
     store::Id id = 0;
     PreparedSimulation sim;
   };
+  // A simulation being integrated: its cancel flag, and whether shutdown set it.
+  struct Running {
+    std::atomic<bool> cancel{false};
+    bool by_shutdown = false;  // under mutex_
+  };
   void worker_loop();
+  void execute(store::Id id, const PreparedSimulation& sim, const std::shared_ptr<Running>& running);
+  void store_history(store::Id id, const PreparedSimulation& sim, const analysis::TimeHistory& history);
+  void finished(store::Id id);
   void publish(store::Id id, store::SimulationState state, const boost::json::object& extra = {});
 
   store::Store& store_;
@@ -80,6 +98,8 @@ class SimulationService {
   mutable std::mutex mutex_;
   std::condition_variable cv_;
   std::deque<Job> queue_;
+  std::map<store::Id, std::shared_ptr<Running>> running_;
+  std::condition_variable finished_cv_;  // a simulation left running_
   bool stopping_ = false;
   std::vector<std::thread> workers_;
 };

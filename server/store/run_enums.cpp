@@ -18,10 +18,11 @@ constexpr EnumNames<RunSource, 2> run_sources{
     {{{RunSource::simulated, "simulated"}, {RunSource::external, "external"}}}};
 constexpr EnumNames<RunPointKind, 3> run_point_kinds{
     {{{RunPointKind::zero, "zero"}, {RunPointKind::wind_on, "wind_on"}, {RunPointKind::tare, "tare"}}}};
-constexpr EnumNames<SimulationState, 4> simulation_states{{{{SimulationState::queued, "queued"},
+constexpr EnumNames<SimulationState, 5> simulation_states{{{{SimulationState::queued, "queued"},
                                                             {SimulationState::running, "running"},
                                                             {SimulationState::completed, "completed"},
-                                                            {SimulationState::failed, "failed"}}}};
+                                                            {SimulationState::failed, "failed"},
+                                                            {SimulationState::cancelled, "cancelled"}}}};
 
 }  // namespace
 

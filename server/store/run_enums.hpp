@@ -11,7 +11,7 @@ enum class RunState { queued, running, completed, aborted, interrupted, failed }
 enum class RunKind { wind_on, tare };
 enum class RunSource { simulated, external };  // rotaryd's own rig, or a rig over TCP
 enum class RunPointKind { zero, wind_on, tare };
-enum class SimulationState { queued, running, completed, failed };
+enum class SimulationState { queued, running, completed, failed, cancelled };
 
 std::string_view name(RunState s);
 std::string_view name(RunKind k);

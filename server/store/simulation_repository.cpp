@@ -61,15 +61,30 @@ void mark_simulation_running(Connection& c, Id id) {
       .run();
 }
 
-void finish_simulation(Connection& c, Id id, const std::string& metrics_json, std::int64_t rows,
+void finish_simulation(Connection& c, Id id, SimulationState state, const std::string& metrics_json, std::int64_t rows,
                        std::span<const std::uint8_t> history) {
   c.cached(
-       "UPDATE simulation SET state = 'completed', metrics_json = ?, history_rows = ?, history = ?, error = NULL, "
+       "UPDATE simulation SET state = ?, metrics_json = ?, history_rows = ?, history = ?, error = NULL, "
        "finished_at = strftime('%Y-%m-%dT%H:%M:%fZ', 'now') WHERE id = ?")
-      .bind(1, metrics_json)
-      .bind(2, rows)
-      .bind_blob(3, history.data(), history.size())
-      .bind(4, id)
+      .bind(1, name(state))
+      .bind(2, metrics_json)
+      .bind(3, rows)
+      .bind_blob(4, history.data(), history.size())
+      .bind(5, id)
+      .run();
+}
+
+void cancel_queued_simulation(Connection& c, Id id) {
+  c.cached(
+       "UPDATE simulation SET state = 'cancelled', finished_at = strftime('%Y-%m-%dT%H:%M:%fZ', 'now') "
+       "WHERE id = ? AND state = 'queued'")
+      .bind_all(id)
+      .run();
+}
+
+void requeue_simulation(Connection& c, Id id) {
+  c.cached("UPDATE simulation SET state = 'queued', started_at = NULL WHERE id = ? AND state = 'running'")
+      .bind_all(id)
       .run();
 }
 

@@ -32,8 +32,13 @@ std::optional<SimulationRecord> find_simulation(Connection& c, Id id);
 std::vector<SimulationRecord> list_simulations(Connection& c, std::int64_t limit);
 std::vector<SimulationRecord> simulations_in_state(Connection& c, SimulationState state);
 void mark_simulation_running(Connection& c, Id id);
-void finish_simulation(Connection& c, Id id, const std::string& metrics_json, std::int64_t rows,
+// `state`: completed, or cancelled for a run stopped by a cancel (its history up to there).
+void finish_simulation(Connection& c, Id id, SimulationState state, const std::string& metrics_json, std::int64_t rows,
                        std::span<const std::uint8_t> history);
+// A queued simulation cancelled before it ran: no metrics, no history.
+void cancel_queued_simulation(Connection& c, Id id);
+// A running simulation interrupted by shutdown: queued again, to run from its start.
+void requeue_simulation(Connection& c, Id id);
 void fail_simulation(Connection& c, Id id, const std::string& error);
 // The packed history; empty when there is none.
 std::vector<std::uint8_t> simulation_history(Connection& c, Id id);

@@ -47,13 +47,14 @@ Commands:
   simulate --aircraft ID (--mode DATASET [--direction right|left] | --trim V_M_S) [--altitude M]
            [--controls t:de:da:dr,...] [--recovery-at S] [--duration S] [--mass-case ID] [--stepper rk4|dopri5]
            [--aero-datasets ID,ID,... | --aero-configuration ID] [--oscillation-tables ID,ID,ID]
-           [--wait] | simulate --file REQUEST.json [--wait]
+           [--outside-data continue|stop] [--ground M] [--wait] | simulate --file REQUEST.json [--wait]
                                           a 6-DOF simulation (on a predicted spin, or from a glide trim) on
                                           GTM's database, or on stored datasets (one per control setting)
                                           plus imported forced-oscillation tables; --wait prints its metrics
+                                          and where it left the aerodynamic data
   oscillation import --aircraft ID [--name N] TABLE.csv | list --aircraft ID
                                           forced-oscillation tables (alpha_deg, p_hat|q_hat|r_hat, dC...)
-  simulations [list] | show ID | history ID [--format csv|json] [-o FILE] | card ID CARD.json
+  simulations [list] | show ID | cancel ID | history ID [--format csv|json] [-o FILE] | card ID CARD.json
                                           metrics, time history, a spin test card's checks (exit 1 if any fails)
   rigs [list] | show | calibrate RIG FILE  balance calibrations ({"interactions": 6×6, "second_order": 6×6})
   get PATH                                any GET; the body as the server sent it

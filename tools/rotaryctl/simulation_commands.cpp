@@ -82,6 +82,8 @@ json::object request_from_flags(Args& a) {
   if (auto v = a.take_flag("--recovery-at")) body["recovery_at_s"] = std::stod(*v);
   if (auto v = a.take_flag("--duration")) body["duration_s"] = std::stod(*v);
   if (auto v = a.take_flag("--stepper")) body["stepper"] = *v;
+  if (auto v = a.take_flag("--outside-data")) body["outside_data"] = *v;
+  if (auto v = a.take_flag("--ground")) body["ground_altitude_m"] = std::stod(*v);
   const auto datasets = a.take_flag("--aero-datasets");
   const auto configuration = a.take_flag("--aero-configuration");
   const auto oscillation = a.take_flag("--oscillation-tables");
@@ -100,6 +102,29 @@ json::object request_from_flags(Args& a) {
   return body;
 }
 
+// "stopped: ground at 41.2 s; outside the data 13.1 s from 10.7 s: static alpha_deg
+// [-5, 85] to 175 for 12.9 s, …" — or that it stayed inside.
+std::string envelope_line(const json::value& m) {
+  const auto* e = m.as_object().if_contains("envelope");
+  if (e == nullptr || !e->is_object()) return "  (no envelope recorded)";
+  std::string line = "  stopped: " + (m.at("stopped").is_string() ? std::string(m.at("stopped").as_string()) : "-");
+  if (const auto& so = m.at("stopped_outside"); so.is_object()) {
+    line += " (" + std::string(so.at("table").as_string()) + " " + std::string(so.at("variable").as_string()) + " " +
+            opt(so.at("value"), 4) + ")";
+  }
+  if (e->at("first_exit_s").is_null()) return line + "; inside the aerodynamic data throughout";
+  line += "; outside the data " + num(e->at("outside_s"), 3) + " s from " + num(e->at("first_exit_s"), 3) + " s:";
+  bool first = true;
+  for (const auto& x : e->at("excursions").as_array()) {
+    const auto& range = x.at("range").as_array();
+    line += std::string(first ? " " : ", ") + std::string(x.at("table").as_string()) + " " +
+            std::string(x.at("variable").as_string()) + " [" + num(range[0], 4) + ", " + num(range[1], 4) + "] to " +
+            opt(x.at("worst"), 4) + " for " + num(x.at("outside_s"), 3) + " s";
+    first = false;
+  }
+  return line;
+}
+
 void print_metrics(const json::value& sim) {
   const auto& m = sim.at("metrics");
   std::cout << "simulation " << num(sim.at("id")) << ": " << std::string(sim.at("state").as_string());
@@ -108,8 +133,8 @@ void print_metrics(const json::value& sim) {
     return;
   }
   std::cout << ", spin " << std::string(m.at("kind").as_string()) << "\n";
-  std::vector<std::vector<std::string>> rows{
-      {"  PHASE", "FROM_S", "TO_S", "TURNS", "S/TURN", "M/TURN", "ALPHA_DEG", "THETA_DEG", "PHI_AMPL", "V_M_S"}};
+  std::vector<std::vector<std::string>> rows{{"  PHASE", "FROM_S", "TO_S", "TURNS", "S/TURN", "M/TURN", "ALPHA_DEG",
+                                              "THETA_DEG", "PHI_AMPL", "V_M_S", "OUT_S"}};
   for (const auto& p : m.at("phases").as_array()) {
     const auto range = [&](const char* k) {
       const auto& o = p.at(k);
@@ -118,9 +143,13 @@ void print_metrics(const json::value& sim) {
     rows.push_back({"  " + std::string(p.at("name").as_string()), num(p.at("start_s"), 3), num(p.at("end_s"), 3),
                     num(p.at("turns"), 3), opt(p.at("seconds_per_turn"), 3), opt(p.at("height_loss_per_turn_m"), 3),
                     range("alpha_deg"), range("theta_deg"), num(p.at("phi_deg").at("amplitude"), 3),
-                    range("velocity_m_s")});
+                    range("velocity_m_s"),
+                    p.as_object().contains("outside_s")
+                        ? num(p.at("outside_s"), 3) + (p.at("beyond_data").as_bool() ? " beyond" : "")
+                        : "-"});
   }
   print_table(rows);
+  std::cout << envelope_line(m) << "\n";
   if (!m.at("turns_to_recover").is_null()) {
     std::cout << "  recovered at " << num(m.at("recovered_at_s"), 3) << " s: " << num(m.at("turns_to_recover"), 3)
               << " turns, " << num(m.at("height_to_recover_m"), 3) << " m, " << num(m.at("seconds_to_recover"), 3)
@@ -132,7 +161,7 @@ json::value wait_for(Session& s, const std::string& id) {
   for (;;) {
     auto v = s.call("GET", "/api/v1/simulations/" + id);
     const auto state = v.at("state").as_string();
-    if (state == "completed" || state == "failed") return v;
+    if (state == "completed" || state == "failed" || state == "cancelled") return v;
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
   }
 }
@@ -255,6 +284,14 @@ int simulations_cmd(const GlobalOptions& options, Args& a, const std::string& su
     }
     return 0;
   }
+  if (sub == "cancel") {
+    a.finish();
+    const auto v = s.call("POST", "/api/v1/simulations/" + id + "/cancel");
+    if (s.options().json) return print_json(v), 0;
+    std::cout << "simulation " << id << ": " << std::string(v.at("state").as_string()) << ", " << num(v.at("rows"))
+              << " rows kept\n";
+    return 0;
+  }
   if (sub == "card") {
     const std::string card = a.take_positional("test card JSON file");
     a.finish();
@@ -263,8 +300,9 @@ int simulations_cmd(const GlobalOptions& options, Args& a, const std::string& su
     print_card(v);
     return v.at("passed").as_bool() ? 0 : exit_api;
   }
-  throw CliError(exit_usage,
-                 "simulations list | show ID | history ID [--format csv|json] [-o FILE] | card ID CARD.json");
+  throw CliError(
+      exit_usage,
+      "simulations list | show ID | cancel ID | history ID [--format csv|json] [-o FILE] | card ID CARD.json");
 }
 
 }  // namespace rotary::ctl

@@ -177,3 +177,48 @@ TEST(SpinMetrics, ADipOfAnOscillatingSpinIsNotARecovery) {
   EXPECT_GT(*m.recovered_at_s, 24.5);
   EXPECT_LT(*m.recovered_at_s, 26.0);
 }
+
+TEST(SpinMetrics, ARecoveryIsClaimedOnlyInsideTheData) {
+  // The recovery of RecoveryTurnsAndHeightUntilTheTurnRateIsGone (below 5°/s at
+  // 25.67 s), but outside the data from 24 s to 27.5 s: the rate is down by then,
+  // so the recovery is where the motion is back inside and stays so for the hold.
+  const double w = pi / 2;
+  SpinMetricsInputs in;
+  in.trace = make_trace({[w](double t) { return t < 20.0 ? w : w * std::max(0.0, 1.0 - (t - 20.0) / 6.0); }}, 40.0);
+  for (const double t : in.trace.t_s) in.trace.outside_data.push_back(t >= 24.0 && t < 27.5 ? 1 : 0);
+  in.recovery_start_s = 20.0;
+  const auto m = spin_metrics(in);
+  ASSERT_TRUE(m.recovered_at_s);
+  EXPECT_NEAR(*m.recovered_at_s, 27.5, 0.011);
+  const auto* r = m.phase("recovery");
+  ASSERT_NE(r, nullptr);
+  EXPECT_NEAR(r->outside_s, 3.5, 0.011);
+  EXPECT_FALSE(r->beyond_data);  // 3.5 of 7.5 s
+
+  // Outside from 24 s to the end: never claimed.
+  for (std::size_t i = 0; i < in.trace.t_s.size(); ++i) in.trace.outside_data[i] = in.trace.t_s[i] >= 24.0 ? 1 : 0;
+  const auto never = spin_metrics(in);
+  EXPECT_FALSE(never.recovered_at_s);
+  EXPECT_NEAR(never.outside_s, 16.0, 0.011);
+}
+
+TEST(SpinMetrics, ADevelopedSpinMostlyOutsideItsDataIsBeyondData) {
+  const double w = 2 * pi / 4.0;
+  SpinMetricsInputs in;
+  in.trace = make_trace({[w](double) { return w; }}, 40.0);
+  // 25 of the developed 40 s outside: more than half.
+  for (const double t : in.trace.t_s) in.trace.outside_data.push_back(t >= 15.0 ? 1 : 0);
+  const auto m = spin_metrics(in);
+  EXPECT_EQ(m.kind, SpinKind::beyond_data);
+  const auto* d = m.phase("developed");
+  ASSERT_NE(d, nullptr);
+  EXPECT_TRUE(d->beyond_data);
+  EXPECT_NEAR(d->outside_s, 25.0, 0.011);
+  EXPECT_EQ(spin_kind_name(m.kind), "beyond_data");
+
+  // 15 of 40 s: still a steady spin, its time outside said.
+  for (std::size_t i = 0; i < in.trace.t_s.size(); ++i) in.trace.outside_data[i] = in.trace.t_s[i] >= 25.0 ? 1 : 0;
+  const auto steady = spin_metrics(in);
+  EXPECT_EQ(steady.kind, SpinKind::steady);
+  EXPECT_NEAR(steady.phase("developed")->outside_s, 15.0, 0.011);
+}

@@ -102,3 +102,20 @@ TEST(SpinTestCard, ACardThatCannotBeEvaluatedNamesItsField) {
   card.items[1] = item("spin", {{"seconds_per_turn", 1.0, 2.0, std::nullopt}});  // a phase quantity
   EXPECT_EQ(field_of(card), "items[1].checks[0].quantity");
 }
+
+TEST(SpinTestCard, ACheckMeasuredMostlyOutsideTheDataFails) {
+  SpinMetrics m = a_recovered_spin();
+  m.phases[0].outside_s = 12.0;  // of the developed phase's 20 s
+  m.phases[0].beyond_data = true;
+  m.duration_s = 36.0;
+  m.outside_s = 12.0;
+  TestCard card{"c",
+                "",
+                {item("developed", {{"seconds_per_turn", 3.0, 5.0, std::nullopt}}),
+                 item("spin", {{"turns_to_recover", std::nullopt, 2.0, std::nullopt}})}};
+  const auto r = evaluate_card(card, m);
+  ASSERT_EQ(r.items.size(), 2u);
+  EXPECT_FALSE(r.items[0].checks[0].passed);  // 4 s per turn is in the range, but off held table edges
+  EXPECT_EQ(r.items[0].checks[0].why, "measured outside the aerodynamic data");
+  EXPECT_TRUE(r.items[1].checks[0].passed);  // the whole is a third outside: measured as it is
+}

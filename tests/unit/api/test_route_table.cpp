@@ -62,6 +62,7 @@ const std::map<std::string, std::set<Role>>& expected_policy() {
       {"GET /api/v1/simulations", all},
       {"GET /api/v1/simulations/{id}", all},
       {"GET /api/v1/simulations/{id}/history", all},
+      {"POST /api/v1/simulations/{id}/cancel", engineers},
       {"POST /api/v1/simulations/{id}/card", all},
       {"POST /api/v1/aircraft/{id}/oscillation-tables", operators_and_engineers},
       {"GET /api/v1/aircraft/{id}/oscillation-tables", all},

@@ -58,7 +58,7 @@ TEST_F(SimulationRoutes, ASpinOnAPredictedModeIsRunMeasuredAndCheckedAgainstACar
   EXPECT_TRUE(csv.body.starts_with("t_s,north_m,east_m,altitude_m,velocity_m_s,alpha_deg"));
   EXPECT_EQ(std::count(csv.body.begin(), csv.body.end(), '\n'), 242);
   const auto js = json_of(get("/api/v1/simulations/" + std::to_string(id) + "/history"));
-  EXPECT_EQ(js.at("columns").as_array().size(), 20u);
+  EXPECT_EQ(js.at("columns").as_array().size(), 22u);
   EXPECT_EQ(js.at("rows").as_array().size(), 241u);
 
   const std::string card =
@@ -187,12 +187,35 @@ TEST_F(SimulationRoutes, TheGtmRightSpinStopsWithRecoveryControls) {
   };
   const auto recovery_id = run(R"({"t_s":10.5,"de_deg":20,"dr_deg":30})");
   const auto neutral_id = run(R"({"t_s":10.5,"de_deg":0,"dr_deg":0})");
-  for (const auto id : {recovery_id, neutral_id}) {
-    const auto m = wait_simulation(id).at("metrics");
-    ASSERT_FALSE(m.at("turns_to_recover").is_null()) << m;
-    EXPECT_LT(m.at("turns_to_recover").as_double(), 2.0) << m;
-    std::cout << "simulation " << id << ": recovered in " << m.at("turns_to_recover").as_double() << " turns, "
-              << m.at("height_to_recover_m").as_double() << " m\n";
+  // Neutral controls: the spin stops inside the data, within two turns.
+  const auto neutral = wait_simulation(neutral_id).at("metrics");
+  ASSERT_FALSE(neutral.at("turns_to_recover").is_null()) << neutral;
+  EXPECT_LT(neutral.at("turns_to_recover").as_double(), 2.0) << neutral;
+  // Recovery controls: the right spin's rate collapses within two turns, but the
+  // motion leaves the tables then (α below −5°, |β| above 45° from 10.6 s); a
+  // recovery read off held table edges is not claimed, only one back inside.
+  const auto m = wait_simulation(recovery_id).at("metrics");
+  std::map<std::string, double> first_exit;
+  for (const auto& x : m.at("envelope").at("excursions").as_array()) {
+    const std::string table(x.at("table").as_string());
+    if (!first_exit.contains(table)) first_exit[table] = x.at("first_exit_s").to_number<double>();
+  }
+  for (const char* table : {"static", "rotary"}) {
+    ASSERT_TRUE(first_exit.contains(table)) << m;
+    EXPECT_GT(first_exit[table], 10.0) << table;
+    EXPECT_LT(first_exit[table], 12.0) << table;
+  }
+  EXPECT_FALSE(m.at("phases").at(0).at("beyond_data").as_bool()) << m;
+  if (!m.at("recovered_at_s").is_null()) {
+    const double at = m.at("recovered_at_s").to_number<double>();
+    const auto h = json_of(get("/api/v1/simulations/" + std::to_string(recovery_id) + "/history"));
+    const auto& names = h.at("columns").as_array();
+    const auto col = static_cast<std::size_t>(std::find(names.begin(), names.end(), "outside_data") - names.begin());
+    for (const auto& row : h.at("rows").as_array()) {
+      const double t = row.as_array()[0].to_number<double>();
+      if (t < at || t > at + 1.0) continue;
+      EXPECT_EQ(row.as_array()[col].to_number<double>(), 0.0) << "outside the data at " << t << " s";
+    }
   }
   // With recovery controls it turns left afterwards (a spin: well over 90°/s); with
   // neutral controls it has stopped turning (a dive and pull-out, under 10°/s).

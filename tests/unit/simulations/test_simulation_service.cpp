@@ -8,6 +8,7 @@
 #include <boost/json/parse.hpp>
 
 #include <chrono>
+#include <iostream>
 #include <thread>
 
 #include "server/events/event_hub.hpp"
@@ -118,4 +119,70 @@ TEST_F(SimulationService, AFullQueueRefusesInsteadOfGrowing) {
   service.submit(prepared, glide(1.0), std::nullopt);
   EXPECT_THROW(service.submit(prepared, glide(1.0), std::nullopt), simulations::QueueFull);
   EXPECT_EQ(service.waiting(), 2u);
+}
+
+TEST_F(SimulationService, ACancelStopsAQueuedOrRunningSimulationKeepingItsHistory) {
+  simulations::SimulationService service(store_, hub_, log_);
+  const auto submit = [&](const std::string& request) {
+    auto prepared = store_.read([&](store::Connection& c) { return simulations::prepare_simulation_text(c, request); });
+    return service.submit(std::move(prepared), request, std::nullopt);
+  };
+  // Not started: the first waits in the queue and leaves it without a history.
+  const auto queued = submit(glide(1.0));
+  EXPECT_EQ(service.cancel(queued), simulations::SimulationService::CancelOutcome::cancelled);
+  EXPECT_EQ(service.waiting(), 0u);
+  const auto q = store_.read([&](store::Connection& c) { return *store::find_simulation(c, queued); });
+  EXPECT_EQ(q.state, store::SimulationState::cancelled);
+  EXPECT_EQ(q.history_rows, 0);
+
+  // A 600 s glide from 1219 m, the ground 2.2 km below (a glide sinks ~3 m/s), cancelled while it runs.
+  const auto running = submit(R"({"aircraft_id":)" + std::to_string(aircraft_) +
+                              R"(,"duration_s":600,"ground_altitude_m":-1000,)"
+                              R"("initial":{"kind":"trim","velocity_m_s":30}})");
+  service.start();
+  for (int i = 0; i < 2000; ++i) {
+    const auto r = store_.read([&](store::Connection& c) { return *store::find_simulation(c, running); });
+    if (r.state == store::SimulationState::running) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  const auto asked = std::chrono::steady_clock::now();
+  EXPECT_EQ(service.cancel(running), simulations::SimulationService::CancelOutcome::cancelled);
+  const auto waited_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - asked).count();
+  std::cout << "cancel of a running 600 s simulation answered in " << waited_ms << " ms\n";
+  EXPECT_LT(waited_ms, 1000.0);  // a step is microseconds; the bound is for a loaded, sanitized build
+  const auto r = store_.read([&](store::Connection& c) { return *store::find_simulation(c, running); });
+  EXPECT_EQ(r.state, store::SimulationState::cancelled);
+  ASSERT_TRUE(r.metrics_json);
+  const auto metrics = boost::json::parse(*r.metrics_json);
+  EXPECT_EQ(metrics.at("stopped"), "cancelled");
+  EXPECT_GT(r.history_rows, 0);
+  EXPECT_LT(r.history_rows, 12001);  // 600 s at 20 Hz would be 12001
+  EXPECT_EQ(service.cancel(running), simulations::SimulationService::CancelOutcome::not_active);
+}
+
+TEST_F(SimulationService, AGlideStopsAtTheGround) {
+  simulations::SimulationService service(store_, hub_, log_);
+  const std::string request = R"({"aircraft_id":)" + std::to_string(aircraft_) +
+                              R"(,"duration_s":120,"initial":{"kind":"trim","velocity_m_s":30,"altitude_m":300}})";
+  auto prepared = store_.read([&](store::Connection& c) { return simulations::prepare_simulation_text(c, request); });
+  const auto id = service.submit(prepared, request, std::nullopt);
+  service.run(id, prepared);
+  const auto r = store_.read([&](store::Connection& c) { return *store::find_simulation(c, id); });
+  ASSERT_EQ(r.state, store::SimulationState::completed) << r.error.value_or("");
+  const auto metrics = boost::json::parse(*r.metrics_json);
+  EXPECT_EQ(metrics.at("stopped"), "ground");
+  const auto rows = simulations::unpack_history(
+      store_.read([&](store::Connection& c) { return store::simulation_history(c, id); }), r.history_rows);
+  ASSERT_FALSE(rows.empty());
+  EXPECT_NEAR(rows.back()[3], 0.0, 1e-6);  // altitude_m, on the ground
+  // A 30 m/s glide sinks at a few m/s: 300 m take well under the 120 s asked for.
+  EXPECT_LT(rows.back()[0], 120.0);
+  EXPECT_GT(rows.back()[0], 300.0 / 30.0);
+
+  // A start below the ground is refused naming the member.
+  EXPECT_EQ(field_of(R"({"aircraft_id":)" + std::to_string(aircraft_) +
+                     R"(,"ground_altitude_m":500,"initial":{"kind":"trim","velocity_m_s":30,"altitude_m":300}})"),
+            "ground_altitude_m");
+  EXPECT_EQ(field_of(glide(1.0, R"(,"outside_data":"sometimes")")), "outside_data");
 }
