@@ -341,3 +341,29 @@ export function historyColumns(history) {
   });
   return out;
 }
+
+// The stretches of a history (historyColumns' form) outside the aerodynamic data:
+// runs of rows with outside_data 1, each row counting until the next (as the
+// server counts outside_s), with the tables they left ("static;rotary" per row).
+// [{from_s, to_s, tables: [names]}], in time order; none for a history without
+// the column (stored before it was tracked).
+export function outsideStretches(columns) {
+  const t = columns.t_s ?? [];
+  const out = columns.outside_data ?? [];
+  const names = columns.outside_tables ?? [];
+  const stretches = [];
+  let open = null;
+  for (let i = 0; i < t.length; i += 1) {
+    if (out[i] === 1) {
+      if (!open) {
+        open = { from_s: t[i], to_s: t[i], tables: new Set() };
+        stretches.push(open);
+      }
+      open.to_s = t[Math.min(i + 1, t.length - 1)];
+      for (const n of String(names[i] ?? '').split(';')) if (n) open.tables.add(n);
+    } else {
+      open = null;
+    }
+  }
+  return stretches.map((s) => ({ ...s, tables: [...s.tables] }));
+}

@@ -13,35 +13,20 @@
 #include "analysis/aircraft/units.hpp"
 #include "analysis/simulation/envelope_tracker.hpp"
 #include "analysis/simulation/sixdof.hpp"
+#include "tests/support/simple_aero.hpp"
 
 using namespace rotary::analysis;
 
 namespace {
 
+using rotary::test::DragOnly;
+using rotary::test::ZeroAero;
+
 // No forces or moments, declaring one table over α [−5°, 20°] and β ±10°.
-class EmptyAir final : public AeroModel {
- public:
-  [[nodiscard]] BodyCoefficients coefficients(const FlowState&) const override { return {}; }
-  [[nodiscard]] std::vector<TableEnvelope> envelope() const override {
-    return {{"test", {{FlowVariable::alpha_deg, -5.0, 20.0}, {FlowVariable::beta_deg, -10.0, 10.0}}, std::nullopt}};
-  }
-};
-
-// Drag only (CL = 0, no moments), tested over α ±90°: a body falling nose first.
-class DragOnly final : public AeroModel {
- public:
-  explicit DragOnly(double cd) : cd_(cd) {}
-  [[nodiscard]] BodyCoefficients coefficients(const FlowState& s) const override {
-    const double a = s.alpha_deg * rad_per_deg, b = s.beta_deg * rad_per_deg;
-    return {-cd_ * std::cos(a) * std::cos(b), -cd_ * std::sin(b), -cd_ * std::sin(a) * std::cos(b), 0, 0, 0};
-  }
-  [[nodiscard]] std::vector<TableEnvelope> envelope() const override {
-    return {{"drag", {{FlowVariable::alpha_deg, -90.0, 90.0}}, std::nullopt}};
-  }
-
- private:
-  double cd_;
-};
+std::shared_ptr<const AeroModel> empty_air() {
+  return std::make_shared<const ZeroAero>(std::vector<TableEnvelope>{
+      {"test", {{FlowVariable::alpha_deg, -5.0, 20.0}, {FlowVariable::beta_deg, -10.0, 10.0}}, std::nullopt}});
+}
 
 // A body pitching at q = 0.5 rad/s about its principal y axis with no aerodynamics,
 // so fast (1000 m/s) that gravity only bends its path down by atan(g t / V): its α
@@ -51,7 +36,7 @@ SimulationInputs pitching_body() {
   SimulationInputs in;
   in.reference = {1.0, 1.0, 1.0, 0.25};
   in.mass_case = {"block", 10.0, 1.0, 1.0, 1.0, 0.0, 0.25, 1000.0};
-  in.aero = std::make_shared<const EmptyAir>();
+  in.aero = empty_air();
   in.initial.altitude_m = 5000.0;
   in.initial.velocity_m_s = 1000.0;
   in.initial.q_rad_s = 0.5;
@@ -201,7 +186,8 @@ TEST(Envelope, AFallStopsAtTheGroundWithTheLastRowOnIt) {
   in.reference = {1.0, 1.0, 1.0, 0.25};
   in.mass_case = {"dart", 10.0, 1.0, 1.0, 1.0, 0.0, 0.25, 300.0};
   const double cd = 1.0, rho = 1.2;
-  in.aero = std::make_shared<const DragOnly>(cd);
+  in.aero = std::make_shared<const DragOnly>(
+      cd, std::vector<TableEnvelope>{{"drag", {{FlowVariable::alpha_deg, -90.0, 90.0}}, std::nullopt}});
   in.fixed_density_kg_m3 = rho;
   const double v_t = std::sqrt(2.0 * 10.0 * standard_gravity_m_s2 / (rho * 1.0 * cd));
   in.initial.altitude_m = 300.0;

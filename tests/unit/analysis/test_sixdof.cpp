@@ -10,28 +10,14 @@
 #include "analysis/aircraft/units.hpp"
 #include "analysis/atmosphere/atmosphere.hpp"
 #include "analysis/simulation/sixdof.hpp"
+#include "tests/support/simple_aero.hpp"
 
 using namespace rotary::analysis;
 
 namespace {
 
-class ZeroAero final : public AeroModel {
- public:
-  [[nodiscard]] BodyCoefficients coefficients(const FlowState&) const override { return {}; }
-};
-
-// Drag only: the force is −CD along the velocity (CL = 0, no moments).
-class DragOnly final : public AeroModel {
- public:
-  explicit DragOnly(double cd) : cd_(cd) {}
-  [[nodiscard]] BodyCoefficients coefficients(const FlowState& s) const override {
-    const double a = s.alpha_deg * rad_per_deg, b = s.beta_deg * rad_per_deg;
-    return {-cd_ * std::cos(a) * std::cos(b), -cd_ * std::sin(b), -cd_ * std::sin(a) * std::cos(b), 0, 0, 0};
-  }
-
- private:
-  double cd_;
-};
+using rotary::test::DragOnly;
+using rotary::test::ZeroAero;
 
 Eigen::Vector3d angular_momentum_ned(const TimeHistoryRow& r, const MassCase& m) {
   Eigen::Matrix3d inertia;

@@ -12,6 +12,7 @@ import './chart.css';
 import { barCount, plottedPoints, sameValues } from '../transforms.js';
 import { el } from '../ui/dom.js';
 import { errorBarHook, rangeWithBars } from './error_bars.js';
+import { shadingHook } from './shading.js';
 import { seriesOptions } from './series_style.js';
 
 const fallbackWidth = 640;
@@ -25,7 +26,10 @@ function figureShell(testid, title) {
   };
   parts.root = el(
     'figure',
-    { class: 'chart', 'data-testid': testid, 'data-series': '[]', 'data-points': 0, 'data-bars': 0, 'data-redraws': 0 },
+    {
+      class: 'chart', 'data-testid': testid, 'data-series': '[]', 'data-points': 0, 'data-bars': 0, 'data-shaded': 0,
+      'data-redraws': 0,
+    },
     parts.title,
     parts.controls,
     parts.plot,
@@ -35,10 +39,11 @@ function figureShell(testid, title) {
 }
 
 // The browser tests read what was drawn from these, never from the canvas.
-function markDrawn(root, u, bars, redraws) {
+function markDrawn(root, u, bars, shading, redraws) {
   root.dataset.series = JSON.stringify(u.series.map((s) => s.label));
   root.dataset.points = String(plottedPoints(u.data));
   root.dataset.bars = String(barCount(bars));
+  root.dataset.shaded = String(shading?.length ?? 0);
   root.dataset.redraws = String(redraws);
 }
 
@@ -58,9 +63,9 @@ function yAxesOptions(yAxes, bars) {
   return { axes, scales };
 }
 
-// bars() is read at each draw, not when the chart is made: setData keeps the
-// chart and its hooks but brings new bars. `live`: the legend follows the cursor.
-function chartOptions({ width, height, legend, live, xLabel, yAxes, series, bars, drawn }) {
+// bars() and shading() are read at each draw, not when the chart is made: setData
+// keeps the chart and its hooks but brings new ones. `live`: the legend follows the cursor.
+function chartOptions({ width, height, legend, live, xLabel, yAxes, series, bars, shading, drawn }) {
   const y = yAxesOptions(yAxes, bars);
   return {
     width,
@@ -69,7 +74,7 @@ function chartOptions({ width, height, legend, live, xLabel, yAxes, series, bars
     scales: { x: { time: false }, ...y.scales },
     axes: [{ label: xLabel, labelSize: 22 }, ...y.axes],
     series: series.map((s, i) => (i === 0 ? { label: s.label } : seriesOptions(s, { symbols: legend }))),
-    hooks: { draw: [errorBarHook(bars), drawn] },
+    hooks: { drawClear: [shadingHook(shading)], draw: [errorBarHook(bars), drawn] },
   };
 }
 
@@ -88,6 +93,7 @@ export function createChart({ testid, title, xLabel, yLabel: initialYLabel, yAxe
   let yLabel = initialYLabel;
   let seriesKey = '';
   let bars = null;
+  let shading = null;
   let redraws = 0;
   let waiting = [];
 
@@ -95,7 +101,7 @@ export function createChart({ testid, title, xLabel, yLabel: initialYLabel, yAxe
 
   function drawn(u) {
     redraws += 1;
-    markDrawn(fig.root, u, bars, redraws);
+    markDrawn(fig.root, u, bars, shading, redraws);
     const done = waiting;
     waiting = [];
     for (const resolve of done) resolve();
@@ -105,7 +111,10 @@ export function createChart({ testid, title, xLabel, yLabel: initialYLabel, yAxe
     chart?.destroy();
     if (plot.yLabel) yLabel = plot.yLabel;
     const axes = yAxes ?? [{ scale: 'y', label: yLabel }];
-    const options = chartOptions({ width: width(), height, legend, live, xLabel, yAxes: axes, series: plot.series, bars: () => bars, drawn });
+    const options = chartOptions({
+      width: width(), height, legend, live, xLabel, yAxes: axes, series: plot.series, bars: () => bars,
+      shading: () => shading, drawn,
+    });
     chart = new uPlot(options, plot.data, fig.plot);
   }
 
@@ -122,17 +131,21 @@ export function createChart({ testid, title, xLabel, yLabel: initialYLabel, yAxe
     setNote(text) {
       fig.note.textContent = text;
     },
-    // Draws `plot` ({series, data, bars?, yLabel?}); resolves once the chart has
-    // drawn it. A new y label, like new series, needs a new chart.
+    // Draws `plot` ({series, data, bars?, shading?, yLabel?}; shading: x stretches
+    // [{from_s, to_s}] shaded behind the curves); resolves once the chart has drawn
+    // it. A new y label, like new series, needs a new chart.
     update(plot) {
       const key = seriesKeyOf(plot, yLabel);
+      const sameShading = JSON.stringify(plot.shading ?? null) === JSON.stringify(shading);
       // Most events change a few figures only (a point at one α leaves the others'
       // curves as they were): a figure whose series and values are the ones drawn
       // costs nothing. The test attributes keep counting real redraws.
-      if (chart && key === seriesKey && sameValues(plot.data, chart.data) && sameValues(plot.bars ?? null, bars)) {
+      if (chart && key === seriesKey && sameValues(plot.data, chart.data) && sameValues(plot.bars ?? null, bars) &&
+          sameShading) {
         return Promise.resolve();
       }
       bars = plot.bars ?? null;
+      shading = plot.shading ?? null;
       const done = new Promise((resolve) => waiting.push(resolve));
       if (chart && key === seriesKey) {
         // batch() commits now instead of on the next microtask: the redraw is over

@@ -109,5 +109,7 @@ function formValues(f) {
     stepper: f.stepper.value,
     step_s: f.step_s.disabled ? '' : f.step_s.value,
     output_interval_s: f.output_interval_s.value,
+    outside_data: f.outside_data.value,
+    ground_altitude_m: f.ground_altitude_m.value,
   };
 }

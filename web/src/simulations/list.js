@@ -1,7 +1,7 @@
 // The simulations known to the page: their records, merged from answers and
 // events, and their options in the sim-select; how a state is said.
 
-export const FINISHED = new Set(['completed', 'failed']);
+export const FINISHED = new Set(['completed', 'failed', 'cancelled']);
 
 const label = (s) => {
   const kind = s.metrics?.kind ?? s.kind;
@@ -11,6 +11,7 @@ const label = (s) => {
 export function describe(s) {
   if (s.state === 'failed') return `Simulation ${s.id} failed: ${s.error ?? 'no reason given'}`;
   if (s.state === 'completed') return `Simulation ${s.id} completed: ${s.rows} rows.`;
+  if (s.state === 'cancelled') return `Simulation ${s.id} cancelled: ${s.rows} rows kept.`;
   return `Simulation ${s.id}: ${s.state}…`;
 }
 

@@ -63,6 +63,10 @@ export function simulationRequest(v) {
   if (step !== undefined) body.step_s = step;
   const output = number(v.output_interval_s ?? '', 'output_interval_s', 'the output interval in s', false);
   if (output !== undefined) body.output_interval_s = output;
+  // "continue" is the server's default: sent only when the form asks to stop.
+  if (v.outside_data === 'stop') body.outside_data = 'stop';
+  const ground = number(v.ground_altitude_m ?? '', 'ground_altitude_m', 'the ground altitude in m', false);
+  if (ground !== undefined) body.ground_altitude_m = ground;
   if (v.controls.trim() !== '') {
     try {
       body.controls = controlKnots(v.controls);

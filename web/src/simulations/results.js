@@ -53,7 +53,8 @@ export function resultsView({ api, q, list, figuresSlot }) {
     const s = list.remember(await api.get(`/api/v1/simulations/${id}`));
     if (ticket !== latest) return;
     status.textContent = describe(s);
-    if (s.state !== 'completed') return clear();
+    // A cancelled simulation keeps its history up to the cancel.
+    if (s.state !== 'completed' && s.state !== 'cancelled') return clear();
     if (loadedFor === id) return;
     clear();
     loadedFor = id;

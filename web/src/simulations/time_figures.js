@@ -3,7 +3,8 @@
 // unit, fed with a simulation's history.
 import { createChart } from '../figures/chart.js';
 import { QUANTITY_COLOURS } from '../figures/series_style.js';
-import { historyColumns } from '../transforms.js';
+import { fmt } from '../ui/format.js';
+import { historyColumns, outsideStretches } from '../transforms.js';
 
 // Each figure's y axes [scale, label] (a second one, of another unit, on the
 // right) and its series [history column, label with unit, scale].
@@ -19,6 +20,16 @@ const FIGURES = [
 
 const TIME = 't (s)';
 
+// What the shading means, and which tables were left: the hover-free legend.
+function outsideNote(stretches) {
+  if (!stretches.length) return '';
+  const tables = [...new Set(stretches.flatMap((s) => s.tables))];
+  const seconds = stretches.reduce((sum, s) => sum + (s.to_s - s.from_s), 0);
+  const first = stretches[0].from_s;
+  return `Shaded: outside the aerodynamic data, the tables held at their edges (${fmt(seconds, 1)} s from ` +
+    `${fmt(first, 1)} s): ${tables.join(', ')}.`;
+}
+
 function timeChart(spec) {
   const chart = createChart({
     testid: spec.testid,
@@ -33,8 +44,16 @@ function timeChart(spec) {
     { label: TIME },
     ...spec.series.map(([, label, scale], i) => ({ label, scale, colour: QUANTITY_COLOURS[i] })),
   ];
-  // columns: historyColumns' (t_s and the figure's columns; a missing one plots nothing).
-  const draw = (columns) => chart.update({ series, data: [columns.t_s, ...spec.series.map(([column]) => columns[column] ?? [])] });
+  // columns: historyColumns' (t_s and the figure's columns; a missing one plots
+  // nothing); stretches: outsideStretches', shaded, and said in the note.
+  const draw = (columns, stretches) => {
+    chart.setNote(outsideNote(stretches));
+    return chart.update({
+      series,
+      data: [columns.t_s, ...spec.series.map(([column]) => columns[column] ?? [])],
+      shading: stretches.map(({ from_s, to_s }) => ({ from_s, to_s })),
+    });
+  };
   return { root: chart.root, draw };
 }
 
@@ -43,7 +62,10 @@ function timeChart(spec) {
 export function createTimeFigures(slot) {
   const charts = FIGURES.map(timeChart);
   slot.append(...charts.map((c) => c.root));
-  const drawAll = (columns) => Promise.all(charts.map((c) => c.draw(columns)));
+  const drawAll = (columns) => {
+    const stretches = outsideStretches(columns);
+    return Promise.all(charts.map((c) => c.draw(columns, stretches)));
+  };
   return {
     draw: (history) => drawAll(historyColumns(history)),
     clear: () => drawAll({ t_s: [] }),

@@ -397,11 +397,13 @@ export async function figureState(p, testid) {
   const s = await p.locator(tid(testid)).evaluate((el) => ({
     series: el.getAttribute('data-series'),
     points: el.getAttribute('data-points'),
+    shaded: el.getAttribute('data-shaded'),
     redraws: el.getAttribute('data-redraws'),
   }));
   return {
     series: s.series === null ? null : JSON.parse(s.series),
     points: Number(s.points),
+    shaded: Number(s.shaded),
     redraws: Number(s.redraws),
   };
 }

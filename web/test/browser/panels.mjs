@@ -275,10 +275,14 @@ test('recovery-panel: the verdict and each control setting\'s spin are those of 
       text: row.textContent,
     })),
   }));
+  // The panel reads the recovery again (debounced) after each prediction event of
+  // the configuration: the datasets' live predictions may still be landing when the
+  // page opens, so it is waited for to catch up with the API's answer above.
   let last = null;
-  await waitFor(`recovery-panel to show ${r.directions.length} verdicts`, async () => {
+  await waitFor(`recovery-panel to show the API's ${r.directions.length} verdicts`, async () => {
     last = await shown();
-    return last.verdicts.length === r.directions.length;
+    return last.verdicts.length === r.directions.length &&
+      r.directions.every((d) => last.verdicts.some((v) => v.direction === d.direction && v.verdict === d.verdict));
   }, { timeoutMs: PAGE_MS }).catch((e) => {
     throw new Error(`${e.message}; shown: ${JSON.stringify(last)}`);
   });

@@ -97,6 +97,7 @@ const metricColumns = [
   [/^θ mean/, (ph) => [ph.theta_deg.mean, ph.theta_deg.min, ph.theta_deg.max]],
   [/^φ amplitude/, (ph) => [ph.phi_deg.amplitude]],
   [/^V mean/, (ph) => [ph.velocity_m_s.mean, ph.velocity_m_s.min, ph.velocity_m_s.max]],
+  [/^outside data/i, (ph) => [ph.outside_s]],
 ];
 
 /** A 5 s simulation from the neutral dataset's predicted spin, started from the form; its request checked. */
@@ -351,6 +352,55 @@ test('simulation-panel: an empty duration is refused next to its field and creat
     p.off('request', onRequest);
     await duration.fill('5');
   }
+});
+
+test('simulation-panel: the GTM\'s recovery from the pro-spin table\'s right spin leaves its data: the plots shade where, the tables say how long', async () => {
+  // Issue 14's run: on the predicted right spin of rb_prospin_right, pro-spin held,
+  // recovery controls from 10 s; the motion leaves the static and rotary tables
+  // (α below −5°, |β| above 45°) soon after.
+  const p = await engineerPage(page, world.daemon);
+  const form = await simulationForm(p);
+  await choose(form.locator(tid('sim-dataset')), gtm.datasets.rb_prospin_right, 'sim-dataset');
+  await form.locator(tid('sim-direction')).selectOption('right');
+  await form.locator(tid('sim-duration')).fill('25');
+  await form.locator(tid('sim-recovery')).fill('10');
+  await form.locator(tid('sim-controls')).fill('0:-20:0:-30,10:-20:0:-30,10.5:20:0:30');
+  await form.locator(tid('sim-aero')).selectOption('gtm-t2');
+  await form.locator(tid('sim-outside-data')).selectOption('continue');
+  await form.locator(tid('sim-ground')).fill('-500');
+  const sim = await startSimulation(form);
+  assert.equal(sim.request.ground_altitude_m, -500, 'the ground altitude did not reach the request');
+  assert.equal(sim.request.outside_data, undefined, 'continue (the default) was sent');
+  const e = sim.metrics.envelope;
+  assert.ok(e.first_exit_s !== null && e.outside_s > 0, `the run did not leave its data: ${JSON.stringify(e)}`);
+
+  // The shaded stretches are the history's runs of outside_data rows.
+  const history = await eng.get(`/api/v1/simulations/${sim.id}/history?format=json`);
+  const t = history.columns.indexOf('t_s');
+  const out = history.columns.indexOf('outside_data');
+  let stretches = 0;
+  history.rows.forEach((row, i) => { if (row[out] === 1 && (i === 0 || history.rows[i - 1][out] !== 1)) stretches += 1; });
+  assert.ok(stretches > 0);
+  const firstOutside = history.rows.find((row) => row[out] === 1)[t];
+  assert.ok(Math.abs(firstOutside - e.first_exit_s) <= 0.05 + 1e-9, `first outside row at ${firstOutside} s, first exit ${e.first_exit_s} s`);
+  for (const fig of ['sim-fig-alpha', 'sim-fig-rates', 'sim-fig-altitude']) {
+    const st = await waitForFigure(p, fig, `${stretches} shaded stretches`, (x) => x.shaded === stretches);
+    assert.equal(st.points, history.rows.length * (st.series.length - 1), `${fig} does not draw every row`);
+    const note = await p.locator(`${tid(fig)} .chart-note`).textContent();
+    for (const x of e.excursions) assert.ok(note.includes(x.table), `${fig}'s note does not name ${x.table}: "${note}"`);
+  }
+  // The metrics: each phase's time outside (checkMetrics), the envelope line.
+  await checkMetrics(p, sim);
+  const line = await p.locator(tid('sim-envelope')).textContent();
+  assert.match(line, /outside the aerodynamic data/);
+  assert.ok(printedNumbers(line).some((n) => printedAs(n, e.first_exit_s)), `the envelope line does not give the first exit ${e.first_exit_s}: "${line}"`);
+  const developed = sim.metrics.phases.find((ph) => ph.name === 'developed');
+  assert.equal(developed?.beyond_data, false, 'the developed spin (0–10 s, on the data) is beyond its data');
+  const rows = p.locator(`${tid('sim-metrics')} tbody tr`);
+  for (let i = 0; i < sim.metrics.phases.length; i += 1) {
+    assert.equal(await rows.nth(i).getAttribute('data-beyond-data'), String(sim.metrics.phases[i].beyond_data));
+  }
+  await screenshot(p, 'panels-05-simulation-outside-data');
 });
 
 test('the pages raised no uncaught errors', () => {

@@ -95,3 +95,15 @@ test('every field the simulation form cannot send is named', () => {
   const aero = simulationRequest({ ...simForm, aero_model: 'datasets', aero_configuration_id: '', step_s: 'x', output_interval_s: '1e' });
   assert.deepEqual(aero.errors.map((e) => e.field), ['aero.configuration_id', 'step_s', 'output_interval_s']);
 });
+
+test('the data-envelope and ground fields reach the body; continue and an empty ground stay out (the defaults)', () => {
+  const asked = simulationRequest({ ...simForm, outside_data: 'stop', ground_altitude_m: '250' });
+  assert.deepEqual(asked.errors, []);
+  assert.equal(asked.body.outside_data, 'stop');
+  assert.equal(asked.body.ground_altitude_m, 250);
+  const defaults = simulationRequest({ ...simForm, outside_data: 'continue', ground_altitude_m: '' }).body;
+  assert.equal('outside_data' in defaults, false);
+  assert.equal('ground_altitude_m' in defaults, false);
+  const bad = simulationRequest({ ...simForm, ground_altitude_m: 'sea level' });
+  assert.deepEqual(bad.errors.map((e) => e.field), ['ground_altitude_m']);
+});

@@ -15,6 +15,7 @@ import {
   errorBarExtents,
   eventPoint,
   historyColumns,
+  outsideStretches,
   sameValues,
   fig2Plot,
   fig3Plot,
@@ -361,4 +362,17 @@ test('barCount counts the bars a plot draws: points with an uncertainty, over ev
 test('a history of columns and rows becomes one array per column, nulls kept', () => {
   const columns = historyColumns({ columns: ['t_s', 'alpha_deg'], rows: [[0, 10], [0.05, null], [0.1, 12]] });
   assert.deepEqual(columns, { t_s: [0, 0.05, 0.1], alpha_deg: [10, null, 12] });
+});
+
+test('outsideStretches: runs of rows outside the data, each row counting until the next, with the tables left', () => {
+  const columns = historyColumns({
+    columns: ['t_s', 'outside_data', 'outside_tables'],
+    rows: [[0, 0, ''], [1, 1, 'static'], [2, 1, 'static;rotary'], [3, 0, ''], [4, 1, 'yaw rate'], [5, 1, 'yaw rate']],
+  });
+  assert.deepEqual(outsideStretches(columns), [
+    { from_s: 1, to_s: 3, tables: ['static', 'rotary'] },
+    { from_s: 4, to_s: 5, tables: ['yaw rate'] }, // the last row counts for nothing
+  ]);
+  // A history stored before the envelope was tracked has no such column.
+  assert.deepEqual(outsideStretches(historyColumns({ columns: ['t_s'], rows: [[0], [1]] })), []);
 });
