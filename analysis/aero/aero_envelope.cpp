@@ -89,9 +89,20 @@ std::uint32_t EnvelopeCheck::outside(const FlowState& s, std::vector<AxisExcess>
     mask |= 1U << b.table;
     excess.push_back({b.table, b.axis, v});
   }
+  const ControlSetting& c = s.controls;
+  const bool same = hull_cached_ && c.de_deg == hull_controls_.de_deg && c.da_deg == hull_controls_.da_deg &&
+                    c.dr_deg == hull_controls_.dr_deg;
+  if (!same) {
+    hull_distance_deg_.assign(tables_.size(), 0.0);
+    for (std::size_t t = 0; t < tables_.size(); ++t) {
+      if (tables_[t].control_hull) hull_distance_deg_[t] = tables_[t].control_hull->distance_outside_deg(c);
+    }
+    hull_controls_ = c;
+    hull_cached_ = true;
+  }
   for (std::size_t t = 0; t < tables_.size(); ++t) {
     if (!tables_[t].control_hull) continue;
-    const double d = tables_[t].control_hull->distance_outside_deg(s.controls);
+    const double d = hull_distance_deg_[t];
     if (!(d <= hull_tolerance_deg)) {
       mask |= 1U << t;
       excess.push_back({t, tables_[t].axes.size(), d});

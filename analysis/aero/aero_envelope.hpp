@@ -74,6 +74,11 @@ class EnvelopeCheck {
   };
   std::vector<TableEnvelope> tables_;
   std::vector<Bound> bounds_;
+  // The controls change with the schedule only, mostly held: the last setting's
+  // distance from each hull is kept (a check belongs to one simulation's thread).
+  mutable ControlSetting hull_controls_{};
+  mutable std::vector<double> hull_distance_deg_;
+  mutable bool hull_cached_ = false;
 };
 
 }  // namespace rotary::analysis

@@ -121,11 +121,16 @@ FlowState SixDofSystem::flow(const SixDofState& x, double t_s) const {
   if (speed < min_airspeed_m_s) return f;
   const Vec3 omega(x[sx::p_rad_s], x[sx::q_rad_s], x[sx::r_rad_s]);
   const double alpha_rad = std::atan2(vel.z(), vel.x());
-  const double beta_rad = std::asin(std::clamp(vel.y() / speed, -1.0, 1.0));
+  const double sb = std::clamp(vel.y() / speed, -1.0, 1.0);
+  const double beta_rad = std::asin(sb);
   const auto& ref = p_.reference;
   const double omega_f = x[sx::omega_filtered_rad_s];
-  const double ca = std::cos(alpha_rad), sa = std::sin(alpha_rad);
-  const double cb = std::cos(beta_rad), sb = std::sin(beta_rad);
+  // The sines and cosines from the velocity itself (cos β = √(u² + w²)/V): four
+  // trigonometric calls fewer per evaluation, which pays for the envelope check.
+  const double uw = std::hypot(vel.x(), vel.z());
+  const double ca = uw > 0.0 ? vel.x() / uw : 1.0;
+  const double sa = uw > 0.0 ? vel.z() / uw : 0.0;
+  const double cb = uw / speed;
   f.alpha_deg = alpha_rad * deg_per_rad;
   f.beta_deg = beta_rad * deg_per_rad;
   f.omega_b_2v = omega_f * ref.span_m / (2.0 * speed);
