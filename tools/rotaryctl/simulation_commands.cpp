@@ -1,5 +1,6 @@
 // rotaryctl simulate / simulations: queue a 6-DOF simulation, wait for it, show its
 // spin metrics, export its history, evaluate a test card against it.
+#include <algorithm>
 #include <boost/json.hpp>
 #include <chrono>
 #include <cstdio>
@@ -114,13 +115,24 @@ std::string envelope_line(const json::value& m) {
   }
   if (e->at("first_exit_s").is_null()) return line + "; inside the aerodynamic data throughout";
   line += "; outside the data " + num(e->at("outside_s"), 3) + " s from " + num(e->at("first_exit_s"), 3) + " s:";
-  bool first = true;
+  // Table by table, in the order they were first left: "static: alpha_deg [-5, 85]
+  // to 175 for 12.9 s, beta_deg …; rotary: …".
+  std::vector<std::pair<std::string, std::string>> tables;
   for (const auto& x : e->at("excursions").as_array()) {
+    const std::string table(x.at("table").as_string());
     const auto& range = x.at("range").as_array();
-    line += std::string(first ? " " : ", ") + std::string(x.at("table").as_string()) + " " +
-            std::string(x.at("variable").as_string()) + " [" + num(range[0], 4) + ", " + num(range[1], 4) + "] to " +
-            opt(x.at("worst"), 4) + " for " + num(x.at("outside_s"), 3) + " s";
-    first = false;
+    const std::string what = std::string(x.at("variable").as_string()) + " [" + num(range[0], 4) + ", " +
+                             num(range[1], 4) + "] to " + opt(x.at("worst"), 4) + " for " + num(x.at("outside_s"), 3) +
+                             " s";
+    auto it = std::find_if(tables.begin(), tables.end(), [&](const auto& t) { return t.first == table; });
+    if (it == tables.end()) {
+      tables.emplace_back(table, what);
+    } else {
+      it->second += ", " + what;
+    }
+  }
+  for (std::size_t i = 0; i < tables.size(); ++i) {
+    line += std::string(i == 0 ? " " : "; ") + tables[i].first + ": " + tables[i].second;
   }
   return line;
 }

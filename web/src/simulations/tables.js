@@ -40,9 +40,14 @@ function envelopeText(m) {
     : STOPS[m.stopped] ?? m.stopped;
   const e = m.envelope;
   if (e.first_exit_s === null) return `It ${stop}; inside the aerodynamic data throughout.`;
-  const left = e.excursions.map((x) => `${x.table} ${x.variable} [${fmt(x.range[0], 3)}, ${fmt(x.range[1], 3)}] ` +
-    `to ${fmt(x.worst, 3)} for ${fmt(x.outside_s, 1)} s`);
-  return `It ${stop}; outside the aerodynamic data ${fmt(e.outside_s, 1)} s from ${fmt(e.first_exit_s, 1)} s: ${left.join('; ')}.`;
+  // Table by table, in the order they were first left.
+  const byTable = new Map();
+  for (const x of e.excursions) {
+    const what = `${x.variable} [${fmt(x.range[0], 3)}, ${fmt(x.range[1], 3)}] to ${fmt(x.worst, 3)} for ${fmt(x.outside_s, 1)} s`;
+    byTable.set(x.table, [...(byTable.get(x.table) ?? []), what]);
+  }
+  const left = [...byTable].map(([table, whats]) => `${table}: ${whats.join(', ')}`);
+  return `It ${stop}; outside the aerodynamic data ${fmt(e.outside_s, 1)} s from ${fmt(e.first_exit_s, 1)} s — ${left.join('; ')}.`;
 }
 
 // The metrics (GET /simulations/{id} of a completed one): a summary line, the
