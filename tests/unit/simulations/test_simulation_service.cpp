@@ -186,3 +186,29 @@ TEST_F(SimulationService, AGlideStopsAtTheGround) {
             "ground_altitude_m");
   EXPECT_EQ(field_of(glide(1.0, R"(,"outside_data":"sometimes")")), "outside_data");
 }
+
+TEST_F(SimulationService, ShutdownInterruptsARunningSimulationAndQueuesItAgain) {
+  const std::string request =
+      R"({"aircraft_id":)" + std::to_string(aircraft_) +
+      R"(,"duration_s":600,"ground_altitude_m":-1000,"initial":{"kind":"trim","velocity_m_s":30}})";
+  store::Id id = 0;
+  {
+    simulations::SimulationService service(store_, hub_, log_);
+    auto prepared = store_.read([&](store::Connection& c) { return simulations::prepare_simulation_text(c, request); });
+    id = service.submit(std::move(prepared), request, std::nullopt);
+    service.start();
+    for (int i = 0; i < 2000; ++i) {
+      if (store_.read([&](store::Connection& c) { return store::find_simulation(c, id)->state; }) ==
+          store::SimulationState::running)
+        break;
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+    service.stop();  // does not wait out the 600 s
+    const auto r = store_.read([&](store::Connection& c) { return *store::find_simulation(c, id); });
+    EXPECT_EQ(r.state, store::SimulationState::queued);
+    EXPECT_FALSE(r.started_at.has_value());
+  }
+  // The next start takes it up again, from its beginning.
+  simulations::SimulationService next(store_, hub_, log_);
+  EXPECT_EQ(next.recover(), 1u);
+}
