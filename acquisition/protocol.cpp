@@ -105,6 +105,7 @@ void encode_payload(const Frame& f, Writer& w) {
             w.put(d);
           }
           w.put(v.revolutions);
+          if (std::isfinite(v.window_t_run_s)) w.put(v.window_t_run_s);
         } else if constexpr (std::is_same_v<T, SampleBlock>) {
           if (v.samples.size() % sample_floats != 0) throw std::invalid_argument("a sample has 8 floats");
           w.put(v.run_id);
@@ -164,6 +165,7 @@ PointBegin read_point_begin(Reader& r) {
     *v = r.get_finite();
   }
   p.revolutions = r.get<std::uint32_t>();
+  if (r.rest().size() == sizeof(double)) p.window_t_run_s = r.get_finite();  // optional, trailing
   if (p.sample_rate_hz <= 0.0) r.fail("non-positive sample rate");
   return p;
 }

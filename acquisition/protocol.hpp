@@ -2,6 +2,7 @@
 // The rig ↔ rotaryd stream protocol, version 1 (see acquisition/PROTOCOL.md):
 // length-prefixed little-endian frames, each closed by a CRC-32C.
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <span>
 #include <stdexcept>
@@ -58,6 +59,10 @@ struct PointBegin {
   double dr_deg = 0.0;
   double sample_rate_hz = 0.0;
   std::uint32_t revolutions = 0;  // asked for; a static point has 0
+  // When the point's window opened, seconds since the run's start on the rig's
+  // clock: what the zeros' drift is interpolated in. Optional on the wire (a rig
+  // that does not send it leaves it NaN: its zero is then the opening one only).
+  double window_t_run_s = std::numeric_limits<double>::quiet_NaN();
 };
 
 struct SampleBlock {

@@ -58,7 +58,8 @@ std::string flag_names(std::uint32_t flags) {
                                                                 {flag_saturated, "saturated"},
                                                                 {flag_no_tare, "no_tare"},
                                                                 {flag_tare_fitted, "tare_fitted"},
-                                                                {flag_no_zero, "no_zero"}};
+                                                                {flag_no_zero, "no_zero"},
+                                                                {flag_no_closing_zero, "no_closing_zero"}};
   std::string out;
   for (const auto& [bit, name] : names) {
     if ((flags & bit) == 0) continue;
@@ -231,6 +232,32 @@ Vector6 zero_bridges(const AccumulatedPoint& zero_point) {
   return n > 0 ? Vector6(sum / static_cast<double>(n)) : Vector6(Vector6::Zero());
 }
 
+namespace {
+
+// The middle of a point's window, seconds since the window opened.
+double window_middle_s(const AccumulatedPoint& p) {
+  if (p.slices.empty()) return 0.0;
+  return 0.5 * (p.slices.front().t_begin_s + p.slices.back().t_end_s);
+}
+
+}  // namespace
+
+ZeroReading zero_reading(const PointBegin& begin, const AccumulatedPoint& zero_point) {
+  return {zero_bridges(zero_point), begin.window_t_run_s + window_middle_s(zero_point)};
+}
+
+bool RunZeros::interpolates() const {
+  return opening && closing && std::isfinite(opening->t_run_s) && std::isfinite(closing->t_run_s) &&
+         closing->t_run_s > opening->t_run_s;
+}
+
+Vector6 RunZeros::at(double t_run_s) const {
+  if (!opening) return Vector6::Zero();
+  if (!interpolates() || !std::isfinite(t_run_s)) return opening->bridges;
+  const double f = (t_run_s - opening->t_run_s) / (closing->t_run_s - opening->t_run_s);
+  return opening->bridges + std::clamp(f, 0.0, 1.0) * (closing->bridges - opening->bridges);
+}
+
 ReducedPoint reduce_point(const ReductionInputs& in) {
   ReducedPoint out;
   const auto& data = in.data;
@@ -243,13 +270,18 @@ ReducedPoint reduce_point(const ReductionInputs& in) {
   if ((rotating && data.slices.size() < in.limits.min_revolutions) || data.slices.size() < 2) {
     out.flags |= flag_too_few_revolutions;
   }
-  if (!in.zero_bridges) out.flags |= flag_no_zero;
-  const Vector6 zero = in.zero_bridges.value_or(Vector6::Zero());
+  if (!in.zeros.opening) out.flags |= flag_no_zero;
+  const bool timed = in.zeros.interpolates() && std::isfinite(in.begin.window_t_run_s);
+  if (in.zeros.opening && !timed) out.flags |= flag_no_closing_zero;
 
-  // Loads per slice, then their mean and its standard error.
+  // Loads per slice, each against the zero at its own time, then their mean and
+  // its standard error.
   std::vector<Vector6> slice_loads;
   slice_loads.reserve(data.slices.size());
-  for (const auto& s : data.slices) slice_loads.push_back(in.calibration.loads(s.mean_bridges - zero));
+  for (const auto& s : data.slices) {
+    const Vector6 zero = in.zeros.at(in.begin.window_t_run_s + 0.5 * (s.t_begin_s + s.t_end_s));
+    slice_loads.push_back(in.calibration.loads(s.mean_bridges - zero));
+  }
   const MeanAndError loads = mean_and_error(slice_loads);
   out.loads = loads.mean;
   out.load_uncertainty = loads.standard_error;

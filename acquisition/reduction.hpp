@@ -5,6 +5,7 @@
 // Each step is a pure function of explicit inputs (no I/O), so that a stored point
 // can be reduced again from its raw blocks with a new calibration or tare.
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <span>
 #include <string>
@@ -23,6 +24,9 @@ enum PointFlag : std::uint32_t {
   flag_no_tare = 1u << 3,      // wind-on point stored without tare subtraction
   flag_tare_fitted = 1u << 4,  // tare interpolated in Ω² (not measured at this Ω)
   flag_no_zero = 1u << 5,      // the run's zero point is missing
+  // Reduced against the opening zero alone: the run has no closing zero (yet, while
+  // it runs; or never, aborted or interrupted), or the rig gave no times.
+  flag_no_closing_zero = 1u << 6,
 };
 // "too_few_revolutions,no_tare" etc.
 std::string flag_names(std::uint32_t flags);
@@ -101,10 +105,28 @@ struct ReductionLimits {
   double max_moment_uncertainty = 0.01;  // Cl Cm Cn
 };
 
+// A zero point's readings, and when: the middle of its window, seconds since the
+// run started on the rig's clock (NaN when the rig does not say).
+struct ZeroReading {
+  Vector6 bridges = Vector6::Zero();
+  double t_run_s = std::numeric_limits<double>::quiet_NaN();
+};
+
+// The run's zeros: each bridge's zero drifts slowly (temperature, creep), so a
+// sample at time t is measured against the zero interpolated linearly in time
+// between the opening and the closing zero point; the opening one alone when there
+// is no closing one or no times (`interpolated` false).
+struct RunZeros {
+  std::optional<ZeroReading> opening;
+  std::optional<ZeroReading> closing;
+  [[nodiscard]] bool interpolates() const;
+  [[nodiscard]] Vector6 at(double t_run_s) const;  // zero when there is no opening zero
+};
+
 struct ReductionInputs {
-  PointBegin begin;
+  PointBegin begin;  // its window_t_run_s places the samples on the run's clock
   AccumulatedPoint data;
-  std::optional<Vector6> zero_bridges;  // the run's zero point
+  RunZeros zeros;
   BalanceCalibration calibration;
   ModelGeometry model;
   std::optional<TareMatch> tare;  // wind-on points
@@ -126,5 +148,7 @@ ReducedPoint reduce_point(const ReductionInputs& in);
 
 // The zero readings of a run: the mean bridges of its zero point.
 Vector6 zero_bridges(const AccumulatedPoint& zero_point);
+// … with their time: the window's start the point begin gave plus the middle of the window.
+ZeroReading zero_reading(const PointBegin& begin, const AccumulatedPoint& zero_point);
 
 }  // namespace rotary::acquisition

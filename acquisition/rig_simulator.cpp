@@ -74,7 +74,8 @@ PointBegin RigSimulator::point_begin(std::size_t index) const {
   b.de_deg = plan_.controls.de_deg;
   b.da_deg = plan_.controls.da_deg;
   b.dr_deg = plan_.controls.dr_deg;
-  if (index == 0) {
+  b.window_t_run_s = point_start_s_.at(index) + point_duration_s(index) - window_s(index);
+  if (is_zero(index)) {
     b.kind = PointKind::zero;
     return b;
   }
@@ -89,7 +90,7 @@ PointBegin RigSimulator::point_begin(std::size_t index) const {
 }
 
 double RigSimulator::window_s(std::size_t index) const {
-  if (index == 0) return 1.0;
+  if (is_zero(index)) return 1.0;
   const double omega = std::abs(arm_rate_rad_s(plan_, plan_.points.at(index - 1)));
   if (omega == 0.0) return plan_.static_window_s;
   // A little more than the revolutions asked for: the window never starts or ends
@@ -98,7 +99,7 @@ double RigSimulator::window_s(std::size_t index) const {
 }
 
 double RigSimulator::point_duration_s(std::size_t index) const {
-  return (index == 0 ? 0.0 : plan_.spin_up_s + plan_.settle_s) + window_s(index);
+  return (is_zero(index) ? 0.0 : plan_.spin_up_s + plan_.settle_s) + window_s(index);
 }
 
 namespace {

@@ -22,7 +22,7 @@ struct RigCharacteristics {
   double white_noise_mv_v = 2e-4;           // per sample, rms
   double vibration_mv_v = 4e-3;             // once-per-revolution amplitude at the reference rate
   double vibration_reference_rad_s = 10.0;  // the amplitude grows with Ω²
-  double drift_mv_v_per_s = 5e-8;           // slow drift of each bridge's zero: 0.01 % of full scale per hour
+  double drift_mv_v_per_s = 2e-7;           // slow drift of each bridge's zero: 0.04 % of full scale per hour
   double zero_offset_mv_v = 0.05;           // spread of the bridges' zero offsets
   double saturation_mv_v = 2.5;             // bridge outputs clip here
   double q_fluctuation = 0.003;             // tunnel dynamic pressure, relative rms
@@ -56,6 +56,7 @@ struct RunPlan {
   ModelGeometry model;
   analysis::AeroModelPtr truth;  // wind-on runs
   std::uint64_t seed = 1;
+  bool closing_zero = true;  // a second zero point after the matrix (point n + 1)
 };
 
 // The arm rate of a set point: Ω = 2VΩ̄/b with the model's span.
@@ -65,7 +66,9 @@ class RigSimulator {
  public:
   RigSimulator(RigCharacteristics rig, RunPlan plan);
 
-  [[nodiscard]] std::size_t point_count() const { return plan_.points.size() + 1; }  // with the zero point
+  // With the zero point, and the closing zero when the plan has one.
+  [[nodiscard]] std::size_t point_count() const { return plan_.points.size() + (plan_.closing_zero ? 2 : 1); }
+  [[nodiscard]] bool is_zero(std::size_t index) const { return index == 0 || index > plan_.points.size(); }
   [[nodiscard]] const RunPlan& plan() const { return plan_; }
   [[nodiscard]] PointBegin point_begin(std::size_t index) const;
   // Seconds the point occupies the tunnel: spin-up, settling and the window.

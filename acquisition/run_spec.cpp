@@ -101,7 +101,8 @@ json::object to_json(const RunSpec& s) {
       {"rig", s.rig},
       {"seed", s.seed},
       {"truth", std::move(truth)},
-      {"pace", s.fast ? "fast" : "realtime"}};
+      {"pace", s.fast ? "fast" : "realtime"},
+      {"closing_zero", s.closing_zero}};
 }
 
 RunSpec run_spec_from_json(const json::value& v) {
@@ -131,6 +132,8 @@ RunSpec run_spec_from_json(const json::value& v) {
     s.truth.kind = s.truth.model == "gtm-t2" ? TruthSpec::Kind::gtm_t2 : TruthSpec::Kind::analytic;
   }
   s.fast = o.at("pace").as_string() == "fast";
+  const auto* closing = o.if_contains("closing_zero");
+  s.closing_zero = closing != nullptr && closing->is_bool() && closing->as_bool();
   return s;
 }
 
@@ -152,6 +155,7 @@ RunPlan plan_for(std::int64_t run_id, const RunSpec& spec, const ModelGeometry& 
   p.model = model;
   p.truth = std::move(truth);
   p.seed = mix(spec.seed);
+  p.closing_zero = spec.closing_zero;
   return p;
 }
 

@@ -40,11 +40,15 @@ struct RunSpec {
   std::uint64_t seed = 1;
   TruthSpec truth;
   bool fast = false;  // pace: as fast as possible instead of real time
+  // A closing zero point after the matrix; runs stored before it existed have none.
+  bool closing_zero = true;
 };
 
 std::vector<SetPoint> matrix_points(const RunSpec& spec);
-// Points of the run including the zero point.
-inline std::size_t run_point_count(const RunSpec& spec) { return matrix_points(spec).size() + 1; }
+// Points of the run including the zero point and, when it has one, the closing zero.
+inline std::size_t run_point_count(const RunSpec& spec) {
+  return matrix_points(spec).size() + (spec.closing_zero ? 2 : 1);
+}
 
 // The stored form (trusted input: the API validated it before it was stored).
 boost::json::object to_json(const RunSpec& spec);

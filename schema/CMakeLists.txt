@@ -9,5 +9,6 @@ rotary_embed_files(rotary_schema
     0004_dataset_revision.sql
     0005_simulation.sql
     0006_oscillation_table.sql
-    0007_simulation_cancel.sql)
+    0007_simulation_cancel.sql
+    0008_run_point_time.sql)
 add_library(rotary::schema ALIAS rotary_schema)

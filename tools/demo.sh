@@ -79,14 +79,55 @@ if [ -z "$config_id" ]; then
     python3 -c 'import json,sys; print(json.load(sys.stdin)["id"])')
 fi
 echo "rotary: campaign on configuration $config_id (BWHV-rotary), pace $pace"
+# The runs this campaign makes come after those already stored (a data directory
+# kept from an earlier demo has its own).
+runs_before=$("${ctl[@]}" --json runs list | python3 -c 'import json,sys; print(max([r["id"] for r in json.load(sys.stdin)["runs"]], default=0))')
 "${ctl[@]}" runs start --configuration "$config_id" --kind tare "${matrix[@]}" --seed 100 --watch
 "${ctl[@]}" runs start --configuration "$config_id" "${matrix[@]}" --seed 101 --watch
 "${ctl[@]}" runs start --configuration "$config_id" --de -20 --dr -30 "${matrix[@]}" --seed 102 --watch
 "${ctl[@]}" runs start --configuration "$config_id" --de 20 --dr 30 "${matrix[@]}" --seed 103 --watch
 "${ctl[@]}" runs list
 "${ctl[@]}" datasets
+# The campaign's wind-on runs: neutral, pro-spin, recovery.
+read -r -a wind_runs < <("${ctl[@]}" --json runs list | python3 -c '
+import json, sys
+print(" ".join(str(r["id"]) for r in sorted(json.load(sys.stdin)["runs"], key=lambda r: r["id"])
+               if r["id"] > int(sys.argv[1]) and r["kind"] == "wind_on"))' "$runs_before")
+# What the rig measured against the table it was simulating, where the campaign's
+# matrix meets the table's grid (β 0): each coefficient's (measured − table) / u. The
+# rig's bridges drift (0.04 % of full scale per hour, over runs of a few hours on
+# the rig's clock); each run is reduced against the zero interpolated between its
+# opening and closing zero points, so the errors follow Student's t with
+# revolutions − 1 = 7 degrees of freedom (rms 1.18, 2 % beyond 3) unless something
+# is wrong.
+echo "rotary: measured (neutral run ${wind_runs[0]}) against the GTM table it simulates, at the points both have"
+neutral_measured=$("${ctl[@]}" --json runs show "${wind_runs[0]}" | python3 -c 'import json,sys; print(json.load(sys.stdin)["dataset_id"])')
+neutral_table=$("${ctl[@]}" --json datasets --aircraft "$aircraft_id" | python3 -c '
+import json, sys
+print(next(d["id"] for d in json.load(sys.stdin)["datasets"]
+           if d["configuration"] == "complete" and d["controls"] == {"de_deg": 0, "da_deg": 0, "dr_deg": 0}))')
+"${ctl[@]}" --json get "/api/v1/datasets/$neutral_measured/points" >"$data_dir/measured.json"
+"${ctl[@]}" --json get "/api/v1/datasets/$neutral_table/points" >"$data_dir/table.json"
+python3 - "$data_dir/measured.json" "$data_dir/table.json" <<'PY'
+import json, math, sys
+measured = json.load(open(sys.argv[1]))["points"]
+table = {(round(p["alpha_deg"], 2), round(p["beta_deg"], 2), round(p["omega_b_2v"], 4)): p
+         for p in json.load(open(sys.argv[2]))["points"]}
+print(f"  {'coef':>4} {'points':>6} {'rms z':>6} {'|z|>3':>6} {'worst':>6}")
+for c in ("CX", "CY", "CZ", "Cl", "Cm", "Cn"):
+    z = []
+    for p in measured:
+        t = table.get((round(p["alpha_deg"], 2), round(p["beta_deg"], 2), round(p["omega_b_2v"], 4)))
+        u = (p.get("uncertainty") or {}).get(c)
+        if t is not None and u:
+            z.append((p[c] - t[c]) / u)
+    if z:
+        rms = math.sqrt(sum(v * v for v in z) / len(z))
+        beyond = sum(abs(v) > 3 for v in z) / len(z)
+        print(f"  {c:>4} {len(z):6d} {rms:6.2f} {100 * beyond:5.1f}% {max(abs(v) for v in z):6.1f}")
+PY
 # The steady spins predicted from what the rig measured (recomputed after every point).
-for run in 2 3 4; do
+for run in "${wind_runs[@]}"; do
   dataset=$("${ctl[@]}" --json runs show "$run" | python3 -c 'import json,sys; print(json.load(sys.stdin)["dataset_id"])')
   echo "rotary: predicted steady spins, run $run (dataset $dataset)"
   "${ctl[@]}" predictions --dataset "$dataset"

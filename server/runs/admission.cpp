@@ -33,10 +33,12 @@ PointSink::Admission check_point_begin(const store::RunRecord& run, const acquis
     return refuse(ErrorCode::unknown_point, name + " has " + std::to_string(run.points_total) +
                                                 " points; there is no point " + std::to_string(b.point));
   }
-  // The set-point must be the one the run asked for: point 0 is the zero reading.
+  // The set-point must be the one the run asked for: point 0 is the zero reading,
+  // and so is the last when the run has a closing zero.
   acquisition::SetPoint want{};
   PointKind kind = PointKind::zero;
-  if (b.point > 0) {
+  const bool closing_zero = spec.closing_zero && b.point + 1 == run.points_total;
+  if (b.point > 0 && !closing_zero) {
     want = acquisition::matrix_points(spec)[b.point - 1];
     kind = spec.kind;
   }

@@ -55,9 +55,14 @@ acquisition::AccumulatedPoint accumulate(const CompletedPoint& p, double saturat
   return acc.finish();
 }
 
-// The reduction of one point with the context, without storing anything.
-StoredOutcome reduce(const RunContext& ctx, const CompletedPoint& p) {
-  const auto data = accumulate(p, ctx.saturation_mv_v);
+// The middle of a point's window on the run's clock (none when the rig gave no time).
+std::optional<double> middle_t_run_s(const acquisition::PointBegin& b, const acquisition::AccumulatedPoint& data) {
+  if (!std::isfinite(b.window_t_run_s) || data.slices.empty()) return std::nullopt;
+  return b.window_t_run_s + 0.5 * (data.slices.front().t_begin_s + data.slices.back().t_end_s);
+}
+
+// The reduction of one point's accumulated data with the context, without storing anything.
+StoredOutcome reduce(const RunContext& ctx, const CompletedPoint& p, const acquisition::AccumulatedPoint& data) {
   StoredOutcome out;
   auto& rp = out.run_point;
   rp.run_id = ctx.run.id;
@@ -71,18 +76,18 @@ StoredOutcome reduce(const RunContext& ctx, const CompletedPoint& p) {
   rp.samples = static_cast<std::int64_t>(data.samples);
   rp.q_pa = data.q_pa;
   rp.velocity_m_s = data.velocity_m_s;
+  rp.t_run_s = middle_t_run_s(p.begin, data);
   if (p.begin.kind == PointKind::zero) {
-    const Vector6 zero = acquisition::zero_bridges(data);
-    rp.bridges = six_of(zero);
+    out.zero = acquisition::zero_reading(p.begin, data);
+    rp.bridges = six_of(out.zero->bridges);
     if (data.saturated_samples > 0) rp.flags |= acquisition::flag_saturated;
-    out.zero = zero;
     return out;
   }
   Vector6 mean = Vector6::Zero();
   for (const auto& s : data.slices) mean += s.mean_bridges;
   if (!data.slices.empty()) mean /= static_cast<double>(data.slices.size());
   rp.bridges = six_of(mean);
-  acquisition::ReductionInputs in{p.begin, data, ctx.zero, ctx.calibration, ctx.model, std::nullopt, ctx.limits};
+  acquisition::ReductionInputs in{p.begin, data, ctx.zeros, ctx.calibration, ctx.model, std::nullopt, ctx.limits};
   if (p.begin.kind == PointKind::wind_on) {
     in.tare = acquisition::match_tare(ctx.tares, p.begin.alpha_deg, p.begin.beta_deg, p.begin.omega_rad_s);
   }
@@ -94,7 +99,19 @@ StoredOutcome reduce(const RunContext& ctx, const CompletedPoint& p) {
   return out;
 }
 
+// A stored zero point as a reading (its time, when the rig gave one).
+acquisition::ZeroReading reading_of(const store::RunPointRecord& p) {
+  acquisition::ZeroReading z;
+  z.bridges = vector_of(p.bridges);
+  if (p.t_run_s) z.t_run_s = *p.t_run_s;
+  return z;
+}
+
 }  // namespace
+
+bool is_closing_zero(const RunContext& ctx, std::int64_t seq) {
+  return ctx.spec.closing_zero && seq > 0 && seq == ctx.run.points_total - 1;
+}
 
 RunContext load_run_context(store::Connection& c, store::Id run_id) {
   RunContext ctx;
@@ -113,7 +130,11 @@ RunContext load_run_context(store::Connection& c, store::Id run_id) {
   ctx.calibration = acquisition::calibration_from_json(boost::json::parse(rig.calibration_json));
   ctx.saturation_mv_v = rig.saturation_mv_v;
   if (const auto zero = store::find_run_point(c, run_id, 0); zero && zero->kind == store::RunPointKind::zero) {
-    ctx.zero = vector_of(zero->bridges);
+    ctx.zeros.opening = reading_of(*zero);
+  }
+  if (ctx.spec.closing_zero) {
+    const auto closing = store::find_run_point(c, run_id, ctx.run.points_total - 1);
+    if (closing && closing->kind == store::RunPointKind::zero) ctx.zeros.closing = reading_of(*closing);
   }
   if (run->kind == store::RunKind::wind_on) {
     for (const auto& t : store::tare_points(c, run->configuration_id)) {
@@ -124,7 +145,7 @@ RunContext load_run_context(store::Connection& c, store::Id run_id) {
 }
 
 StoredOutcome reduce_and_store(store::Connection& c, const RunContext& ctx, const CompletedPoint& p, bool keep_raw) {
-  StoredOutcome out = reduce(ctx, p);
+  StoredOutcome out = reduce(ctx, p, accumulate(p, ctx.saturation_mv_v));
   auto& rp = out.run_point;
   rp.id = store::insert_run_point(c, rp);
   if (keep_raw) {
@@ -146,8 +167,9 @@ StoredOutcome reduce_and_store(store::Connection& c, const RunContext& ctx, cons
 }
 
 RereductionSummary rereduce_run(store::Connection& c, store::Id run_id) {
+  // Both zeros as stored: the closing one comes last in the run, and every point
+  // before it is measured against the zero interpolated between the two.
   RunContext ctx = load_run_context(c, run_id);
-  ctx.zero.reset();
   RereductionSummary summary;
   for (const auto& stored : store::list_run_points(c, run_id)) {
     CompletedPoint p;
@@ -174,7 +196,6 @@ RereductionSummary rereduce_run(store::Connection& c, store::Id run_id) {
     });
     if (!have_raw) {
       ++summary.without_raw;
-      if (stored.kind == store::RunPointKind::zero) ctx.zero = vector_of(stored.bridges);
       continue;
     }
     const auto tunnel = store::raw_tunnel(c, stored.id);
@@ -182,8 +203,12 @@ RereductionSummary rereduce_run(store::Connection& c, store::Id run_id) {
       p.tunnel.push_back(
           {p.begin.run_id, p.begin.point, tunnel[i], tunnel[i + 1], tunnel[i + 2], tunnel[i + 3], tunnel[i + 4]});
     }
-    const StoredOutcome again = reduce(ctx, p);
-    if (again.zero) ctx.zero = again.zero;
+    const auto data = accumulate(p, ctx.saturation_mv_v);
+    // The stored time is the window's middle; the reduction wants its start.
+    if (stored.t_run_s && !data.slices.empty()) {
+      p.begin.window_t_run_s = *stored.t_run_s - 0.5 * (data.slices.front().t_begin_s + data.slices.back().t_end_s);
+    }
+    const StoredOutcome again = reduce(ctx, p, data);
     store::update_run_point(c, stored.id, again.run_point.flags, again.run_point.loads,
                             again.run_point.load_uncertainty);
     if (again.point && stored.test_point_id)

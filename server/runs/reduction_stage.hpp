@@ -18,7 +18,7 @@ struct RunContext {
   acquisition::ModelGeometry model;
   acquisition::BalanceCalibration calibration;
   double saturation_mv_v = 0.0;
-  std::optional<acquisition::Vector6> zero;    // the run's zero point, once stored
+  acquisition::RunZeros zeros;                 // the opening zero once stored, the closing one at the end
   std::vector<acquisition::TareRecord> tares;  // of the configuration, for wind-on runs
   acquisition::ReductionLimits limits;
 };
@@ -35,9 +35,12 @@ struct CompletedPoint {
 
 struct StoredOutcome {
   store::RunPointRecord run_point;
-  std::optional<analysis::TestPoint> point;  // wind-on points
-  std::optional<acquisition::Vector6> zero;  // the zero point's bridges
+  std::optional<analysis::TestPoint> point;      // wind-on points
+  std::optional<acquisition::ZeroReading> zero;  // a zero point's bridges and time
 };
+
+// Whether point `seq` of the run is its closing zero.
+bool is_closing_zero(const RunContext& ctx, std::int64_t seq);
 
 StoredOutcome reduce_and_store(store::Connection& c, const RunContext& ctx, const CompletedPoint& p, bool keep_raw);
 
@@ -47,7 +50,8 @@ struct RereductionSummary {
   std::int64_t flagged = 0;
 };
 // Reduces every point of the run again from its raw blocks with the rig's current
-// calibration and the configuration's current tares; updates the stored points.
+// calibration, the configuration's current tares and both of the run's zeros;
+// updates the stored points.
 RereductionSummary rereduce_run(store::Connection& c, store::Id run_id);
 
 }  // namespace rotary::runs

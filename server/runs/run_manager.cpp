@@ -345,9 +345,17 @@ acquisition::Ack RunManager::complete(const std::string& rig_id, CompletedPoint&
       return ack;
     }
   }
-  const StoredOutcome out =
-      store_.write([&](store::Connection& c) { return reduce_and_store(c, a->ctx, p, options_.keep_raw); });
-  if (out.zero) a->ctx.zero = out.zero;
+  // The closing zero ends the run: every point is then reduced again against the
+  // zero interpolated in time between the opening and closing ones, in the same
+  // transaction (the rig's ack waits for it).
+  const bool closing = is_closing_zero(a->ctx, p.begin.point);
+  const auto [out, rereduced] = store_.write([&](store::Connection& c) {
+    StoredOutcome o = reduce_and_store(c, a->ctx, p, options_.keep_raw);
+    std::optional<RereductionSummary> s;
+    if (closing) s = rereduce_run(c, id);
+    return std::pair{std::move(o), s};
+  });
+  if (out.zero) (closing ? a->ctx.zeros.closing : a->ctx.zeros.opening) = out.zero;
   {
     std::lock_guard l(a->m);
     a->points_done = out.run_point.seq + 1;
@@ -356,6 +364,10 @@ acquisition::Ack RunManager::complete(const std::string& rig_id, CompletedPoint&
   a->cv.notify_all();
   events_.publish("point", json::to_json_text(point_event(out, a->ctx.run)));
   if (out.point && a->ctx.run.dataset_id && options_.dataset_changed) options_.dataset_changed(*a->ctx.run.dataset_id);
+  if (rereduced) {
+    if (a->ctx.run.dataset_id && options_.dataset_changed) options_.dataset_changed(*a->ctx.run.dataset_id);
+    events_.publish("reduced", json::to_json_text(reduced_event(id, a->ctx.run.dataset_id, *rereduced)));
+  }
   ack.status = AckStatus::stored;
   ack.test_point_id = out.run_point.test_point_id ? static_cast<std::uint64_t>(*out.run_point.test_point_id) : 0;
   ack.message = acquisition::flag_names(out.run_point.flags);

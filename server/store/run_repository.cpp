@@ -85,7 +85,7 @@ RunRecord read_run(const Statement& st) {
 
 constexpr const char* run_point_select =
     "SELECT id, run_id, seq, kind, alpha_deg, beta_deg, omega_b_2v, omega_rad_s, flags, slices, samples, q_pa, "
-    "velocity_m_s, bridges_json, loads_json, load_uncertainty_json, test_point_id, stored_at FROM run_point ";
+    "velocity_m_s, bridges_json, loads_json, load_uncertainty_json, test_point_id, stored_at, t_run_s FROM run_point ";
 
 RunPointRecord read_point(const Statement& st) {
   Row row(st);
@@ -109,6 +109,7 @@ RunPointRecord read_point(const Statement& st) {
   p.load_uncertainty = six_from_json(row.text());
   p.test_point_id = row.optional_integer();
   p.stored_at = row.text();
+  p.t_run_s = row.optional_real();
   return p;
 }
 
@@ -183,11 +184,11 @@ std::vector<Id> interrupt_running_runs(Connection& c) {
 Id insert_run_point(Connection& c, const RunPointRecord& p) {
   c.cached(
        "INSERT INTO run_point(run_id, seq, kind, alpha_deg, beta_deg, omega_b_2v, omega_rad_s, flags, slices, "
-       "samples, q_pa, velocity_m_s, bridges_json, loads_json, load_uncertainty_json, test_point_id) "
-       "VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)")
+       "samples, q_pa, velocity_m_s, bridges_json, loads_json, load_uncertainty_json, test_point_id, t_run_s) "
+       "VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)")
       .bind_all(p.run_id, p.seq, name(p.kind), p.alpha_deg, p.beta_deg, p.omega_b_2v, p.omega_rad_s,
                 static_cast<std::int64_t>(p.flags), p.slices, p.samples, p.q_pa, p.velocity_m_s, six_json(p.bridges),
-                six_json(p.loads), six_json(p.load_uncertainty), p.test_point_id)
+                six_json(p.loads), six_json(p.load_uncertainty), p.test_point_id, p.t_run_s)
       .run();
   const Id id = c.last_insert_rowid();
   c.cached("UPDATE run SET points_done = max(points_done, ?2) WHERE id = ?1").bind_all(p.run_id, p.seq + 1).run();

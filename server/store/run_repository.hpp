@@ -81,6 +81,8 @@ struct RunPointRecord {
   Six load_uncertainty{};
   std::optional<Id> test_point_id;
   std::string stored_at;
+  // The middle of its window, seconds since the run started on the rig's clock.
+  std::optional<double> t_run_s;
 };
 
 // Inserts the point and advances the run's points_done to seq + 1.

@@ -58,7 +58,7 @@ void BM_ReducePoint(benchmark::State& state) {
     PointAccumulator acc(p.begin, rig.saturation_mv_v);
     for (const auto& b : p.blocks) acc.add(b);
     for (const auto& t : p.tunnel) acc.add(t);
-    ReductionInputs in{p.begin, acc.finish(), Vector6::Zero(), rig.balance, model, std::nullopt, {}};
+    ReductionInputs in{p.begin, acc.finish(), {ZeroReading{}, std::nullopt}, rig.balance, model, std::nullopt, {}};
     auto r = reduce_point(in);
     benchmark::DoNotOptimize(r);
   }

@@ -184,14 +184,22 @@ TEST_F(RunsTest, LifecycleFollowedOnTheEventStream) {
   const auto ev = log.snapshot();
   EXPECT_EQ(EventLog::points_of(ev, id), static_cast<std::size_t>(aborted.at("points_total").as_int64()))
       << "every point announced once";
-  // The announced coefficients are the stored ones.
+  // A point is announced as reduced against the opening zero; at the closing zero
+  // the run is reduced again against the zero interpolated in time, and that is
+  // announced too: the stored coefficients then differ from the announced ones by
+  // the zero's drift, well within their uncertainty.
   const auto last = std::find_if(ev.rbegin(), ev.rend(), [&](const auto& e) {
     return e.type == "point" && e.data.at("run_id").as_int64() == id && e.data.at("kind") == "wind_on";
   });
   ASSERT_NE(last, ev.rend());
+  EXPECT_TRUE(std::any_of(ev.begin(), ev.end(), [&](const auto& e) {
+    return e.type == "reduced" && e.data.at("run_id").as_int64() == id;
+  })) << "no reduced event at the closing zero";
   const auto stored =
       json_of(ops.get("/api/v1/datasets/" + std::to_string(run(ops, id).at("dataset_id").as_int64()) + "/points"));
-  EXPECT_EQ(stored.at("points").as_array().back().at("Cm"), last->data.at("Cm"));
+  const auto& back = stored.at("points").as_array().back();
+  EXPECT_NEAR(back.at("Cm").to_number<double>(), last->data.at("Cm").to_number<double>(),
+              back.at("uncertainty").at("Cm").to_number<double>());
   expect_healthy();
 }
 

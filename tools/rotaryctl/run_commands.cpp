@@ -75,8 +75,14 @@ void print_point(const json::object& p) {
     line << "  CL " << num(p.at("CL"), 4) << "  CD " << num(p.at("CD"), 4) << "  Cm " << num(p.at("Cm"), 4) << "  Cn "
          << num(p.at("Cn"), 4);
   }
+  // Every point of a running run is measured against its opening zero until the
+  // closing zero comes (then all are reduced again, said by a line of its own):
+  // that flag on each line would say nothing.
   std::string flags;
-  for (const auto& f : p.at("flags").as_array()) flags += (flags.empty() ? "" : ",") + std::string(f.as_string());
+  for (const auto& f : p.at("flags").as_array()) {
+    if (f == "no_closing_zero") continue;
+    flags += (flags.empty() ? "" : ",") + std::string(f.as_string());
+  }
   if (!flags.empty()) line << "  [" << flags << "]";
   std::cout << line.str() << std::endl;
 }
@@ -99,6 +105,11 @@ int watch(Session& s, const std::string& id) {
     if (ec || !v.is_object()) return true;
     const auto& o = v.get_object();
     if (type == "point" && o.contains("run_id") && num(o.at("run_id")) == id) print_point(o);
+    if (type == "reduced" && o.contains("run_id") && num(o.at("run_id")) == id) {
+      std::cout << "run " << id << ": closing zero measured, " << num(o.at("points_reduced"))
+                << " points reduced again against the zero interpolated between the opening and closing zeros"
+                << std::endl;
+    }
     // The live prediction of the run's dataset: a line whenever its modes change.
     if (type == "prediction" && !dataset.empty() && num(o.at("dataset_id")) == dataset) {
       std::string modes;

@@ -143,3 +143,27 @@ TEST(Protocol, TruncatedFramesWaitForMoreBytes) {
   d.feed(std::span<const std::uint8_t>(b).last(1));
   EXPECT_TRUE(d.next().has_value());
 }
+
+TEST(Protocol, APointBeginsWindowTimeIsOptionalOnTheWire) {
+  PointBegin timed{7, 3, PointKind::wind_on, 35.0, -5.0, 0.15, 3.59, -20.0, 0.0, -30.0, 1000.0, 10};
+  timed.window_t_run_s = 1234.5;
+  PointBegin untimed = timed;
+  untimed.window_t_run_s = std::nan("");
+  const auto with = encode(timed);
+  const auto without = encode(untimed);
+  EXPECT_EQ(with.size(), without.size() + sizeof(double));  // a rig that does not know leaves it out
+  const auto back = decode_all(with, with.size());
+  ASSERT_EQ(back.size(), 1u);
+  EXPECT_EQ(std::get<PointBegin>(back[0]).window_t_run_s, 1234.5);
+  const auto old = decode_all(without, without.size());
+  ASSERT_EQ(old.size(), 1u);
+  EXPECT_TRUE(std::isnan(std::get<PointBegin>(old[0]).window_t_run_s));
+  // Anything else after the revolutions is still a malformed payload.
+  auto odd = without;
+  std::uint32_t len = 0;
+  std::memcpy(&len, odd.data() + 8, 4);
+  odd.insert(odd.begin() + static_cast<std::ptrdiff_t>(frame_header_bytes + len), 4, std::uint8_t{0});
+  set_u32(odd, 8, len + 4);
+  reseal(odd);
+  EXPECT_EQ(error_of(odd), ErrorCode::malformed);
+}

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <iostream>
 #include <numbers>
 
 #include "acquisition/reduction.hpp"
@@ -73,11 +74,23 @@ struct Comparison {
   std::vector<std::uint32_t> flags;
 };
 
+// The run's opening zero (point 0) and, when `closing`, its closing zero (the last
+// point, which the rig always streams): the zero is then interpolated in time.
+RunZeros zeros_of(const Stream& s, bool closing) {
+  RunZeros z;
+  z.opening = zero_reading(s.begins.front(), s.points.front());
+  if (closing) z.closing = zero_reading(s.begins.back(), s.points.back());
+  return z;
+}
+
 // A tare run and a wind-on run over the same matrix, the wind-on points reduced
-// with the tares (or without, when `use_tares` is false) and compared to the truth.
+// with the tares (or without, when `use_tares` is false) and compared to the truth;
+// against both zeros, or the opening one alone when `closing` is false.
 Comparison campaign(const analysis::AeroModelPtr& truth, const std::vector<SetPoint>& points,
-                    analysis::ControlSetting controls, bool use_tares, std::uint32_t revolutions = 16) {
+                    analysis::ControlSetting controls, bool use_tares, std::uint32_t revolutions = 16,
+                    bool closing = true, double drift_factor = 1.0) {
   RigCharacteristics rig;
+  rig.drift_mv_v_per_s *= drift_factor;
   RunPlan plan;
   plan.points = points;
   plan.controls = controls;
@@ -91,12 +104,16 @@ Comparison campaign(const analysis::AeroModelPtr& truth, const std::vector<SetPo
   tare_plan.run_id = 1;
   tare_plan.kind = PointKind::tare;
   tare_plan.seed = 11;
-  const Stream tare_stream = simulate(rig, tare_plan);
+  // Each run has its own rig characteristics, as rig_for(spec) gives them: its
+  // drift directions differ, so the tare run's drift does not cancel the wind-on's.
+  RigCharacteristics tare_rig = rig;
+  tare_rig.seed = 11;
+  const Stream tare_stream = simulate(tare_rig, tare_plan);
   std::vector<TareRecord> tares;
-  const Vector6 tare_zero = zero_bridges(tare_stream.points[0]);
-  for (std::size_t i = 1; i < tare_stream.points.size(); ++i) {
+  const RunZeros tare_zeros = zeros_of(tare_stream, closing);
+  for (std::size_t i = 1; i + 1 < tare_stream.points.size(); ++i) {
     const auto& b = tare_stream.begins[i];
-    const auto r = reduce_point({b, tare_stream.points[i], tare_zero, rig.balance, plan.model, std::nullopt, {}});
+    const auto r = reduce_point({b, tare_stream.points[i], tare_zeros, rig.balance, plan.model, std::nullopt, {}});
     tares.push_back({b.alpha_deg, b.beta_deg, b.omega_rad_s, r.loads, r.load_uncertainty});
   }
 
@@ -104,13 +121,13 @@ Comparison campaign(const analysis::AeroModelPtr& truth, const std::vector<SetPo
   plan.kind = PointKind::wind_on;
   plan.seed = 22;
   const Stream s = simulate(rig, plan);
-  const Vector6 zero = zero_bridges(s.points[0]);
+  const RunZeros zeros = zeros_of(s, closing);
   Comparison out;
-  for (std::size_t i = 1; i < s.points.size(); ++i) {
+  for (std::size_t i = 1; i + 1 < s.points.size(); ++i) {
     const auto& b = s.begins[i];
     std::optional<TareMatch> tare;
     if (use_tares) tare = match_tare(tares, b.alpha_deg, b.beta_deg, b.omega_rad_s);
-    const auto r = reduce_point({b, s.points[i], zero, rig.balance, plan.model, tare, {}});
+    const auto r = reduce_point({b, s.points[i], zeros, rig.balance, plan.model, tare, {}});
     out.flags.push_back(r.flags);
     const auto want = truth->coefficients({b.alpha_deg, b.beta_deg, b.omega_b_2v, controls}).as_array();
     const auto got = r.point->coefficients.as_array();
@@ -147,6 +164,30 @@ TEST(RigReduction, RecoversTheGtmTruthWithinThreeSigma) {
                           {-20, 0, -30}, true);
   expect_within_three_sigma(c);
   for (auto f : c.flags) EXPECT_EQ(f & (flag_no_tare | flag_saturated | flag_too_few_revolutions), 0u) << flag_names(f);
+}
+
+// The GTM campaign above lasts 27 minutes on the rig's clock. A zero's error grows
+// with drift rate × time, so ten times the default drift (0.04 % of full scale per
+// hour) over it is the default drift over 4.5 hours — a day's campaign, or the
+// demo's 540-point runs (2.6 h each) and then some. Against the opening zero alone
+// the late points are then biased by several standard errors; against the zero
+// interpolated between the opening and closing zeros (the drift is linear in time)
+// they are back within Student's t, as at the default drift (the test above).
+TEST(RigReduction, TheClosingZeroTakesOutTheDrift) {
+  const auto points = matrix({0, 15, 30, 45, 60}, {-10, 0, 10}, {-0.3, -0.1, 0.0, 0.15, 0.3});
+  const auto with = campaign(gtm_model(), points, {-20, 0, -30}, true, 16, true, 10.0);
+  const auto without = campaign(gtm_model(), points, {-20, 0, -30}, true, 16, false, 10.0);
+  const auto rms = [](const Comparison& c) {
+    double s = 0.0;
+    for (double z : c.normalized) s += z * z;
+    return std::sqrt(s / static_cast<double>(c.normalized.size()));
+  };
+  std::cout << "normalized rms at 10 × the default drift: " << rms(with) << " with the closing zero, " << rms(without)
+            << " without\n";
+  expect_within_three_sigma(with);
+  EXPECT_GT(rms(without), 1.5);  // beyond what t₁₅ allows (1.07): the bias shows
+  for (auto f : without.flags) EXPECT_NE(f & flag_no_closing_zero, 0u);
+  for (auto f : with.flags) EXPECT_EQ(f & flag_no_closing_zero, 0u);
 }
 
 TEST(RigReduction, RecoversTheAnalyticTruthWithinThreeSigma) {
@@ -215,5 +256,5 @@ TEST(RigSimulator, TheSameSeedGivesTheSameBytes) {
   RunPlan shorter = plan;
   shorter.seed = 5;
   RigSimulator whole({}, shorter);
-  EXPECT_EQ(whole.point_count(), 3u);
+  EXPECT_EQ(whole.point_count(), 4u);  // the zero, two set-points, the closing zero
 }

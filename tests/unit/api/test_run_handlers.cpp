@@ -61,12 +61,13 @@ TEST_F(RunRoutes, ARunIsQueuedRunAndItsPointsJoinTheDataset) {
   ASSERT_EQ(r.status, 202) << r.body;
   const auto id = json_of(r).at("id").as_int64();
   const auto run = wait_run(id, "completed");
-  EXPECT_EQ(run.at("points_done").as_int64(), 5);
+  EXPECT_EQ(run.at("points_done").as_int64(), 6);  // the zero, 4 set-points, the closing zero
   EXPECT_TRUE(run.at("next_point").is_null());
   EXPECT_EQ(run.at("started_by"), "test");
   const auto points = json_of(get("/api/v1/runs/" + std::to_string(id) + "/points"));
-  ASSERT_EQ(points.at("points").as_array().size(), 5u);
+  ASSERT_EQ(points.at("points").as_array().size(), 6u);
   EXPECT_EQ(points.at("points").at(0).at("kind"), "zero");
+  EXPECT_EQ(points.at("points").at(5).at("kind"), "zero");
   const auto dataset = run.at("dataset_id").as_int64();
   const auto d = json_of(get("/api/v1/datasets/" + std::to_string(dataset) + "/points"));
   ASSERT_EQ(d.at("points").as_array().size(), 4u);
@@ -77,7 +78,7 @@ TEST_F(RunRoutes, ARunIsQueuedRunAndItsPointsJoinTheDataset) {
   expect_problem(post_json("/api/v1/runs/" + std::to_string(id) + "/resume", "", store::Role::operator_), 409);
   r = post_json("/api/v1/runs/" + std::to_string(id) + "/reduce", "", store::Role::operator_);
   ASSERT_EQ(r.status, 200) << r.body;
-  EXPECT_EQ(json_of(r).at("points_reduced").as_int64(), 5);
+  EXPECT_EQ(json_of(r).at("points_reduced").as_int64(), 6);
   const auto listed = json_of(get("/api/v1/runs?state=completed"));
   EXPECT_EQ(listed.at("runs").as_array().size(), 2u);
   EXPECT_TRUE(json_of(get("/api/v1/runs?state=failed")).at("runs").as_array().empty());

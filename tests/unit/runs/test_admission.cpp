@@ -32,7 +32,8 @@ store::RunRecord admission_run(store::RunSource source = store::RunSource::exter
   return r;
 }
 
-// Point `seq` of the run as the rig should begin it: 0 is the zero reading.
+// Point `seq` of the run as the rig should begin it: 0 is the zero reading, and so is
+// 5, the closing zero after the four set-points.
 acquisition::PointBegin begin_of(std::uint32_t seq) {
   acquisition::PointBegin b;
   b.run_id = 5;
@@ -41,7 +42,7 @@ acquisition::PointBegin begin_of(std::uint32_t seq) {
   b.de_deg = s.controls.de_deg;
   b.da_deg = s.controls.da_deg;
   b.dr_deg = s.controls.dr_deg;
-  if (seq == 0) {
+  if (seq == 0 || seq == 5) {
     b.kind = acquisition::PointKind::zero;
     return b;
   }
@@ -56,7 +57,7 @@ acquisition::PointBegin begin_of(std::uint32_t seq) {
 }  // namespace
 
 TEST(Admission, TheNextPointOfTheRigsOwnRunIsAccepted) {
-  EXPECT_EQ(admission_run().points_total, 5);
+  EXPECT_EQ(admission_run().points_total, 6);  // the zero, 2 α × 2 Ω̄, the closing zero
   EXPECT_EQ(runs::check_point_begin(admission_run(), admission_spec(), 0, "tunnel-a", begin_of(0)).kind, Kind::accept);
   EXPECT_EQ(runs::check_point_begin(admission_run(), admission_spec(), 3, "tunnel-a", begin_of(3)).kind, Kind::accept);
 }
@@ -85,12 +86,18 @@ TEST(Admission, AnotherRigOrTheInProcessRigsNameIsRefused) {
 
 TEST(Admission, APointTheRunDoesNotHaveOrAnotherSetPointIsRefused) {
   EXPECT_EQ(runs::check_point_begin(admission_run(), admission_spec(), 4, "tunnel-a", begin_of(4)).kind, Kind::accept)
-      << "the last point";
+      << "the last set-point";
+  EXPECT_EQ(runs::check_point_begin(admission_run(), admission_spec(), 5, "tunnel-a", begin_of(5)).kind, Kind::accept)
+      << "the closing zero";
+  auto windy_closing = begin_of(4);
+  windy_closing.point = 5;  // the closing zero is wind off, at rest
+  EXPECT_EQ(runs::check_point_begin(admission_run(), admission_spec(), 5, "tunnel-a", windy_closing).code,
+            ErrorCode::unknown_point);
   auto b = begin_of(1);
-  b.point = 5;
-  const auto none = runs::check_point_begin(admission_run(), admission_spec(), 5, "tunnel-a", b);
+  b.point = 6;
+  const auto none = runs::check_point_begin(admission_run(), admission_spec(), 6, "tunnel-a", b);
   EXPECT_EQ(none.code, ErrorCode::unknown_point);
-  EXPECT_EQ(none.message, "run 5 has 5 points; there is no point 5");
+  EXPECT_EQ(none.message, "run 5 has 6 points; there is no point 6");
   for (const auto change : {+1e-6, -1e-6}) {
     auto moved = begin_of(2);
     moved.alpha_deg += change;

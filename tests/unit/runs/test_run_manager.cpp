@@ -101,12 +101,14 @@ TEST_F(RunManagerTest, ARunGoesQueuedRunningCompletedAndAnnouncesEveryPoint) {
   const auto id = queue(spec(config_));
   const auto r = wait_for(id, {"completed", "failed"});
   ASSERT_EQ(store::name(r.state), "completed") << r.message;
-  EXPECT_EQ(r.points_done, 9);
+  EXPECT_EQ(r.points_done, 10);  // the zero, 8 set-points, the closing zero
   ASSERT_TRUE(r.started_at && r.finished_at);
   const auto pts = points_of(r);
   ASSERT_EQ(pts.size(), 8u);
   for (const auto& p : pts) {
     EXPECT_EQ(p.flags & (acquisition::flag_no_tare | acquisition::flag_saturated), 0u) << p.source;
+    // Reduced again at the closing zero, against the zero interpolated in time.
+    EXPECT_EQ(p.flags & acquisition::flag_no_closing_zero, 0u) << p.source;
     ASSERT_TRUE(p.point.uncertainty.has_value());
   }
   // The wind-on run's points, in order, each announced with its coefficients.
@@ -115,8 +117,10 @@ TEST_F(RunManagerTest, ARunGoesQueuedRunningCompletedAndAnnouncesEveryPoint) {
   std::vector<std::string> states;
   std::int64_t last_seq = -1;
   int wind_on_points = 0;
+  int reduced = 0;
   for (const auto& e : got) {
     const auto v = boost::json::parse(e.data);
+    if (e.type == "reduced" && v.at("run_id").as_int64() == id) ++reduced;
     if (e.type == "run" && v.at("id").as_int64() == id) states.emplace_back(v.at("state").as_string());
     if (e.type == "point" && v.at("run_id").as_int64() == id) {
       EXPECT_EQ(v.at("seq").as_int64(), last_seq + 1);
@@ -129,6 +133,7 @@ TEST_F(RunManagerTest, ARunGoesQueuedRunningCompletedAndAnnouncesEveryPoint) {
   }
   EXPECT_EQ(states, (std::vector<std::string>{"running", "completed"}));
   EXPECT_EQ(wind_on_points, 8);
+  EXPECT_EQ(reduced, 1) << "the re-reduction at the closing zero is announced";
 }
 
 TEST_F(RunManagerTest, WithoutATareRunEveryWindOnPointIsFlagged) {
@@ -257,7 +262,7 @@ TEST_F(RunManagerTest, ReductionAgainUsesTheCurrentCalibration) {
   };
   put(cal);
   const auto summary = manager_.reduce_again(id, {});
-  EXPECT_EQ(summary.reduced, 9);
+  EXPECT_EQ(summary.reduced, 10);
   EXPECT_EQ(summary.without_raw, 0);
   const auto after = points_of(r);
   ASSERT_EQ(after.size(), before.size());
@@ -300,7 +305,7 @@ TEST_F(RunManagerTest, RawBlocksPastTheRetentionAreDroppedAndThePointsKept) {
   EXPECT_FALSE(has_raw());
   const auto summary = manager_.reduce_again(id, {});
   EXPECT_EQ(summary.reduced, 0);
-  EXPECT_EQ(summary.without_raw, 9);
+  EXPECT_EQ(summary.without_raw, 10);
   const auto after = points_of(r);
   ASSERT_EQ(after.size(), before.size());
   for (std::size_t i = 0; i < after.size(); ++i) {
