@@ -222,3 +222,21 @@ TEST_F(SimulationRoutes, TheGtmRightSpinStopsWithRecoveryControls) {
   EXPECT_LT(final_turn_rate(recovery_id), -90.0);
   EXPECT_LT(std::abs(final_turn_rate(neutral_id)), 10.0);
 }
+
+// Cancel: a queued simulation leaves the queue (no history), an unknown one is a
+// 404, one that has finished a 409 naming its state, and only engineers may.
+TEST_F(SimulationRoutes, ACancelTakesAQueuedSimulationOutAndRefusesAFinishedOne) {
+  const auto dataset = import("rb_prospin_right.csv");
+  const auto r = post_json("/api/v1/simulations", on_mode(dataset, 2.0), store::Role::engineer);
+  ASSERT_EQ(r.status, 202) << r.body;
+  const auto id = std::to_string(json_of(r).at("id").as_int64());
+  expect_problem(post_json("/api/v1/simulations/" + id + "/cancel", "", store::Role::operator_), 403);
+  const auto cancelled = post_json("/api/v1/simulations/" + id + "/cancel", "", store::Role::engineer);
+  ASSERT_EQ(cancelled.status, 200) << cancelled.body;
+  EXPECT_EQ(json_of(cancelled).at("state"), "cancelled");
+  EXPECT_EQ(json_of(cancelled).at("rows").as_int64(), 0);
+  const auto again = post_json("/api/v1/simulations/" + id + "/cancel", "", store::Role::engineer);
+  expect_problem(again, 409);
+  EXPECT_NE(again.body.find("cancelled"), std::string::npos) << again.body;
+  expect_problem(post_json("/api/v1/simulations/999999/cancel", "", store::Role::engineer), 404);
+}
