@@ -223,7 +223,7 @@ test('a fast run started from the form appears and its progress advances live', 
   assert.equal(formRun.spec.pace, 'fast');
   assert.equal(formRun.spec.revolutions, revolutions);
   assert.deepEqual(formRun.spec.matrix.alpha_deg, alpha, 'the run\'s α are not the form\'s');
-  assert.equal(formRun.points_total, points + 1, 'points_total is not the matrix (and its zero point)');
+  assert.equal(formRun.points_total, points + 2, 'points_total is not the matrix with its opening and closing zero points');
 
   const row = page.locator(`${tid('run-row')}[data-run-id="${runId}"]`);
   await waitFor(`run-row ${runId} in runs-table`, () => row.count());
@@ -308,8 +308,8 @@ test('the run\'s dataset: Figs. 2–7 redraw live, those along α grow, and a st
   const done = await waitForRunCompleted(op, formRun.id);
   const stored = await waitForFinalPrediction(op, datasetId, gtm.massCase);
   // The dataset is this run's alone, its conditions distinct: every wind-on point of
-  // the run (all but its zero point) is in the prediction.
-  assert.equal(stored.points_used, done.points_done - 1, 'the prediction does not use every wind-on point');
+  // the run (all but its opening and closing zero points) is in the prediction.
+  assert.equal(stored.points_used, done.points_done - 2, 'the prediction does not use every wind-on point');
   await waitFor('modes-table to show the final stored prediction', async () => sameModes(await modeRows(page), stored.modes));
   await waitFor(`run-row ${formRun.id} data-state completed`, async () =>
     (await page.locator(`${tid('run-row')}[data-run-id="${formRun.id}"]`).getAttribute('data-state')) === 'completed');
