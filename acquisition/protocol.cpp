@@ -66,8 +66,13 @@ class Reader {
     return s;
   }
   std::span<const std::uint8_t> rest() { return in_.subspan(pos_); }
-  void skip(std::size_t n) {
+  // Reserved bytes are 0 (PROTOCOL.md): a frame that says otherwise is not one this
+  // version wrote, and would not encode back to its own bytes.
+  void reserved(std::size_t n) {
     need(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      if (in_[pos_ + i] != 0) fail("reserved bytes are not 0");
+    }
     pos_ += n;
   }
   void done() const {
@@ -159,7 +164,7 @@ PointBegin read_point_begin(Reader& r) {
   p.run_id = r.get<std::uint64_t>();
   p.point = r.get<std::uint32_t>();
   p.kind = point_kind(r.get<std::uint8_t>(), r);
-  r.skip(3);
+  r.reserved(3);
   for (double* v :
        {&p.alpha_deg, &p.beta_deg, &p.omega_b_2v, &p.omega_rad_s, &p.de_deg, &p.da_deg, &p.dr_deg, &p.sample_rate_hz}) {
     *v = r.get_finite();
@@ -212,7 +217,7 @@ Ack read_ack(Reader& r) {
   const auto status = r.get<std::uint8_t>();
   if (status > 2) r.fail("unknown ack status");
   a.status = static_cast<AckStatus>(status);
-  r.skip(3);
+  r.reserved(3);
   a.test_point_id = r.get<std::uint64_t>();
   a.message = r.get_string();
   return a;
@@ -361,6 +366,7 @@ std::optional<Frame> Decoder::next() {
   }
   const auto type = static_cast<FrameType>(h[5]);
   if (h[5] < 1 || h[5] > 8) throw ProtocolError(ErrorCode::unknown_frame, "unknown frame type " + std::to_string(h[5]));
+  if (h[6] != 0 || h[7] != 0) throw ProtocolError(ErrorCode::malformed, "reserved header bytes are not 0");
   std::uint32_t length = 0;
   std::memcpy(&length, h + 8, 4);
   if (length > max_payload_bytes) {

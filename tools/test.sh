@@ -17,10 +17,10 @@ tools/setup-deps.sh clang-14 libclang-rt-14-dev chromium
 launcher=-DCMAKE_CXX_COMPILER_LAUNCHER=
 if [ "${ROTARY_CCACHE:-1}" != 0 ] && command -v ccache >/dev/null 2>&1; then
   launcher=-DCMAKE_CXX_COMPILER_LAUNCHER=ccache
-  # Two clones in different folders share the cache: paths under the clone are
-  # hashed relative to it, and the working directory is not hashed (a hit may then
-  # carry the other clone's compilation directory in its debug info: the line
-  # tables' file names are relative and stay right).
+  # Paths under the clone are hashed relative to it and the working directory is not
+  # hashed, so a clone elsewhere shares the files compiled alone (a hit may carry the
+  # other clone's compilation directory in its debug info). The unity batches
+  # include their sources by absolute path: those hit for a clone in the same folder.
   export CCACHE_BASEDIR="$PWD" CCACHE_NOHASHDIR=1
 fi
 

@@ -167,3 +167,21 @@ TEST(Protocol, APointBeginsWindowTimeIsOptionalOnTheWire) {
   reseal(odd);
   EXPECT_EQ(error_of(odd), ErrorCode::malformed);
 }
+
+// Found by the fuzzer: a frame with non-zero reserved bytes was taken, and encoded
+// back to other bytes (zeros there). Reserved bytes are 0, in the header and in the
+// point-begin and ack payloads.
+TEST(Protocol, ReservedBytesThatAreNotZeroAreRefused) {
+  auto header = encode(Welcome{"rotaryd"});
+  header[7] = 0xf4;
+  reseal(header);
+  EXPECT_EQ(error_of(header), ErrorCode::malformed);
+  auto begin = encode(PointBegin{1, 0, PointKind::wind_on, 10, 0, 0.1, 1, 0, 0, 0, 1000, 5});
+  begin[frame_header_bytes + 8 + 4 + 1] = 1;  // after run, point and kind
+  reseal(begin);
+  EXPECT_EQ(error_of(begin), ErrorCode::malformed);
+  auto ack = encode(Ack{7, 3, AckStatus::stored, 1, ""});
+  ack[frame_header_bytes + 8 + 4 + 1 + 2] = 9;
+  reseal(ack);
+  EXPECT_EQ(error_of(ack), ErrorCode::malformed);
+}
