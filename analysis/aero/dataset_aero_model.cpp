@@ -142,6 +142,9 @@ std::vector<TableEnvelope> DatasetAeroModel::envelope() const {
       range.lo = std::max(range.lo, g.axis(d).front());
       range.hi = std::min(range.hi, g.axis(d).back());
     }
+    // Datasets that share no stretch of an axis: no state is inside them all but
+    // the one value left (a blend there always leans on a table held at its edge).
+    if (range.lo > range.hi) range.hi = range.lo;
   }
   std::vector<TableEnvelope> out{std::move(tables)};
   for (auto& e : increments_.envelope()) out.push_back(std::move(e));

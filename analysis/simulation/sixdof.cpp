@@ -163,15 +163,26 @@ std::size_t run_rk4(const SimulationInputs& in, const SixDofSystem& sys, SixDofS
   return steps;
 }
 
+// dopri5's observer sees the dense output at given times: the checks (envelope,
+// ground, cancel) run at every output and at least this often between them.
+constexpr double dopri5_check_interval_s = 0.05;
+
+// How many checks per output interval with dopri5 (rows are kept at every n-th).
+std::size_t dopri5_checks_per_output(double output_interval_s) {
+  return std::max<std::size_t>(1,
+                               static_cast<std::size_t>(std::ceil(output_interval_s / dopri5_check_interval_s - 1e-9)));
+}
+
 std::size_t run_dopri5(const SimulationInputs& in, const SixDofSystem& sys, SixDofState& x, Monitor& monitor) {
   // Dense output: the stepper takes the steps its error control allows and the
-  // observer gets the state interpolated at each output time.
+  // observer gets the state interpolated at each check time.
   auto stepper =
       odeint::make_dense_output(in.abs_tolerance, in.rel_tolerance, odeint::runge_kutta_dopri5<SixDofState>());
-  std::vector<double> times(intervals_in(in.duration_s, in.output_interval_s) + 1);
-  for (std::size_t i = 0; i < times.size(); ++i) times[i] = static_cast<double>(i) * in.output_interval_s;
-  return odeint::integrate_times(stepper, rhs_of(sys), x, times.begin(), times.end(), in.output_interval_s,
-                                 std::ref(monitor));
+  const std::size_t per_output = dopri5_checks_per_output(in.output_interval_s);
+  const double check_s = in.output_interval_s / static_cast<double>(per_output);
+  std::vector<double> times(intervals_in(in.duration_s, in.output_interval_s) * per_output + 1);
+  for (std::size_t i = 0; i < times.size(); ++i) times[i] = static_cast<double>(i) * check_s;
+  return odeint::integrate_times(stepper, rhs_of(sys), x, times.begin(), times.end(), check_s, std::ref(monitor));
 }
 
 void check(const SimulationInputs& in) {
@@ -255,7 +266,7 @@ TimeHistory simulate(const SimulationInputs& in) {
   const std::size_t every =
       in.stepper == Stepper::rk4
           ? std::max<std::size_t>(1, static_cast<std::size_t>(std::lround(in.output_interval_s / in.step_s)))
-          : 1;
+          : dopri5_checks_per_output(in.output_interval_s);
   Monitor monitor(in, sys, h, every);
   try {
     h.steps = in.stepper == Stepper::rk4 ? run_rk4(in, sys, x, monitor) : run_dopri5(in, sys, x, monitor);

@@ -74,8 +74,8 @@ struct SimulationInputs {
   // The run ends where the cg reaches this altitude (the last row on it, linear
   // between the steps around it); none: the flat earth and ISA go on below 0.
   std::optional<double> ground_altitude_m;
-  // Set by another thread to end the run; read once per step (RK4) or per output
-  // (dopri5). Not owned: it must outlive the call.
+  // Set by another thread to end the run; read once per step (RK4) or per check
+  // (dopri5: every output and at least every 0.05 s). Not owned: it must outlive the call.
   const std::atomic<bool>* cancel = nullptr;
 };
 
@@ -112,7 +112,7 @@ struct TimeHistory {
   StopReason stopped = StopReason::duration;
   // For a stop at the data's edge: the table and variable left, `worst` the value.
   std::optional<EnvelopeExcursion> stopped_outside;
-  // Tracked at every RK4 step (dopri5: at every output time).
+  // Tracked at every RK4 step (dopri5: every output time and at least every 0.05 s).
   EnvelopeSummary envelope;
 };
 

@@ -50,9 +50,10 @@ CheckResult check_one(const CardCheck& c, const SpinMetrics& m, const std::strin
   CheckResult r{c, measure(m, phase, c.quantity), false, ""};
   // Figures read off held table edges say nothing about the aircraft.
   const auto* stretch = m.phase(phase);
+  // The kind is the one figure that says so itself (beyond_data): it is checked as it is.
   const bool mostly_outside =
       phase == "spin" ? m.outside_s > 0.5 * m.duration_s : stretch != nullptr && stretch->beyond_data;
-  if (mostly_outside) {
+  if (mostly_outside && c.quantity != "kind") {
     r.why = "measured outside the aerodynamic data";
     return r;
   }

@@ -85,8 +85,9 @@ Response show_simulation(Services& s, const RouteContext& ctx) {
 }
 
 // A completed or cancelled simulation has a history (the cancelled one's up to the cancel).
-bool has_history(store::SimulationState s) {
-  return s == store::SimulationState::completed || s == store::SimulationState::cancelled;
+bool has_history(const store::SimulationRecord& r) {
+  return r.state == store::SimulationState::completed ||
+         (r.state == store::SimulationState::cancelled && r.history_rows > 0);
 }
 
 // The simulation's rows; 409 while it has none.
@@ -94,12 +95,14 @@ std::vector<simulations::HistoryRow> completed_rows(Services& s, Id id, store::S
   std::vector<std::uint8_t> bytes;
   s.store.read([&](store::Connection& c) {
     rec = store::require(store::find_simulation(c, id), "simulation", id);
-    if (has_history(rec.state)) bytes = store::simulation_history(c, id);
+    if (has_history(rec)) bytes = store::simulation_history(c, id);
   });
-  if (!has_history(rec.state)) {
+  if (!has_history(rec)) {
     const auto state = store::name(rec.state);
-    throw conflict("simulation " + std::to_string(id) + " is " + std::string(state) + ", not completed",
-                   {{"state", state}});
+    throw conflict(
+        "simulation " + std::to_string(id) + " is " + std::string(state) +
+            (rec.state == store::SimulationState::cancelled ? " before it ran: it has no history" : ", not completed"),
+        {{"state", state}});
   }
   return simulations::unpack_history(bytes, rec.history_rows);
 }
@@ -145,15 +148,20 @@ Response cancel(Services& s, const RouteContext& ctx) {
   auto& sims = service(s);
   const auto before = s.store.read(
       [&](store::Connection& c) { return store::require(store::find_simulation(c, id), "simulation", id); });
-  if (sims.cancel(id) == simulations::SimulationService::CancelOutcome::not_active) {
-    const auto state = store::name(before.state);
+  using Outcome = simulations::SimulationService::CancelOutcome;
+  const Outcome outcome = sims.cancel(id);
+  const auto after = s.store.read(
+      [&](store::Connection& c) { return store::require(store::find_simulation(c, id), "simulation", id); });
+  // Not active, or it completed (or failed) on its own before the cancel reached it.
+  if (outcome == Outcome::not_active ||
+      (outcome == Outcome::cancelled && after.state != store::SimulationState::cancelled)) {
+    const auto state = store::name(outcome == Outcome::not_active ? before.state : after.state);
     throw conflict("simulation " + std::to_string(id) + " is " + std::string(state) +
                        ": only a queued or running one can be cancelled",
                    {{"state", state}});
   }
-  return s.store.read([&](store::Connection& c) {
-    return json_response(200, to_json(store::require(store::find_simulation(c, id), "simulation", id), false));
-  });
+  // Still stopping after the wait: accepted, the simulation events say when it has.
+  return json_response(outcome == Outcome::stopping ? 202 : 200, to_json(after, false));
 }
 
 }  // namespace

@@ -345,16 +345,24 @@ acquisition::Ack RunManager::complete(const std::string& rig_id, CompletedPoint&
       return ack;
     }
   }
-  // The closing zero ends the run: every point is then reduced again against the
-  // zero interpolated in time between the opening and closing ones, in the same
-  // transaction (the rig's ack waits for it).
   const bool closing = is_closing_zero(a->ctx, p.begin.point);
-  const auto [out, rereduced] = store_.write([&](store::Connection& c) {
-    StoredOutcome o = reduce_and_store(c, a->ctx, p, options_.keep_raw);
-    std::optional<RereductionSummary> s;
-    if (closing) s = rereduce_run(c, id);
-    return std::pair{std::move(o), s};
-  });
+  const StoredOutcome out =
+      store_.write([&](store::Connection& c) { return reduce_and_store(c, a->ctx, p, options_.keep_raw); });
+  // The closing zero ends the run: every point is then reduced again against the
+  // zero interpolated in time between the opening and closing ones (the rig's ack
+  // waits for it). A failure there keeps the zero and the points as they were
+  // (flagged no_closing_zero); POST /runs/{id}/reduce can try again.
+  std::optional<RereductionSummary> rereduced;
+  if (closing) {
+    try {
+      rereduced = store_.write([&](store::Connection& c) { return rereduce_run(c, id); });
+      if (rereduced->without_raw > 0) {
+        log_->warn("run {}: {} points have no raw blocks and keep the opening zero alone", id, rereduced->without_raw);
+      }
+    } catch (const std::exception& e) {
+      log_->error("run {}: the reduction against the closing zero failed: {}", id, e.what());
+    }
+  }
   if (out.zero) (closing ? a->ctx.zeros.closing : a->ctx.zeros.opening) = out.zero;
   {
     std::lock_guard l(a->m);

@@ -136,7 +136,10 @@ void stop_options(json::FieldReader& r, analysis::SimulationInputs& in) {
   const std::string outside = r.optional_string("outside_data").value_or("continue");
   if (outside != "continue" && outside != "stop") throw json::FieldError("outside_data", "must be continue or stop");
   in.outside_data = outside == "stop" ? analysis::OutsideData::stop : analysis::OutsideData::continue_flagged;
-  const double ground = bounded(r, "ground_altitude_m", 0.0, -1000, 20000, "an altitude from -1000 to 20000 m");
+  // Sea level unless the start is lower (a field below sea level, or a request
+  // stored before the ground existed): then the start's altitude.
+  const double ground = bounded(r, "ground_altitude_m", std::min(0.0, in.initial.altitude_m), -1000, 20000,
+                                "an altitude from -1000 to 20000 m");
   if (in.initial.altitude_m < ground) {
     throw json::FieldError("ground_altitude_m", "is above the start (" +
                                                     analysis::format_shortest(in.initial.altitude_m) +

@@ -38,6 +38,7 @@ void SimulationService::stop() {
     std::lock_guard lock(mutex_);
     stopping_ = true;
     for (auto& [id, r] : running_) {
+      if (r->cancel) continue;  // the user's cancel stands: stored as cancelled
       r->by_shutdown = true;
       r->cancel = true;
     }
@@ -86,6 +87,10 @@ std::size_t SimulationService::recover() {
     try {
       PreparedSimulation sim =
           store_.read([&](store::Connection& c) { return prepare_simulation_text(c, r.request_json); });
+      // Queued again, in the store too: a cancel of it finds it queued.
+      if (r.state == store::SimulationState::running) {
+        store_.write([&](store::Connection& c) { store::requeue_simulation(c, r.id); });
+      }
       {
         std::lock_guard lock(mutex_);
         queue_.push_back({r.id, std::move(sim)});
@@ -114,8 +119,9 @@ SimulationService::CancelOutcome SimulationService::cancel(store::Id id, std::ch
   const auto running = running_.find(id);
   if (running == running_.end()) return CancelOutcome::not_active;
   running->second->cancel = true;
-  finished_cv_.wait_for(lock, wait, [&] { return !running_.contains(id); });
-  return CancelOutcome::cancelled;
+  // It may also have finished on its own meanwhile: the stored state says which.
+  const bool stopped = finished_cv_.wait_for(lock, wait, [&] { return !running_.contains(id); });
+  return stopped ? CancelOutcome::cancelled : CancelOutcome::stopping;
 }
 
 void SimulationService::run(store::Id id, const PreparedSimulation& sim) {

@@ -59,10 +59,12 @@ class SimulationService {
   // next start, from their beginning. Shutdown does not wait out a 600 s run.
   void stop();
 
-  enum class CancelOutcome { cancelled, not_active };
+  enum class CancelOutcome { cancelled, stopping, not_active };
   // A queued simulation is taken out of the queue; a running one is stopped within
   // a step and stored as cancelled with its history up to there (this waits up to
-  // `wait` for it). not_active: it is not queued or running here.
+  // `wait` for it: stopping when it has not stopped by then; cancelled once it has,
+  // though it may have completed on its own just before: its stored state says).
+  // not_active: it is not queued or running here.
   CancelOutcome cancel(store::Id id, std::chrono::milliseconds wait = std::chrono::milliseconds(2000));
 
   // Stores the request and queues it. Throws QueueFull when max_waiting wait already.

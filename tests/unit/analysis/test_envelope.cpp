@@ -217,3 +217,23 @@ TEST(Envelope, ACancelledRunEndsAtOnceWithWhatItHad) {
   ASSERT_EQ(h.rows.size(), 1u);
   EXPECT_EQ(h.rows.back().t_s, 0.0);
 }
+
+TEST(Envelope, DatasetsThatShareNoRangeLeaveOnlyOneValueInside) {
+  const auto grid = [](ControlSetting c, double alpha_lo, double alpha_hi, const std::string& label) {
+    RotaryDataset d{label, c, {}};
+    for (const double a : {alpha_lo, alpha_hi}) {
+      for (const double b : {-5.0, 5.0}) {
+        TestPoint p;
+        p.alpha_deg = a;
+        p.beta_deg = b;
+        d.points.push_back(p);
+      }
+    }
+    return d;
+  };
+  const DatasetAeroModel model({{grid({0, 0, 0}, 0.0, 20.0, "low α"), grid({-20, 0, -30}, 40.0, 60.0, "high α")}, {}});
+  const auto e = model.envelope();
+  EXPECT_EQ(e[0].axes[0].lo, 40.0);
+  EXPECT_EQ(e[0].axes[0].hi, 40.0);
+  EXPECT_NO_THROW(EnvelopeCheck{e});  // a simulation on them runs, flagged
+}

@@ -118,4 +118,11 @@ TEST(SpinTestCard, ACheckMeasuredMostlyOutsideTheDataFails) {
   EXPECT_FALSE(r.items[0].checks[0].passed);  // 4 s per turn is in the range, but off held table edges
   EXPECT_EQ(r.items[0].checks[0].why, "measured outside the aerodynamic data");
   EXPECT_TRUE(r.items[1].checks[0].passed);  // the whole is a third outside: measured as it is
+
+  // The kind says it itself: a card may expect beyond_data.
+  m.kind = SpinKind::beyond_data;
+  m.outside_s = 30.0;
+  const auto k =
+      evaluate_card(TestCard{"k", "", {item("spin", {{"kind", std::nullopt, std::nullopt, "beyond_data"}})}}, m);
+  EXPECT_TRUE(k.passed) << k.items[0].checks[0].why;
 }

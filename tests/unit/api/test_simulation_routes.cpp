@@ -235,6 +235,8 @@ TEST_F(SimulationRoutes, ACancelTakesAQueuedSimulationOutAndRefusesAFinishedOne)
   ASSERT_EQ(cancelled.status, 200) << cancelled.body;
   EXPECT_EQ(json_of(cancelled).at("state"), "cancelled");
   EXPECT_EQ(json_of(cancelled).at("rows").as_int64(), 0);
+  // Cancelled before it ran: no history to give.
+  expect_problem(get("/api/v1/simulations/" + id + "/history"), 409);
   const auto again = post_json("/api/v1/simulations/" + id + "/cancel", "", store::Role::engineer);
   expect_problem(again, 409);
   EXPECT_NE(again.body.find("cancelled"), std::string::npos) << again.body;

@@ -53,8 +53,8 @@ export function resultsView({ api, q, list, figuresSlot }) {
     const s = list.remember(await api.get(`/api/v1/simulations/${id}`));
     if (ticket !== latest) return;
     status.textContent = describe(s);
-    // A cancelled simulation keeps its history up to the cancel.
-    if (s.state !== 'completed' && s.state !== 'cancelled') return clear();
+    // A cancelled simulation keeps its history up to the cancel (none if it never ran).
+    if ((s.state !== 'completed' && s.state !== 'cancelled') || !s.metrics) return clear();
     if (loadedFor === id) return;
     clear();
     loadedFor = id;
