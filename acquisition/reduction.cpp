@@ -232,15 +232,10 @@ Vector6 zero_bridges(const AccumulatedPoint& zero_point) {
   return n > 0 ? Vector6(sum / static_cast<double>(n)) : Vector6(Vector6::Zero());
 }
 
-namespace {
-
-// The middle of a point's window, seconds since the window opened.
 double window_middle_s(const AccumulatedPoint& p) {
   if (p.slices.empty()) return 0.0;
   return 0.5 * (p.slices.front().t_begin_s + p.slices.back().t_end_s);
 }
-
-}  // namespace
 
 ZeroReading zero_reading(const PointBegin& begin, const AccumulatedPoint& zero_point) {
   return {zero_bridges(zero_point), begin.window_t_run_s + window_middle_s(zero_point)};

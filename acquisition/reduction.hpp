@@ -148,6 +148,8 @@ ReducedPoint reduce_point(const ReductionInputs& in);
 
 // The zero readings of a run: the mean bridges of its zero point.
 Vector6 zero_bridges(const AccumulatedPoint& zero_point);
+// The middle of a point's window, seconds after it opened (0 with no slices).
+double window_middle_s(const AccumulatedPoint& p);
 // … with their time: the window's start the point begin gave plus the middle of the window.
 ZeroReading zero_reading(const PointBegin& begin, const AccumulatedPoint& zero_point);
 

@@ -45,9 +45,16 @@ struct RunSpec {
 };
 
 std::vector<SetPoint> matrix_points(const RunSpec& spec);
+inline std::size_t matrix_point_count(const RunSpec& spec) {
+  return spec.alpha_deg.size() * spec.beta_deg.size() * spec.omega_b_2v.size();
+}
 // Points of the run including the zero point and, when it has one, the closing zero.
 inline std::size_t run_point_count(const RunSpec& spec) {
-  return matrix_points(spec).size() + (spec.closing_zero ? 2 : 1);
+  return matrix_point_count(spec) + (spec.closing_zero ? 2 : 1);
+}
+// Whether point `index` of the run is its closing zero (after the matrix).
+inline bool is_closing_zero(const RunSpec& spec, std::size_t index) {
+  return spec.closing_zero && index == matrix_point_count(spec) + 1;
 }
 
 // The stored form (trusted input: the API validated it before it was stored).

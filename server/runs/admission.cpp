@@ -37,8 +37,7 @@ PointSink::Admission check_point_begin(const store::RunRecord& run, const acquis
   // and so is the last when the run has a closing zero.
   acquisition::SetPoint want{};
   PointKind kind = PointKind::zero;
-  const bool closing_zero = spec.closing_zero && b.point + 1 == run.points_total;
-  if (b.point > 0 && !closing_zero) {
+  if (b.point > 0 && !acquisition::is_closing_zero(spec, b.point)) {
     want = acquisition::matrix_points(spec)[b.point - 1];
     kind = spec.kind;
   }

@@ -58,7 +58,7 @@ acquisition::AccumulatedPoint accumulate(const CompletedPoint& p, double saturat
 // The middle of a point's window on the run's clock (none when the rig gave no time).
 std::optional<double> middle_t_run_s(const acquisition::PointBegin& b, const acquisition::AccumulatedPoint& data) {
   if (!std::isfinite(b.window_t_run_s) || data.slices.empty()) return std::nullopt;
-  return b.window_t_run_s + 0.5 * (data.slices.front().t_begin_s + data.slices.back().t_end_s);
+  return b.window_t_run_s + acquisition::window_middle_s(data);
 }
 
 // The reduction of one point's accumulated data with the context, without storing anything.
@@ -109,10 +109,6 @@ acquisition::ZeroReading reading_of(const store::RunPointRecord& p) {
 
 }  // namespace
 
-bool is_closing_zero(const RunContext& ctx, std::int64_t seq) {
-  return ctx.spec.closing_zero && seq > 0 && seq == ctx.run.points_total - 1;
-}
-
 RunContext load_run_context(store::Connection& c, store::Id run_id) {
   RunContext ctx;
   const auto run = store::find_run(c, run_id);
@@ -133,7 +129,8 @@ RunContext load_run_context(store::Connection& c, store::Id run_id) {
     ctx.zeros.opening = reading_of(*zero);
   }
   if (ctx.spec.closing_zero) {
-    const auto closing = store::find_run_point(c, run_id, ctx.run.points_total - 1);
+    const auto closing =
+        store::find_run_point(c, run_id, static_cast<std::int64_t>(acquisition::matrix_point_count(ctx.spec)) + 1);
     if (closing && closing->kind == store::RunPointKind::zero) ctx.zeros.closing = reading_of(*closing);
   }
   if (run->kind == store::RunKind::wind_on) {
@@ -206,7 +203,7 @@ RereductionSummary rereduce_run(store::Connection& c, store::Id run_id) {
     const auto data = accumulate(p, ctx.saturation_mv_v);
     // The stored time is the window's middle; the reduction wants its start.
     if (stored.t_run_s && !data.slices.empty()) {
-      p.begin.window_t_run_s = *stored.t_run_s - 0.5 * (data.slices.front().t_begin_s + data.slices.back().t_end_s);
+      p.begin.window_t_run_s = *stored.t_run_s - acquisition::window_middle_s(data);
     }
     const StoredOutcome again = reduce(ctx, p, data);
     store::update_run_point(c, stored.id, again.run_point.flags, again.run_point.loads,

@@ -39,8 +39,6 @@ struct StoredOutcome {
   std::optional<acquisition::ZeroReading> zero;  // a zero point's bridges and time
 };
 
-// Whether point `seq` of the run is its closing zero.
-bool is_closing_zero(const RunContext& ctx, std::int64_t seq);
 
 StoredOutcome reduce_and_store(store::Connection& c, const RunContext& ctx, const CompletedPoint& p, bool keep_raw);
 

@@ -345,7 +345,7 @@ acquisition::Ack RunManager::complete(const std::string& rig_id, CompletedPoint&
       return ack;
     }
   }
-  const bool closing = is_closing_zero(a->ctx, p.begin.point);
+  const bool closing = acquisition::is_closing_zero(a->ctx.spec, p.begin.point);
   const StoredOutcome out =
       store_.write([&](store::Connection& c) { return reduce_and_store(c, a->ctx, p, options_.keep_raw); });
   // The closing zero ends the run: every point is then reduced again against the
