@@ -66,6 +66,12 @@ class Reader {
     return s;
   }
   std::span<const std::uint8_t> rest() { return in_.subspan(pos_); }
+  template <std::size_t N>
+  void get_bytes(std::array<std::uint8_t, N>& out) {
+    need(N);
+    std::memcpy(out.data(), in_.data() + pos_, N);
+    pos_ += N;
+  }
   // Reserved bytes are 0 (PROTOCOL.md): a frame that says otherwise is not one this
   // version wrote, and would not encode back to its own bytes.
   void reserved(std::size_t n) {
@@ -100,6 +106,9 @@ void encode_payload(const Frame& f, Writer& w) {
           w.put_string(v.software);
         } else if constexpr (std::is_same_v<T, Welcome>) {
           w.put_string(v.server);
+          w.put(v.nonce);
+        } else if constexpr (std::is_same_v<T, Auth>) {
+          w.put(v.proof);
         } else if constexpr (std::is_same_v<T, PointBegin>) {
           w.put(v.run_id);
           w.put(v.point);
@@ -157,6 +166,19 @@ Hello read_hello(Reader& r) {
   h.software = r.get_string();
   if (h.rig_id.empty()) r.fail("empty rig id");
   return h;
+}
+
+Welcome read_welcome(Reader& r) {
+  Welcome w;
+  w.server = r.get_string();
+  r.get_bytes(w.nonce);
+  return w;
+}
+
+Auth read_auth(Reader& r) {
+  Auth a;
+  r.get_bytes(a.proof);
+  return a;
 }
 
 PointBegin read_point_begin(Reader& r) {
@@ -230,36 +252,37 @@ Error read_error(Reader& r) {
   return e;
 }
 
+// A frame read whole: its reader must have used every byte of the payload.
+template <class Read>
+Frame whole(Reader& r, Read read) {
+  Frame f = read(r);
+  r.done();
+  return f;
+}
+
 Frame decode_payload(FrameType type, std::span<const std::uint8_t> payload) {
   Reader r(payload, type);
-  Frame out;
   switch (type) {
     case FrameType::hello:
-      out = read_hello(r);
-      break;
+      return whole(r, read_hello);
     case FrameType::welcome:
-      out = Welcome{r.get_string()};
-      break;
+      return whole(r, read_welcome);
+    case FrameType::auth:
+      return whole(r, read_auth);
     case FrameType::point_begin:
-      out = read_point_begin(r);
-      break;
+      return whole(r, read_point_begin);
     case FrameType::sample_block:
       return read_sample_block(r);  // it has read the whole payload
     case FrameType::tunnel:
-      out = read_tunnel(r);
-      break;
+      return whole(r, read_tunnel);
     case FrameType::point_end:
-      out = read_point_end(r);
-      break;
+      return whole(r, read_point_end);
     case FrameType::ack:
-      out = read_ack(r);
-      break;
+      return whole(r, read_ack);
     case FrameType::error:
-      out = read_error(r);
-      break;
+      return whole(r, read_error);
   }
-  r.done();
-  return out;
+  throw ProtocolError(ErrorCode::unknown_frame, "unknown frame type");
 }
 
 }  // namespace
@@ -301,19 +324,20 @@ std::uint32_t crc32c(std::span<const std::uint8_t> bytes) { return crc32c_portab
 FrameType frame_type(const Frame& f) {
   static constexpr FrameType types[] = {FrameType::hello,  FrameType::point_begin, FrameType::sample_block,
                                         FrameType::tunnel, FrameType::point_end,   FrameType::ack,
-                                        FrameType::error,  FrameType::welcome};
+                                        FrameType::error,  FrameType::welcome,     FrameType::auth};
   return types[f.index()];
 }
 
 std::string_view frame_type_name(FrameType t) {
-  constexpr analysis::EnumNames<FrameType, 8> names{{{{FrameType::hello, "hello"},
+  constexpr analysis::EnumNames<FrameType, 9> names{{{{FrameType::hello, "hello"},
                                                       {FrameType::point_begin, "point begin"},
                                                       {FrameType::sample_block, "sample block"},
                                                       {FrameType::tunnel, "tunnel"},
                                                       {FrameType::point_end, "point end"},
                                                       {FrameType::ack, "ack"},
                                                       {FrameType::error, "error"},
-                                                      {FrameType::welcome, "welcome"}}}};
+                                                      {FrameType::welcome, "welcome"},
+                                                      {FrameType::auth, "auth"}}}};
   const auto name = names.name(t);
   return name == "?" ? "unknown" : name;
 }
@@ -365,7 +389,7 @@ std::optional<Frame> Decoder::next() {
     throw ProtocolError(ErrorCode::bad_version, "protocol version " + std::to_string(h[4]) + " (this daemon speaks 1)");
   }
   const auto type = static_cast<FrameType>(h[5]);
-  if (h[5] < 1 || h[5] > 8) throw ProtocolError(ErrorCode::unknown_frame, "unknown frame type " + std::to_string(h[5]));
+  if (h[5] < 1 || h[5] > 9) throw ProtocolError(ErrorCode::unknown_frame, "unknown frame type " + std::to_string(h[5]));
   if (h[6] != 0 || h[7] != 0) throw ProtocolError(ErrorCode::malformed, "reserved header bytes are not 0");
   std::uint32_t length = 0;
   std::memcpy(&length, h + 8, 4);

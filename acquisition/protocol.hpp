@@ -1,6 +1,7 @@
 #pragma once
 // The rig ↔ rotaryd stream protocol, version 1 (see acquisition/PROTOCOL.md):
 // length-prefixed little-endian frames, each closed by a CRC-32C.
+#include <array>
 #include <cstdint>
 #include <limits>
 #include <optional>
@@ -29,6 +30,7 @@ enum class FrameType : std::uint8_t {
   ack = 6,
   error = 7,
   welcome = 8,
+  auth = 9,
 };
 
 enum class PointKind : std::uint8_t {
@@ -42,8 +44,15 @@ struct Hello {  // rig → daemon, first frame of a connection
   std::string software;
 };
 
+inline constexpr std::size_t nonce_bytes = 32;
+
 struct Welcome {  // daemon → rig, answer to hello
   std::string server;
+  std::array<std::uint8_t, nonce_bytes> nonce{};  // fresh per connection: what the rig's proof signs
+};
+
+struct Auth {  // rig → daemon, after the welcome: the proof of the rig's secret (rig_auth.hpp)
+  std::array<std::uint8_t, nonce_bytes> proof{};
 };
 
 struct PointBegin {
@@ -114,6 +123,10 @@ enum class ErrorCode : std::uint16_t {
   unknown_point = 8,
   out_of_order = 9,
   internal = 10,
+  unauthenticated = 11,  // no proof, a wrong one, or a rig with no secret
+  point_too_large = 12,  // an open point over the connection's or the daemon's memory cap
+  too_slow = 13,         // a hello deadline missed, or a stream below the minimum data rate
+  busy = 14,             // every slot for authenticated rigs is taken
 };
 
 struct Error {  // daemon → rig, then the daemon closes the connection
@@ -121,7 +134,7 @@ struct Error {  // daemon → rig, then the daemon closes the connection
   std::string message;
 };
 
-using Frame = std::variant<Hello, PointBegin, SampleBlock, Tunnel, PointEnd, Ack, Error, Welcome>;
+using Frame = std::variant<Hello, PointBegin, SampleBlock, Tunnel, PointEnd, Ack, Error, Welcome, Auth>;
 
 FrameType frame_type(const Frame& f);
 std::string_view frame_type_name(FrameType t);  // "unknown" for a type no frame has

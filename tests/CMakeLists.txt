@@ -37,6 +37,7 @@ rotary_unit_test(rotary_analysis_tests
 rotary_unit_test(rotary_acquisition_tests
   SOURCES
     unit/acquisition/test_protocol.cpp
+    unit/acquisition/test_rig_auth.cpp
     unit/acquisition/test_rig_reduction.cpp
   LIBRARIES rotary::acquisition)
 
@@ -59,6 +60,7 @@ rotary_unit_test(rotary_runs_tests
     unit/runs/test_admission.cpp
     unit/runs/test_event_hub.cpp
     unit/runs/test_ingest_session.cpp
+    unit/runs/test_ingest_session_auth.cpp
     unit/runs/test_point_cache.cpp
     unit/runs/test_prediction_json.cpp
     unit/runs/test_run_manager.cpp

@@ -19,6 +19,7 @@ rotary_library(api
     handlers_import.cpp
     handlers_oscillation.cpp
     handlers_predictions.cpp
+    handlers_rigs.cpp
     handlers_runs.cpp
     handlers_simulations.cpp
     handlers_system.cpp

@@ -8,6 +8,7 @@
 #include "server/api/json_codec.hpp"
 #include "server/api/problem.hpp"
 #include "server/api/router.hpp"
+#include "server/json/field_reader.hpp"
 #include "server/json/json_text.hpp"
 #include "server/store/records.hpp"
 #include "server/store/require.hpp"
@@ -32,6 +33,21 @@ inline store::AuditEntry audit_entry(const RouteContext& ctx, std::string action
   return e;
 }
 
+// The number at `key`, `fallback` when absent; a 422 naming the field outside [lo, hi].
+template <class T>
+T ranged(json::FieldReader& r, std::string_view key, T fallback, double lo, double hi) {
+  if (!r.has(key)) return fallback;
+  const double v = std::is_integral_v<T> ? static_cast<double>(r.integer(key)) : r.number(key);
+  if (v < lo || v > hi) {
+    throw json::FieldError(r.path_of(key), "must be within [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+  }
+  return static_cast<T>(v);
+}
+
+// 1 to 64 letters, digits, '-', '_' or '.' (so "x@in-process", the in-process rig's
+// hello, is never a rig a TCP connection could register as).
+bool valid_rig_id(const std::string& id);
+
 inline Response created(const boost::json::object& body, const std::string& location) {
   Response r = json_response(201, body);
   r.with_header("location", location);
@@ -51,6 +67,7 @@ void add_import_routes(std::vector<Route>& routes);
 void add_dataset_routes(std::vector<Route>& routes);
 void add_admin_routes(std::vector<Route>& routes);
 void add_run_routes(std::vector<Route>& routes);
+void add_rig_routes(std::vector<Route>& routes);
 void add_event_routes(std::vector<Route>& routes);
 void add_prediction_routes(std::vector<Route>& routes);
 void add_export_routes(std::vector<Route>& routes);

@@ -1,4 +1,4 @@
-// Runs (start, follow, abort, resume, reduce again) and rigs (balance calibration).
+// Runs: start, follow, abort, resume, reduce again.
 #include <boost/json/parse.hpp>
 #include <boost/json/serialize.hpp>
 
@@ -42,22 +42,6 @@ std::vector<double> read_axis(json::FieldReader& m, std::string_view key, double
   std::set<double> distinct(v.begin(), v.end());
   if (distinct.size() != v.size()) throw json::FieldError(m.path_of(key), "repeats a value");
   return v;
-}
-
-bool valid_rig_id(const std::string& id) {
-  return !id.empty() && id.size() <= 64 && std::all_of(id.begin(), id.end(), [](unsigned char c) {
-    return std::isalnum(c) || c == '-' || c == '_' || c == '.';
-  });
-}
-
-template <class T>
-T ranged(json::FieldReader& r, std::string_view key, T fallback, double lo, double hi) {
-  if (!r.has(key)) return fallback;
-  const double v = std::is_integral_v<T> ? static_cast<double>(r.integer(key)) : r.number(key);
-  if (v < lo || v > hi) {
-    throw json::FieldError(r.path_of(key), "must be within [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
-  }
-  return static_cast<T>(v);
 }
 
 acq::RunSpec read_run_spec(const boost::json::value& body) {
@@ -250,71 +234,6 @@ Response reduce_run(Services& s, const RouteContext& ctx) {
   });
 }
 
-boost::json::object rig_json(const store::RigRecord& r) {
-  return {{"id", r.id},
-          {"calibration", boost::json::parse(r.calibration_json)},
-          {"saturation_mv_v", r.saturation_mv_v},
-          {"updated_at", r.updated_at}};
-}
-
-Response list_rigs(Services& s, const RouteContext&) {
-  return s.store.read([](Connection& c) {
-    boost::json::array items;
-    for (const auto& r : store::list_rigs(c)) items.push_back(rig_json(r));
-    return json_response(200, boost::json::object{{"rigs", std::move(items)}});
-  });
-}
-
-acq::Matrix6 read_matrix6(json::FieldReader& r, std::string_view key) {
-  const auto* v = r.optional_value(key);
-  if (v == nullptr || !v->is_array() || v->get_array().size() != 6) {
-    throw json::FieldError(r.path_of(key), "must be six rows of six numbers");
-  }
-  acq::Matrix6 m;
-  for (std::size_t i = 0; i < 6; ++i) {
-    const auto& row = v->get_array()[i];
-    if (!row.is_array() || row.get_array().size() != 6) {
-      throw json::FieldError(r.path_of(key) + "[" + std::to_string(i) + "]", "must be a row of six numbers");
-    }
-    for (std::size_t j = 0; j < 6; ++j) {
-      const auto& e = row.get_array()[j];
-      if (!e.is_number() || !std::isfinite(e.to_number<double>())) {
-        throw json::FieldError(r.path_of(key) + "[" + std::to_string(i) + "][" + std::to_string(j) + "]",
-                               "must be a finite number");
-      }
-      m(static_cast<int>(i), static_cast<int>(j)) = e.to_number<double>();
-    }
-  }
-  return m;
-}
-
-Response put_rig_calibration(Services& s, const RouteContext& ctx) {
-  const std::string& rig = ctx.param("id");
-  if (!valid_rig_id(rig)) throw not_found("no rig '" + rig + "'");
-  const auto body = parse_json_body(ctx.http);
-  json::FieldReader r(body, "");
-  acq::BalanceCalibration cal;
-  cal.interactions = read_matrix6(r, "interactions");
-  cal.second_order = r.has("second_order") ? read_matrix6(r, "second_order") : acq::Matrix6::Zero();
-  const acq::RigCharacteristics simulated;
-  const double saturation = ranged<double>(r, "saturation_mv_v", simulated.saturation_mv_v, 0.01, 100.0);
-  r.finish();
-  // An interaction matrix that cannot be inverted is no calibration.
-  const Eigen::JacobiSVD<acq::Matrix6> svd(cal.interactions);
-  const double cond = svd.singularValues()(0) / svd.singularValues()(5);
-  if (!std::isfinite(cond) || cond > 1e8) {
-    throw json::FieldError("interactions", "is singular or nearly so (condition number " + std::to_string(cond) + ")");
-  }
-  const std::string json = boost::json::serialize(acq::to_json(cal));
-  const auto rec = s.store.write([&](Connection& c) {
-    store::get_or_create_rig(c, rig, json, saturation);
-    store::update_rig(c, rig, json, saturation);
-    store::append_audit(c, audit_entry(ctx, "rig.calibrate", "rigs/" + rig, {{"saturation_mv_v", saturation}}));
-    return *store::find_rig(c, rig);
-  });
-  return json_response(200, rig_json(rec));
-}
-
 }  // namespace
 
 void add_run_routes(std::vector<Route>& routes) {
@@ -329,9 +248,6 @@ void add_run_routes(std::vector<Route>& routes) {
       {Method::post, "/api/v1/runs/{id}/resume", ops, 0, "Resume a run from its first unfinished point", resume_run});
   routes.push_back({Method::post, "/api/v1/runs/{id}/reduce", ops, 0,
                     "Reduce a run again from its raw blocks with the current calibration and tares", reduce_run});
-  routes.push_back({Method::get, "/api/v1/rigs", any, 0, "Rigs and their balance calibrations", list_rigs});
-  routes.push_back({Method::put, "/api/v1/rigs/{id}/calibration", ops, default_body_limit,
-                    "Replace a rig's balance calibration", put_rig_calibration});
 }
 
 }  // namespace rotary::api

@@ -10,6 +10,7 @@ std::vector<Route> api_routes() {
   add_dataset_routes(routes);
   add_admin_routes(routes);
   add_run_routes(routes);
+  add_rig_routes(routes);
   add_event_routes(routes);
   add_prediction_routes(routes);
   add_export_routes(routes);

@@ -3,6 +3,7 @@
 #include <spdlog/spdlog.h>
 
 #include <boost/json/object.hpp>
+#include <boost/json/serialize.hpp>
 
 #include <csignal>
 #include <cstdio>
@@ -19,6 +20,7 @@
 #include "server/net/http_server.hpp"
 #include "server/net/io_runtime.hpp"
 #include "server/runs/prediction_service.hpp"
+#include "server/runs/rig_keys.hpp"
 #include "server/runs/run_manager.hpp"
 #include "server/simulations/simulation_service.hpp"
 #include "server/store/migrations.hpp"
@@ -82,7 +84,8 @@ class Daemon {
         router_(services_, api::api_routes()),
         io_(o.io_threads),
         http_(io_, router_, http_options(), request_logger(), logs.http),
-        acquisition_(io_, run_manager_, acquisition_options(), logs.acquisition) {}
+        rig_keys_(store_),
+        acquisition_(io_, run_manager_, rig_keys_, acquisition_options(), logs.acquisition) {}
 
   // Until SIGINT or SIGTERM; the exit code.
   int run();
@@ -108,13 +111,27 @@ class Daemon {
     h.idle_timeout = std::chrono::milliseconds(o_.idle_timeout_ms);
     return h;
   }
-  net::AcquisitionServerOptions acquisition_options() const {
+  net::AcquisitionServerOptions acquisition_options() {
     net::AcquisitionServerOptions a;
     a.listen.address = o_.acquisition.address;
     a.listen.port = o_.acquisition.port;
     a.ingest_threads = o_.ingest_threads;
     a.server_name = std::string("rotaryd ") + ROTARY_VERSION;
+    a.audit = [this](const net::RigSessionAudit& r) { audit_rig_session(r); };
     return a;
+  }
+  void audit_rig_session(const net::RigSessionAudit& r) {
+    boost::json::object detail{{"peer", r.peer},
+                               {"reason", r.reason},
+                               {"points_acknowledged", r.points_acknowledged},
+                               {"samples", r.samples},
+                               {"seconds", r.seconds}};
+    if (r.refusals_not_audited > 0) detail["refusals_not_audited"] = r.refusals_not_audited;
+    store::AuditEntry e;
+    e.action = r.authenticated ? "rig.session" : "rig.refused";
+    e.target = r.rig_id.empty() ? std::string("rigs") : "rigs/" + r.rig_id;
+    e.detail_json = boost::json::serialize(detail);
+    store_.write([&](store::Connection& c) { return store::append_audit(c, e); });
   }
   // The access log and the metrics, per answered request.
   net::RequestObserver request_logger() {
@@ -143,6 +160,7 @@ class Daemon {
   const api::Router router_;
   net::IoRuntime io_;
   net::HttpServer http_;
+  runs::StoredRigKeys rig_keys_;
   net::AcquisitionServer acquisition_;
   std::atomic<bool> stopping_{false};
 };
@@ -212,6 +230,7 @@ int Daemon::run() {
   });
   if (!start_services()) return 1;
   io_.run();
+  acquisition_.drain();
   run_manager_.stop();
   predictions_.stop();
   sims_.stop();

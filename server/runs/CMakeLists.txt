@@ -10,6 +10,7 @@ rotary_library(runs
     prediction_json.cpp
     prediction_service.cpp
     reduction_stage.cpp
+    rig_keys.cpp
     run_json.cpp
     run_manager.cpp
     utc_text.cpp

@@ -8,7 +8,7 @@ namespace rotary::runs {
 
 bool stream_in_process(PointSink& sink, const std::string& rig_hello, const acquisition::RigSimulator& sim,
                        std::size_t first_point, const Pace& pace) {
-  IngestSession session(sink, "in-process rig", "rotaryd");
+  IngestSession session(sink, {.peer = "in-process rig", .server_name = "rotaryd", .keys = nullptr});
   acquisition::Decoder replies;
   const auto feed = [&](std::span<const std::uint8_t> bytes) {
     auto out = session.feed(bytes);

@@ -15,10 +15,36 @@ std::string point_name(std::uint64_t run, std::uint32_t point) {
   return "run " + std::to_string(run) + " point " + std::to_string(point);
 }
 
+std::string mib(std::size_t bytes) { return std::to_string(bytes >> 20) + " MiB"; }
+
 }  // namespace
 
-IngestSession::IngestSession(PointSink& sink, std::string peer, std::string server_name)
-    : sink_(sink), peer_(std::move(peer)), server_name_(std::move(server_name)) {}
+IngestSession::IngestSession(PointSink& sink, IngestSessionOptions options)
+    : sink_(sink), options_(std::move(options)) {}
+
+IngestSession::~IngestSession() { drop_current(); }
+
+void IngestSession::drop_current() {
+  if (current_ && options_.budget) options_.budget->release(current_->bytes);
+  current_.reset();
+}
+
+// Counts `bytes` more of the open point against the connection's cap and the daemon's.
+void IngestSession::hold(std::size_t bytes, std::uint64_t run, std::uint32_t point) {
+  auto& c = *current_;
+  if (c.bytes + bytes > options_.max_point_bytes) {
+    throw Violation{ErrorCode::point_too_large,
+                    point_name(run, point) + " holds more than " + mib(options_.max_point_bytes) +
+                        " of samples and tunnel records (a connection's cap for an open point)"};
+  }
+  if (options_.budget && !options_.budget->reserve(bytes)) {
+    throw Violation{ErrorCode::point_too_large, point_name(run, point) + " does not fit: the rigs' open points hold " +
+                                                    mib(options_.budget->used()) + " of the daemon's " +
+                                                    mib(options_.budget->cap()) +
+                                                    "; send it again once other points have ended"};
+  }
+  c.bytes += bytes;
+}
 
 IngestSession::Output IngestSession::feed(std::span<const std::uint8_t> bytes) {
   Output out;
@@ -33,6 +59,9 @@ IngestSession::Output IngestSession::feed(std::span<const std::uint8_t> bytes) {
       auto frame = decoder_.next();
       if (!frame) break;
       handle(std::move(*frame), out);
+      // The connection claims a rig's slot before anything after the proof is taken
+      // up: it feeds nothing more to carry on from here.
+      if (out.authenticated) break;
     }
   } catch (const ProtocolError& e) {
     fail(e.code(), e.what(), out);
@@ -47,26 +76,51 @@ IngestSession::Output IngestSession::feed(std::span<const std::uint8_t> bytes) {
 
 void IngestSession::fail(ErrorCode code, const std::string& message, Output& out) {
   failed_ = true;
+  out.error = code;
   encode(Error{code, message}, out.reply);
   out.close = true;
   out.reason = message;
 }
 
-void IngestSession::handle(Frame&& f, Output& out) {
-  if (!greeted_) {
-    const auto* hello = std::get_if<Hello>(&f);
-    if (!hello) {
-      throw Violation{ErrorCode::malformed,
-                      "the first frame must be hello, not " + std::string(frame_type_name(frame_type(f)))};
-    }
-    if (hello->rig_id.empty() || hello->rig_id.size() > 64) {
-      throw Violation{ErrorCode::malformed, "hello: the rig id must be 1 to 64 bytes"};
-    }
-    rig_id_ = hello->rig_id;
-    greeted_ = true;
-    encode(Welcome{server_name_}, out.reply);
-    return;
+void IngestSession::on_hello(const Frame& f, Output& out) {
+  const auto* hello = std::get_if<Hello>(&f);
+  if (!hello) {
+    throw Violation{ErrorCode::malformed,
+                    "the first frame must be hello, not " + std::string(frame_type_name(frame_type(f)))};
   }
+  if (hello->rig_id.empty() || hello->rig_id.size() > 64) {
+    throw Violation{ErrorCode::malformed, "hello: the rig id must be 1 to 64 bytes"};
+  }
+  rig_id_ = hello->rig_id;
+  nonce_ = random_nonce();
+  encode(Welcome{options_.server_name, nonce_}, out.reply);
+  stage_ = options_.keys ? Stage::auth : Stage::streaming;
+}
+
+// The proof is checked against the rig's stored key; a rig with no secret cannot
+// stream at all (an admin registers it first).
+void IngestSession::on_auth(const Frame& f, Output& out) {
+  const auto* auth = std::get_if<Auth>(&f);
+  if (!auth) {
+    throw Violation{ErrorCode::unauthenticated, "rig '" + rig_id_ + "' sent " +
+                                                    std::string(frame_type_name(frame_type(f))) +
+                                                    " before proving its secret (an auth frame after the welcome)"};
+  }
+  const auto key = options_.keys->stored_key(rig_id_);
+  if (!key) {
+    throw Violation{ErrorCode::unauthenticated,
+                    "rig '" + rig_id_ + "' is not registered: an admin registers it with POST /api/v1/rigs"};
+  }
+  if (!verify_rig_proof(*key, rig_id_, nonce_, auth->proof)) {
+    throw Violation{ErrorCode::unauthenticated, "rig '" + rig_id_ + "': the proof does not match its secret"};
+  }
+  stage_ = Stage::streaming;
+  out.authenticated = true;
+}
+
+void IngestSession::handle(Frame&& f, Output& out) {
+  if (stage_ == Stage::hello) return on_hello(f, out);
+  if (stage_ == Stage::auth) return on_auth(f, out);
   std::visit(
       [&](auto& frame) {
         using T = std::decay_t<decltype(frame)>;
@@ -80,6 +134,8 @@ void IngestSession::handle(Frame&& f, Output& out) {
           on_end(frame, out);
         } else if constexpr (std::is_same_v<T, Hello>) {
           throw Violation{ErrorCode::malformed, "a second hello on the connection"};
+        } else if constexpr (std::is_same_v<T, Auth>) {
+          throw Violation{ErrorCode::malformed, "a second auth on the connection"};
         } else {
           throw Violation{ErrorCode::malformed,
                           "a rig does not send " + std::string(frame_type_name(frame_type(f))) + " frames"};
@@ -91,7 +147,7 @@ void IngestSession::handle(Frame&& f, Output& out) {
 void IngestSession::on_begin(const PointBegin& b, Output&) {
   // A begin while a point is open: the rig started that point over (or moved on
   // after losing it); what was buffered is dropped, it was never acknowledged.
-  current_.reset();
+  drop_current();
   const auto a = sink_.admit(rig_id_, b);
   if (a.kind == PointSink::Admission::Kind::refuse) throw Violation{a.code, a.message};
   Current c;
@@ -122,21 +178,16 @@ void IngestSession::on_block(SampleBlock&& b) {
                                                  point_name(b.run_id, b.point) + " arrived before block " +
                                                  std::to_string(c.next_block)};
   }
+  if (!c.already_stored) hold(b.samples.size() * sizeof(float) + sizeof(SampleBlock), b.run_id, b.point);
   ++c.next_block;
   c.samples += b.count();
   samples_ += b.count();
-  if (c.samples > max_point_samples) {
-    throw Violation{ErrorCode::too_long,
-                    point_name(b.run_id, b.point) + " has more than " + std::to_string(max_point_samples) + " samples"};
-  }
   if (!c.already_stored) c.point.blocks.push_back(std::move(b));
 }
 
 void IngestSession::on_tunnel(const Tunnel& t) {
   check_current(t.run_id, t.point, "tunnel record");
-  if (current_->point.tunnel.size() >= 1'000'000) {
-    throw Violation{ErrorCode::too_long, "over a million tunnel records in one point"};
-  }
+  hold(sizeof(Tunnel), t.run_id, t.point);
   current_->point.tunnel.push_back(t);
 }
 
@@ -157,7 +208,7 @@ void IngestSession::on_end(const PointEnd& e, Output& out) {
   } else {
     ack = sink_.complete(rig_id_, std::move(c.point));
   }
-  current_.reset();
+  drop_current();
   encode(ack, out.reply);
   ++out.points_acknowledged;
   if (ack.status == AckStatus::rejected) {

@@ -122,7 +122,7 @@ RunContext load_run_context(store::Connection& c, store::Id run_id) {
   const auto rig =
       store::find_rig(c, run->rig)
           .value_or(store::RigRecord{run->rig, boost::json::serialize(acquisition::to_json(simulated.balance)),
-                                     simulated.saturation_mv_v, ""});
+                                     simulated.saturation_mv_v, "", std::nullopt});
   ctx.calibration = acquisition::calibration_from_json(boost::json::parse(rig.calibration_json));
   ctx.saturation_mv_v = rig.saturation_mv_v;
   if (const auto zero = store::find_run_point(c, run_id, 0); zero && zero->kind == store::RunPointKind::zero) {

@@ -50,6 +50,12 @@ store::RunKind run_kind_of(const acquisition::RunSpec& spec) {
   return spec.kind == PointKind::tare ? store::RunKind::tare : store::RunKind::wind_on;
 }
 
+store::RigRecord ensure_rig(store::Connection& c, const std::string& rig) {
+  const acquisition::RigCharacteristics simulated;
+  return store::get_or_create_rig(c, rig, json::to_json_text(acquisition::to_json(simulated.balance)),
+                                  simulated.saturation_mv_v);
+}
+
 store::Id insert_queued_run(store::Connection& c, const acquisition::RunSpec& spec, std::optional<store::Id> token_id) {
   store::NewRun nr;
   nr.configuration_id = spec.configuration_id;
@@ -148,8 +154,6 @@ void RunManager::rig_loop(Rig& rig) {
 }
 
 void RunManager::execute(Rig& rig, const store::RunRecord& queued_run) {
-  const acquisition::RigCharacteristics simulated;
-  const std::string default_calibration = json::to_json_text(acquisition::to_json(simulated.balance));
   // The run is registered before it is marked running: a rig that sees it running
   // and connects at once must find it.
   auto active = std::make_shared<ActiveRun>(
@@ -164,7 +168,7 @@ void RunManager::execute(Rig& rig, const store::RunRecord& queued_run) {
   const auto started = store_.write([&](store::Connection& c) -> std::optional<store::RunRecord> {
     const auto r = store::find_run(c, queued_run.id);
     if (!r || r->state != RunState::queued) return std::nullopt;
-    store::get_or_create_rig(c, r->rig, default_calibration, simulated.saturation_mv_v);
+    ensure_rig(c, r->rig);
     const std::string message =
         r->source == store::RunSource::external ? "waiting for rig " + r->rig + " to stream" : "";
     store::set_run_state(c, r->id, RunState::running, message, true, false);

@@ -40,6 +40,10 @@ store::RunKind run_kind_of(const acquisition::RunSpec& spec);
 // its configuration and controls for a wind-on run; the caller then calls queued().
 store::Id insert_queued_run(store::Connection& c, const acquisition::RunSpec& spec, std::optional<store::Id> token_id);
 
+// The rig, created on first use with the simulated rig's balance calibration (an
+// operator replaces it with the real one: PUT /api/v1/rigs/{id}/calibration).
+store::RigRecord ensure_rig(store::Connection& c, const std::string& rig);
+
 // A request that the run's state does not allow (the API answers 409).
 class RunStateError : public std::runtime_error {
  public:

@@ -120,8 +120,11 @@ RigRecord read_rig(const Statement& st) {
   r.calibration_json = row.text();
   r.saturation_mv_v = row.real();
   r.updated_at = row.text();
+  r.secret_set_at = row.optional_text();
   return r;
 }
+
+constexpr const char* rig_select = "SELECT id, calibration_json, saturation_mv_v, updated_at, secret_set_at FROM rig ";
 
 }  // namespace
 
@@ -295,13 +298,24 @@ RigRecord get_or_create_rig(Connection& c, const std::string& id, const std::str
 }
 
 std::optional<RigRecord> find_rig(Connection& c, const std::string& id) {
-  return first_row(
-      c.cached("SELECT id, calibration_json, saturation_mv_v, updated_at FROM rig WHERE id = ?").bind_all(id),
-      read_rig);
+  return first_row(c.cached(std::string(rig_select) + "WHERE id = ?").bind_all(id), read_rig);
 }
 
 std::vector<RigRecord> list_rigs(Connection& c) {
-  return all_rows(c.cached("SELECT id, calibration_json, saturation_mv_v, updated_at FROM rig ORDER BY id"), read_rig);
+  return all_rows(c.cached(std::string(rig_select) + "ORDER BY id"), read_rig);
+}
+
+void set_rig_stored_key(Connection& c, const std::string& id, const std::string& stored_key_hex) {
+  c.cached("UPDATE rig SET secret_stored_key = ?, secret_set_at = strftime('%Y-%m-%dT%H:%M:%fZ', 'now') WHERE id = ?")
+      .bind_all(stored_key_hex, id)
+      .run();
+  if (c.changes() != 1) throw std::runtime_error("no rig '" + id + "' to give a secret");
+}
+
+std::optional<std::string> rig_stored_key(Connection& c, const std::string& id) {
+  return first_row(
+      c.cached("SELECT secret_stored_key FROM rig WHERE id = ? AND secret_stored_key IS NOT NULL").bind_all(id),
+      [](const Statement& st) { return Row(st).text(); });
 }
 
 void update_rig(Connection& c, const std::string& id, const std::string& calibration_json, double saturation_mv_v) {

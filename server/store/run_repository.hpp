@@ -113,6 +113,7 @@ struct RigRecord {
   std::string calibration_json;
   double saturation_mv_v = 0.0;
   std::string updated_at;
+  std::optional<std::string> secret_set_at;  // set once the rig is registered (has a secret)
 };
 // The rig, created with the given calibration on first use.
 RigRecord get_or_create_rig(Connection& c, const std::string& id, const std::string& calibration_json,
@@ -120,5 +121,8 @@ RigRecord get_or_create_rig(Connection& c, const std::string& id, const std::str
 std::optional<RigRecord> find_rig(Connection& c, const std::string& id);
 std::vector<RigRecord> list_rigs(Connection& c);
 void update_rig(Connection& c, const std::string& id, const std::string& calibration_json, double saturation_mv_v);
+// A rig's secret, as its stored key (hex, rig_auth.hpp); replaces any before.
+void set_rig_stored_key(Connection& c, const std::string& id, const std::string& stored_key_hex);
+std::optional<std::string> rig_stored_key(Connection& c, const std::string& id);
 
 }  // namespace rotary::store

@@ -19,7 +19,8 @@ sim=("$build/tools/rig-sim/rotary-rig-sim" --data-dir "$tmp/var" --preload --rep
 "${ctl[@]}" aircraft create data/gtm-t2/aircraft.json >/dev/null
 config=$("${ctl[@]}" --json configuration add --aircraft 1 --components B,W,H,V BWHV-bench |
   python3 -c 'import json,sys; print(json.load(sys.stdin)["id"])')
-start_run() {  # rig
+start_run() {  # rig; registered first, its secret in $tmp/RIG.secret
+  "${ctl[@]}" rigs register "$1" --secret-file "$tmp/$1.secret" >/dev/null
   "${ctl[@]}" --json runs start --configuration "$config" --source external --rig "$1" --alpha 0:50:10 \
     --beta 0,5 --rate 0,0.1,0.2,0.3 --revolutions "$revs" --sample-rate "$rate" --pace fast |
     python3 -c 'import json,sys; print(json.load(sys.stdin)["id"])'
@@ -28,7 +29,7 @@ start_run() {  # rig
 echo "one rig: 49 points of $revs revolutions at $rate Hz (about 3.1 M samples, 100 MB) per round"
 for r in $(seq 1 "$rounds"); do
   id=$(start_run "bench-$r")
-  "${sim[@]}" --run "$id" --blob-baseline "$tmp/baseline.db" 2>/dev/null | python3 -c '
+  "${sim[@]}" --run "$id" --secret-file "$tmp/bench-$r.secret" --blob-baseline "$tmp/baseline.db" 2>/dev/null | python3 -c '
 import json, sys
 o = json.load(sys.stdin)
 ours, base = o["samples_per_s"], o["baseline_samples_per_s"]
@@ -40,7 +41,7 @@ for r in $(seq 1 "$rounds"); do
   rm -f "$tmp"/go "$tmp"/ready.* "$tmp"/report.*
   for k in 1 2 3 4; do
     id=$(start_run "four-$r-$k")
-    "${sim[@]}" --run "$id" --ready-file "$tmp/ready.$k" --go-file "$tmp/go" > "$tmp/report.$k" 2>/dev/null &
+    "${sim[@]}" --run "$id" --secret-file "$tmp/four-$r-$k.secret" --ready-file "$tmp/ready.$k" --go-file "$tmp/go" > "$tmp/report.$k" 2>/dev/null &
   done
   while [ "$(ls "$tmp"/ready.* 2>/dev/null | wc -l)" -lt 4 ]; do sleep 0.05; done
   touch "$tmp/go"

@@ -60,6 +60,7 @@ measure() {  # label configuration
   bench_pids+=("$listener")
   while [ ! -e "$tmp/connected" ]; do sleep 0.02; done
   local id
+  "${ctl[@]}" rigs register "latency-$label" --secret-file "$tmp/latency-$label.secret" >/dev/null
   id=$("${ctl[@]}" --json runs start --configuration "$config" --source external --rig "latency-$label" \
     --alpha 0:50:5 --beta -10,-5,0,5,10 --rate -0.3,-0.2,-0.1,-0.05,0,0.05,0.1,0.2,0.3 --revolutions "$revs" \
     --sample-rate "$rate" --pace fast | python3 -c 'import json,sys; print(json.load(sys.stdin)["id"])')
@@ -68,7 +69,7 @@ measure() {  # label configuration
   before=$("${ctl[@]}" --json get "/api/v1/datasets/$dataset" | python3 -c 'import json,sys; print(json.load(sys.stdin)["points"])')
   local t0=$SECONDS
   "$build/tools/rig-sim/rotary-rig-sim" --data-dir "$tmp/var" --run "$id" --points-per-s "$pps" \
-    --ack-log "$tmp/acks" 2>/dev/null
+    --secret-file "$tmp/latency-$label.secret" --ack-log "$tmp/acks" 2>/dev/null
   local wall=$((SECONDS - t0))
   "${ctl[@]}" --json get "/api/v1/runs/$id/points" |
     python3 -c 'import json,sys; [print(p["seq"], p["kind"]) for p in json.load(sys.stdin)["points"]]' > "$tmp/kinds"

@@ -51,6 +51,22 @@ class DaemonTest : public ::testing::Test {
     return json_of(r).at("id").as_int64();
   }
 
+  // Registers a rig (as an admin) and keeps its secret in a file of the test's, as
+  // an operator would for rotary-rig-sim --secret-file.
+  std::filesystem::path register_rig(const std::string& rig) {
+    auto admin = client("admin");
+    const auto r = admin.post_json("/api/v1/rigs", R"({"id":")" + rig + R"("})");
+    EXPECT_EQ(r.status, 201) << r.body;
+    const auto file = dir_->path() / (rig + ".secret");
+    write_text(file, std::string(json_of(r).at("secret").as_string()) + "\n");
+    return file;
+  }
+  static std::string secret_of(const std::filesystem::path& file) {
+    auto s = read_text(file);
+    while (!s.empty() && (s.back() == '\n' || s.back() == ' ')) s.pop_back();
+    return s;
+  }
+
   void expect_healthy() {
     auto c = client("");
     const auto r = c.get("/api/v1/health");

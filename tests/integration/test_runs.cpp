@@ -1,6 +1,7 @@
 // Runs through the real rotaryd: the lifecycle followed on the event stream, kill -9
 // in the middle of a run and resume, rotary-rig-sim over TCP against the in-process
-// rig, and bad rig streams that end only their own connection.
+// rig (and waiting out a crash for the operator's resume), forged and bad rig
+// streams that end only their own connection.
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -11,7 +12,12 @@
 #include <mutex>
 #include <thread>
 
+#include <netinet/in.h>
+#include <poll.h>
+#include <sys/socket.h>
+
 #include "acquisition/protocol.hpp"
+#include "acquisition/rig_auth.hpp"
 #include "tests/integration/daemon_test.hpp"
 
 using namespace rotary;
@@ -19,6 +25,53 @@ using namespace rotary::test;
 using namespace std::chrono_literals;
 
 namespace {
+
+// A TCP rig's exchange: hello, the proof over the welcome's nonce, then `bytes`;
+// everything the daemon answers until it closes (or `timeout`).
+std::string rig_exchange(std::uint16_t port, const std::string& rig, const std::string& secret,
+                         const std::vector<std::uint8_t>& bytes, std::chrono::milliseconds timeout = 3000ms) {
+  using namespace acquisition;
+  const int fd = ::socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0);
+  sockaddr_in addr{};
+  addr.sin_family = AF_INET;
+  addr.sin_port = htons(port);
+  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  if (::connect(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) != 0) {
+    ::close(fd);
+    throw std::runtime_error("connect failed");
+  }
+  const auto send_all = [fd](const std::vector<std::uint8_t>& b) {
+    for (std::size_t off = 0; off < b.size();) {
+      const ssize_t n = ::send(fd, b.data() + off, b.size() - off, MSG_NOSIGNAL);
+      if (n <= 0) return;
+      off += static_cast<std::size_t>(n);
+    }
+  };
+  send_all(encode(Hello{rig, "test"}));
+  std::string out;
+  bool proved = false;
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  char buf[8192];
+  while (std::chrono::steady_clock::now() < deadline) {
+    pollfd p{fd, POLLIN, 0};
+    if (::poll(&p, 1, 100) < 0) break;
+    if ((p.revents & POLLIN) == 0) continue;
+    const ssize_t n = ::recv(fd, buf, sizeof buf, 0);
+    if (n <= 0) break;
+    out.append(buf, static_cast<std::size_t>(n));
+    if (proved) continue;
+    Decoder d;
+    d.feed(std::span(reinterpret_cast<const std::uint8_t*>(out.data()), out.size()));
+    if (const auto f = d.next(); f && std::holds_alternative<Welcome>(*f)) {
+      auto more = encode(Auth{rig_proof(secret, rig, std::get<Welcome>(*f).nonce)});
+      more.insert(more.end(), bytes.begin(), bytes.end());
+      send_all(more);
+      proved = true;
+    }
+  }
+  ::close(fd);
+  return out;
+}
 
 // Follows /api/v1/events on a thread of its own.
 class EventLog {
@@ -249,11 +302,13 @@ TEST_F(RunsTest, RotaryRigSimOverTcpGivesTheDatasetOfTheInProcessRig) {
   const auto config_in = configuration(ops, aircraft, "BWHV-in-process");
   const std::string spec = R"("matrix":{"alpha_deg":[10,35,60],"beta_deg":[-5,5],"omega_b_2v":[-0.2,0,0.2]},)"
                            R"("revolutions":6,"sample_rate_hz":1000,"pace":"fast","seed":9)";
+  const auto secret = register_rig("tunnel-rig");
   const auto external = start(ops, run_body(config, spec + R"(,"source":"external","rig":"tunnel-rig")"));
   const auto in_process = start(ops, run_body(config_in, spec));
   wait_state(ops, external, "running");
   const std::string cmd = std::string(ROTARY_RIG_SIM_PATH) + " --data-dir " + data_.string() + " --run " +
-                          std::to_string(external) + " > " + (dir_->path() / "rig-sim.out").string() + " 2>&1";
+                          std::to_string(external) + " --secret-file " + secret.string() + " > " +
+                          (dir_->path() / "rig-sim.out").string() + " 2>&1";
   ASSERT_EQ(std::system(cmd.c_str()), 0) << read_text(dir_->path() / "rig-sim.out");
   const auto a = wait_state(ops, external, "completed");
   const auto b = wait_state(ops, in_process, "completed");
@@ -262,18 +317,49 @@ TEST_F(RunsTest, RotaryRigSimOverTcpGivesTheDatasetOfTheInProcessRig) {
   ASSERT_EQ(ops.request("POST", "/api/v1/runs/" + std::to_string(external) + "/resume").status, 409);
 }
 
+TEST_F(RunsTest, RotaryRigSimWaitsOutACrashForTheOperatorsResume) {
+  auto ops = client("operator");
+  const auto config = configuration(ops, create_gtm(ops), "BWHV-crash");
+  const auto secret = register_rig("crash-rig");
+  const auto id =
+      start(ops, run_body(config, R"("matrix":{"alpha_deg":[10,30,50],"beta_deg":[0],"omega_b_2v":[0,0.2]},)"
+                                  R"("revolutions":6,"pace":"fast","source":"external","rig":"crash-rig")"));
+  wait_state(ops, id, "running");
+  daemon_->keep_ports();
+  // Two points a second: the crash comes in the middle of the run.
+  const std::string cmd = std::string(ROTARY_RIG_SIM_PATH) + " --data-dir " + data_.string() + " --run " +
+                          std::to_string(id) + " --secret-file " + secret.string() +
+                          " --points-per-s 2 --retry-s 30 --wait-resume-s 60 > " +
+                          (dir_->path() / "rig-sim.out").string() + " 2>&1";
+  std::atomic<int> status{-1};
+  std::thread rig([&] { status = std::system(cmd.c_str()); });
+  const auto deadline = std::chrono::steady_clock::now() + 30s;
+  while (run(ops, id).at("points_done").as_int64() < 2 && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(50ms);
+  }
+  daemon_->kill_hard();
+  daemon_->start();
+  ops = client("operator");
+  EXPECT_EQ(run(ops, id).at("state"), "interrupted");
+  std::this_thread::sleep_for(1500ms);  // the rig reconnects and is told the run is not running
+  EXPECT_EQ(status.load(), -1) << "the rig waits instead of giving up";
+  ASSERT_EQ(ops.request("POST", "/api/v1/runs/" + std::to_string(id) + "/resume").status, 202);
+  rig.join();
+  EXPECT_EQ(status.load(), 0) << read_text(dir_->path() / "rig-sim.out");
+  const auto r = wait_state(ops, id, "completed");
+  EXPECT_EQ(r.at("points_done").as_int64(), r.at("points_total").as_int64());
+  EXPECT_NE(read_text(dir_->path() / "rig-sim.out").find("waiting up to 60 s for the operator's resume"),
+            std::string::npos);
+}
+
 TEST_F(RunsTest, BadRigStreamsEndOnlyTheirOwnConnection) {
   using namespace acquisition;
   auto ops = client("operator");
   const auto config = configuration(ops, create_gtm(ops), "BWHV-rotary");
   const auto port = daemon_->acquisition_port();
   ASSERT_GT(port, 0);
-  const auto hello = encode(Hello{"tunnel-rig", "test"});
-  const auto with_hello = [&](const std::vector<std::uint8_t>& more) {
-    std::vector<std::uint8_t> b = hello;
-    b.insert(b.end(), more.begin(), more.end());
-    return std::string(b.begin(), b.end());
-  };
+  const auto good_secret = register_rig("good-rig");
+  const auto tunnel_secret = secret_of(register_rig("tunnel-rig"));
   const auto error_in = [](const std::string& answer) -> std::optional<ErrorCode> {
     Decoder d;
     d.feed(std::span(reinterpret_cast<const std::uint8_t*>(answer.data()), answer.size()));
@@ -303,17 +389,16 @@ TEST_F(RunsTest, BadRigStreamsEndOnlyTheirOwnConnection) {
   unknown_run.run_id = 12345;
   unknown_run.sample_rate_hz = 1000;
   const struct {
-    std::string bytes;
+    std::vector<std::uint8_t> bytes;
     std::optional<ErrorCode> code;
     const char* what;
   } cases[] = {
-      {std::string(bad_magic.begin(), bad_magic.end()), ErrorCode::bad_magic, "bad magic"},
-      {with_hello(bad_crc), ErrorCode::bad_crc, "bad CRC"},
-      {with_hello(bad_type), ErrorCode::unknown_frame, "unknown frame type"},
-      {with_hello(absurd), ErrorCode::too_long, "absurd length"},
-      {with_hello(encode(stray)), ErrorCode::unknown_point, "samples without a point"},
-      {with_hello(encode(unknown_run)), ErrorCode::unknown_run, "a run that does not exist"},
-      {with_hello(std::vector<std::uint8_t>(good.begin(), good.begin() + 9)), std::nullopt, "truncated frame"},
+      {bad_crc, ErrorCode::bad_crc, "bad CRC"},
+      {bad_type, ErrorCode::unknown_frame, "unknown frame type"},
+      {absurd, ErrorCode::too_long, "absurd length"},
+      {encode(stray), ErrorCode::unknown_point, "samples without a point"},
+      {encode(unknown_run), ErrorCode::unknown_run, "a run that does not exist"},
+      {std::vector<std::uint8_t>(good.begin(), good.begin() + 9), std::nullopt, "truncated frame"},
   };
   // A real run streams over its own connection meanwhile.
   const auto id = start(
@@ -323,17 +408,40 @@ TEST_F(RunsTest, BadRigStreamsEndOnlyTheirOwnConnection) {
           R"("matrix":{"alpha_deg":[10,30,50],"beta_deg":[0],"omega_b_2v":[0,0.2]},"revolutions":6,"pace":"fast","source":"external","rig":"good-rig")"));
   wait_state(ops, id, "running");
   const std::string cmd = std::string(ROTARY_RIG_SIM_PATH) + " --data-dir " + data_.string() + " --run " +
-                          std::to_string(id) + " --pace realtime > " + (dir_->path() / "rig-sim.out").string() +
-                          " 2>&1 &";
+                          std::to_string(id) + " --secret-file " + good_secret.string() + " --pace realtime > " +
+                          (dir_->path() / "rig-sim.out").string() + " 2>&1 &";
   ASSERT_EQ(std::system(cmd.c_str()), 0);
+  EXPECT_EQ(error_in(raw_exchange(port, std::string(bad_magic.begin(), bad_magic.end()), 3000ms, false)),
+            ErrorCode::bad_magic);
   for (const auto& c : cases) {
-    const auto answer = raw_exchange(port, c.bytes, 3000ms, false);
-    EXPECT_EQ(error_in(answer), c.code) << c.what;
+    EXPECT_EQ(error_in(rig_exchange(port, "tunnel-rig", tunnel_secret, c.bytes)), c.code) << c.what;
     expect_healthy();
   }
+  // The attack the rig port once let through: a hello naming the good rig, and a
+  // point of its run, with no proof (or a guessed one). Refused before any point.
+  PointBegin forged_zero;
+  forged_zero.run_id = static_cast<std::uint64_t>(id);
+  forged_zero.kind = PointKind::zero;
+  forged_zero.sample_rate_hz = 1000;
+  const auto forged = encode(Hello{"good-rig", "forger"});
+  std::vector<std::uint8_t> forged_point = forged;
+  encode(forged_zero, forged_point);
+  EXPECT_EQ(error_in(raw_exchange(port, std::string(forged_point.begin(), forged_point.end()), 3000ms, false)),
+            ErrorCode::unauthenticated);
+  EXPECT_EQ(error_in(rig_exchange(port, "good-rig", acquisition::generate_rig_secret(), encode(forged_zero))),
+            ErrorCode::unauthenticated);
   EXPECT_EQ(run(ops, id).at("state"), "running") << "the good rig carries on";
   ASSERT_EQ(ops.request("POST", "/api/v1/runs/" + std::to_string(id) + "/abort").status, 200);
   std::this_thread::sleep_for(1500ms);  // the file log is flushed every second
   const auto log = read_text(data_ / "log" / "rotaryd.log");
   EXPECT_NE(log.find("refused: bad frame magic"), std::string::npos) << "the reason is logged";
+  const auto audit = json_of(client("admin").get("/api/v1/audit?limit=100"));
+  int refused = 0;
+  int sessions = 0;
+  for (const auto& e : audit.at("entries").as_array()) {
+    refused += e.at("action") == "rig.refused" ? 1 : 0;
+    sessions += e.at("action") == "rig.session" ? 1 : 0;
+  }
+  EXPECT_GE(refused, 3) << "the forged and the unauthenticated connections are audited";
+  EXPECT_GE(sessions, 6) << "so is every authenticated session";
 }

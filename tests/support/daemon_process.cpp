@@ -55,8 +55,9 @@ DaemonProcess::~DaemonProcess() {
 }
 
 void DaemonProcess::spawn() {
-  std::vector<std::string> args{ROTARYD_PATH,  "--data-dir",    data_dir_.string(), "--http",
-                                "127.0.0.1:0", "--acquisition", "127.0.0.1:0"};
+  const auto at = [&](std::uint16_t port) { return "127.0.0.1:" + std::to_string(keep_ports_ ? port : 0); };
+  std::vector<std::string> args{ROTARYD_PATH, "--data-dir",    data_dir_.string(),   "--http",
+                                at(port_),    "--acquisition", at(acquisition_port_)};
   args.insert(args.end(), extra_args_.begin(), extra_args_.end());
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());

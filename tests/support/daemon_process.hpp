@@ -48,6 +48,9 @@ class DaemonProcess {
   // Waits for the process to exit; returns its exit status, or −signal if killed.
   int wait(std::chrono::seconds timeout = std::chrono::seconds(30));
   void kill_hard();  // SIGKILL and reap
+  // Later starts listen on the ports of the last one (as a daemon with fixed ports
+  // would), so that clients that keep an address reconnect to the restarted daemon.
+  void keep_ports() { keep_ports_ = true; }
 
  private:
   void spawn();
@@ -58,6 +61,7 @@ class DaemonProcess {
   std::uint16_t port_ = 0;
   std::uint16_t acquisition_port_ = 0;
   int status_ = 0;
+  bool keep_ports_ = false;
 };
 
 // Sends raw bytes on a new connection and returns what the server answers until it

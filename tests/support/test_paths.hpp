@@ -18,4 +18,10 @@ inline std::string read_text(const std::filesystem::path& p) {
   return s.str();
 }
 
+inline void write_text(const std::filesystem::path& p, const std::string& text) {
+  std::ofstream out(p, std::ios::binary | std::ios::trunc);
+  out << text;
+  if (!out) throw std::runtime_error("cannot write " + p.string());
+}
+
 }  // namespace rotary::test

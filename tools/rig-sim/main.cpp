@@ -12,6 +12,7 @@
 #include <iostream>
 #include <thread>
 
+#include "acquisition/rig_auth.hpp"
 #include "acquisition/rig_simulator.hpp"
 #include "acquisition/run_spec.hpp"
 #include "server/store/sqlite.hpp"
@@ -28,11 +29,14 @@ constexpr const char* usage = R"(Usage: rotary-rig-sim --run ID [options]
 
 Streams an external run of rotaryd from a simulated rig, as rotaryd's own rig would.
   --url URL, --data-dir DIR, --token T, --token-file F   as rotaryctl (any role can read a run)
+  --secret-file F           the rig's secret (rotaryctl rigs register RIG --secret-file F wrote it); required
   --acquisition HOST:PORT   rotaryd's rig port (default: DATA_DIR/rotaryd.acquisition-port, else 127.0.0.1:9090)
   --pace realtime|fast      override the run's pacing
   --preload                 generate every point before connecting (benchmarks time the ingest alone)
   --window N                points sent ahead of their acknowledgement (default 4)
   --retry-s S               after a lost connection, reconnect for this long (default 30)
+  --wait-resume-s S         when the run is interrupted (rotaryd restarted), wait this long for the
+                            operator's resume and carry on (default 0: exit 1 at once)
   --blob-baseline FILE      afterwards, time plain SQLite inserts of the same blocks into FILE
   --ready-file F --go-file G  (with --preload) create F once loaded, then wait for G to exist:
                             several rigs start streaming at the same moment
@@ -40,7 +44,8 @@ Streams an external run of rotaryd from a simulated rig, as rotaryd's own rig wo
   --points-per-s N          start a point every 1/N s (fast generation, even pacing: latency benchmarks)
   --ack-log FILE            one line per acknowledgement: point index, steady-clock ns (CLOCK_MONOTONIC)
 
-Exit status: 0 the run's points are all acknowledged, 1 refused, 2 usage, 3 no connection.
+Exit status: 0 the run's points are all acknowledged, 1 refused (or not resumed in time), 2 usage,
+3 no connection.
 )";
 
 struct Target {
@@ -150,6 +155,8 @@ struct Options {
   bool preload = false;
   std::size_t window = 4;
   double retry_s = 30.0;
+  double wait_resume_s = 0.0;
+  std::string secret;
   std::optional<std::string> baseline_file;
   bool report = false;
   std::optional<std::string> ready_file;
@@ -169,6 +176,18 @@ Options read_options(ctl::Args& args, const std::string& data_dir) {
   o.preload = args.take_switch("--preload");
   o.window = static_cast<std::size_t>(std::atoi(args.take_flag("--window").value_or("4").c_str()));
   o.retry_s = std::atof(args.take_flag("--retry-s").value_or("30").c_str());
+  o.wait_resume_s = std::atof(args.take_flag("--wait-resume-s").value_or("0").c_str());
+  const auto secret_file = args.take_flag("--secret-file");
+  if (!secret_file) {
+    throw ctl::CliError(ctl::exit_usage,
+                        "--secret-file F is required: the rig proves its secret to rotaryd (an admin registers the "
+                        "rig: rotaryctl rigs register RIG --secret-file F)");
+  }
+  try {
+    o.secret = acquisition::parse_rig_secret(ctl::read_file(*secret_file));
+  } catch (const std::invalid_argument& e) {
+    throw ctl::CliError(ctl::exit_usage, *secret_file + ": " + e.what());
+  }
   o.baseline_file = args.take_flag("--blob-baseline");
   o.report = args.take_switch("--report");
   o.ready_file = args.take_flag("--ready-file");
@@ -272,6 +291,43 @@ void write_ack_log(const std::string& path, const rigsim::RigLink& link) {
   if (!log) throw ctl::CliError(ctl::exit_usage, "cannot write " + path);
 }
 
+std::size_t next_point(ctl::Session& http, std::int64_t run_id, std::size_t point_count) {
+  const auto v = http.call("GET", "/api/v1/runs/" + std::to_string(run_id));
+  const auto& np = v.at("next_point");
+  return np.is_null() ? point_count : static_cast<std::size_t>(np.to_number<std::int64_t>());
+}
+
+// After a refusal: when the run was interrupted (rotaryd restarted under it) and
+// --wait-resume-s allows, waits until `deadline` for the operator's resume; true
+// once it runs again. A run already running again (resumed while the refusal was on
+// its way) is tried again too, once a second at most, until the same deadline: a
+// refusal that is the rig's own fault ends there.
+bool wait_for_resume(ctl::Session& http, const Options& o, const std::string& refusal,
+                     std::optional<Clock::time_point>& deadline) {
+  if (o.wait_resume_s <= 0.0) return false;
+  const auto path = "/api/v1/runs/" + std::to_string(o.run_id);
+  std::string state = std::string(http.call("GET", path).at("state").as_string());
+  if (state != "interrupted" && state != "queued" && state != "running") return false;
+  if (!deadline) {
+    deadline =
+        Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o.wait_resume_s));
+    std::fprintf(stderr, "\nrotary-rig-sim: %s; run %lld is %s: waiting up to %.0f s for the operator's resume\n",
+                 refusal.c_str(), static_cast<long long>(o.run_id), state.c_str(), o.wait_resume_s);
+  }
+  std::this_thread::sleep_for(std::chrono::seconds(1));
+  while (state != "running") {
+    if (Clock::now() > *deadline || (state != "interrupted" && state != "queued")) {
+      std::fprintf(stderr, "rotary-rig-sim: run %lld is %s\n", static_cast<long long>(o.run_id), state.c_str());
+      return false;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(250));
+    state = std::string(http.call("GET", path).at("state").as_string());
+  }
+  if (Clock::now() > *deadline) return false;
+  std::fprintf(stderr, "rotary-rig-sim: run %lld is running; carrying on\n", static_cast<long long>(o.run_id));
+  return true;
+}
+
 double unix_now() { return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count(); }
 
 int run(ctl::GlobalOptions g, ctl::Args args) {
@@ -301,9 +357,10 @@ int run(ctl::GlobalOptions g, ctl::Args args) {
   const double unix_start = unix_now();
   const auto retry_window = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o.retry_s));
   auto retry_until = Clock::now() + retry_window;
+  std::optional<Clock::time_point> resume_deadline;  // set by the first refusal that waits
   for (;;) {
     try {
-      rigsim::RigLink link(o.target.host, o.target.port, spec.rig, o.window);
+      rigsim::RigLink link(o.target.host, o.target.port, spec.rig, o.secret, o.window);
       retry_until = Clock::now() + retry_window;
       stream_points(link, o, sim, maker, first, spec.fast, fig);
       fig.points = link.drain();
@@ -316,14 +373,16 @@ int run(ctl::GlobalOptions g, ctl::Args args) {
       std::fprintf(stderr, "\nrotary-rig-sim: %s; reconnecting\n", e.what());
       std::this_thread::sleep_for(std::chrono::seconds(1));
       try {
-        const auto v = http.call("GET", "/api/v1/runs/" + std::to_string(o.run_id));
-        const auto& np = v.at("next_point");
-        first = np.is_null() ? sim.point_count() : static_cast<std::size_t>(np.to_number<std::int64_t>());
+        first = next_point(http, o.run_id, sim.point_count());
       } catch (const ctl::CliError&) {
         // rotaryd itself is not back yet: keep trying
       }
     } catch (const rigsim::Refused& e) {
-      throw ctl::CliError(ctl::exit_api, std::string("rotaryd refused the stream: ") + e.what());
+      if (!wait_for_resume(http, o, e.what(), resume_deadline)) {
+        throw ctl::CliError(ctl::exit_api, std::string("rotaryd refused the stream: ") + e.what());
+      }
+      first = next_point(http, o.run_id, sim.point_count());
+      retry_until = Clock::now() + retry_window;
     }
   }
   fig.seconds = std::chrono::duration<double>(Clock::now() - t_start).count();

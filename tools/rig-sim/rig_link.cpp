@@ -2,6 +2,8 @@
 
 #include <chrono>
 
+#include "acquisition/rig_auth.hpp"
+
 #include <boost/asio/connect.hpp>
 #include <boost/asio/io_context.hpp>
 #include <boost/asio/ip/tcp.hpp>
@@ -19,7 +21,8 @@ struct RigLink::Socket {
   tcp::socket socket{io};
 };
 
-RigLink::RigLink(const std::string& host, std::uint16_t port, const std::string& rig_id, std::size_t window)
+RigLink::RigLink(const std::string& host, std::uint16_t port, const std::string& rig_id, const std::string& secret,
+                 std::size_t window)
     : socket_(std::make_unique<Socket>()), window_(std::max<std::size_t>(window, 1)) {
   try {
     tcp::resolver resolver(socket_->io);
@@ -36,6 +39,8 @@ RigLink::RigLink(const std::string& host, std::uint16_t port, const std::string&
       if (auto f = d.next()) {
         if (const auto* w = std::get_if<Welcome>(&*f)) {
           server_ = w->server;
+          // The proof, before anything else; a refusal of it comes back as an error frame.
+          asio::write(socket_->socket, asio::buffer(encode(Auth{rig_proof(secret, rig_id, w->nonce)})));
           break;
         }
         if (const auto* e = std::get_if<Error>(&*f)) throw Refused(e->message);

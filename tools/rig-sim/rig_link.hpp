@@ -1,7 +1,7 @@
 #pragma once
-// rotary-rig-sim's side of the stream protocol over TCP: hello, then points sent
-// while a reader thread takes the daemon's acknowledgements; at most `window`
-// points may wait for theirs.
+// rotary-rig-sim's side of the stream protocol over TCP: hello, the proof of the
+// rig's secret over the welcome's nonce, then points sent while a reader thread
+// takes the daemon's acknowledgements; at most `window` points may wait for theirs.
 #include <condition_variable>
 #include <cstdint>
 #include <deque>
@@ -30,7 +30,8 @@ class Lost : public std::runtime_error {
 
 class RigLink {
  public:
-  RigLink(const std::string& host, std::uint16_t port, const std::string& rig_id, std::size_t window);
+  RigLink(const std::string& host, std::uint16_t port, const std::string& rig_id, const std::string& secret,
+          std::size_t window);
   RigLink(const RigLink&) = delete;
   RigLink& operator=(const RigLink&) = delete;
   ~RigLink();

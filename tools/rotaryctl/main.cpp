@@ -57,6 +57,9 @@ Commands:
   simulations [list] | show ID | cancel ID | history ID [--format csv|json] [-o FILE] | card ID CARD.json
                                           metrics, time history, a spin test card's checks (exit 1 if any fails)
   rigs [list] | show | calibrate RIG FILE  balance calibrations ({"interactions": 6×6, "second_order": 6×6})
+  rigs register RIG [--secret-file F]     (admin) register a rig for the rig port; its secret, shown once,
+                                          goes to F (mode 0600) or stdout
+  rigs secret RIG [--secret-file F]       (admin) issue the rig a new secret; the old one stops working
   get PATH                                any GET; the body as the server sent it
 
 Exit status: 0 success, 1 the server refused (its problem detail is printed), 2 usage, 3 no connection.

@@ -3,8 +3,14 @@
 #include <boost/json/parse.hpp>
 #include <boost/json/serialize.hpp>
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <iostream>
 #include <set>
 #include <sstream>
@@ -315,7 +321,38 @@ int configuration_cmd(const GlobalOptions& options, Args& a, const std::string& 
   throw CliError(exit_usage, "configuration add --aircraft ID NAME | show ID");
 }
 
+// The secret goes to a file only its owner can read (or to stdout without one).
+void keep_secret(const std::string& secret, const std::optional<std::string>& file) {
+  if (!file) {
+    std::cout << secret << "\n";
+    return;
+  }
+  const int fd = ::open(file->c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0600);
+  if (fd < 0) throw CliError(exit_usage, "cannot write " + *file + ": " + std::strerror(errno));
+  const std::string line = secret + "\n";
+  const bool ok = ::fchmod(fd, 0600) == 0 && ::write(fd, line.data(), line.size()) == static_cast<ssize_t>(line.size());
+  ::close(fd);
+  if (!ok) throw CliError(exit_usage, "cannot write " + *file + ": " + std::strerror(errno));
+}
+
+int register_rig(const GlobalOptions& options, Args& a, bool new_secret) {
+  Session s(options, "admin");
+  const std::string rig = a.take_positional("rig id");
+  const auto file = a.take_flag("--secret-file");
+  a.finish();
+  const auto v = new_secret ? s.call("POST", "/api/v1/rigs/" + rig + "/secret")
+                            : s.call("POST", "/api/v1/rigs", boost::json::serialize(boost::json::object{{"id", rig}}),
+                                     "application/json");
+  keep_secret(text(v.at("secret")), file);
+  if (file) {
+    std::cout << "rig " << rig << (new_secret ? ": new secret" : ": registered") << " in " << *file
+              << " (mode 0600; rotary-rig-sim --secret-file " << *file << ")\n";
+  }
+  return 0;
+}
+
 int rigs_cmd(const GlobalOptions& options, Args& a, const std::string& sub) {
+  if (sub == "register" || sub == "secret") return register_rig(options, a, sub == "secret");
   if (sub == "calibrate") {
     Session s(options, "operator");
     const std::string rig = a.take_positional("rig id");
@@ -330,9 +367,12 @@ int rigs_cmd(const GlobalOptions& options, Args& a, const std::string& sub) {
   a.finish();
   const auto v = s.call("GET", "/api/v1/rigs");
   if (s.options().json || sub == "show") return print_json(v), 0;
-  std::vector<std::vector<std::string>> rows{{"RIG", "SATURATION_MV_V", "UPDATED"}};
-  for (const auto& r : v.at("rigs").as_array())
-    rows.push_back({text(r.at("id")), num(r.at("saturation_mv_v")), text(r.at("updated_at"))});
+  std::vector<std::vector<std::string>> rows{{"RIG", "REGISTERED", "SATURATION_MV_V", "UPDATED"}};
+  for (const auto& r : v.at("rigs").as_array()) {
+    const auto& set = r.at("secret_set_at");
+    rows.push_back(
+        {text(r.at("id")), set.is_null() ? "no" : text(set), num(r.at("saturation_mv_v")), text(r.at("updated_at"))});
+  }
   print_table(rows);
   return 0;
 }

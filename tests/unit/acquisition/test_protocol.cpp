@@ -14,7 +14,8 @@ std::vector<Frame> every_frame_type() {
   for (int i = 0; i < 5 * 8; ++i) block.samples.push_back(static_cast<float>(i) * 0.5f - 3.0f);
   return {
       Hello{"sim-1", "rotary-rig-sim 0.1.0"},
-      Welcome{"rotaryd 0.1.0"},
+      Welcome{"rotaryd 0.1.0", {1, 2, 3, 250, 251, 252}},
+      Auth{{9, 8, 7, 0, 0, 255}},
       PointBegin{7, 3, PointKind::tare, 35.0, -5.0, 0.15, 3.59, -20.0, 0.0, -30.0, 1000.0, 10},
       block,
       Tunnel{7, 3, 1.5, 380.2, 24.9, 1.225, 288.15},
@@ -90,11 +91,11 @@ TEST(Protocol, EveryFrameTypeRoundTripsWhateverTheChunking) {
       EXPECT_EQ(encode(back[i]), encode(frames[i])) << frame_type_name(frame_type(frames[i]));
     }
   }
-  const auto blocks = decode_all(encode(frames[3]), 3);
+  const auto blocks = decode_all(encode(frames[4]), 3);
   const auto& b = std::get<SampleBlock>(blocks.at(0));
   EXPECT_EQ(b.count(), 5u);
   EXPECT_EQ(b.samples[9], 1.5f);
-  const auto begins = decode_all(encode(frames[2]), 5);
+  const auto begins = decode_all(encode(frames[3]), 5);
   const auto& p = std::get<PointBegin>(begins.at(0));
   EXPECT_EQ(p.kind, PointKind::tare);
   EXPECT_EQ(p.dr_deg, -30.0);
@@ -132,6 +133,17 @@ TEST(Protocol, MalformedPayloadsAreRefused) {
   EXPECT_EQ(error_of(nan), ErrorCode::malformed);
   auto hello = encode(Hello{"", "x"});
   EXPECT_EQ(error_of(hello), ErrorCode::malformed);
+  // A proof or a nonce is exactly 32 bytes: one short (the length and the CRC made
+  // to agree) is malformed, not a shorter proof.
+  for (auto frame : {encode(Auth{}), encode(Welcome{"rotaryd", {}})}) {
+    std::uint32_t len = 0;
+    std::memcpy(&len, frame.data() + 8, 4);
+    frame.erase(frame.begin() + static_cast<std::ptrdiff_t>(frame_header_bytes + len - 1),
+                frame.begin() + static_cast<std::ptrdiff_t>(frame_header_bytes + len));
+    set_u32(frame, 8, len - 1);
+    reseal(frame);
+    EXPECT_EQ(error_of(frame), ErrorCode::malformed);
+  }
 }
 
 TEST(Protocol, TruncatedFramesWaitForMoreBytes) {

@@ -51,6 +51,8 @@ const std::map<std::string, std::set<Role>>& expected_policy() {
       {"POST /api/v1/runs/{id}/resume", operators},
       {"POST /api/v1/runs/{id}/reduce", operators},
       {"GET /api/v1/rigs", all},
+      {"POST /api/v1/rigs", admins},
+      {"POST /api/v1/rigs/{id}/secret", admins},
       {"PUT /api/v1/rigs/{id}/calibration", operators},
       {"GET /api/v1/events", all},
       {"GET /api/v1/datasets/{id}/prediction", all},

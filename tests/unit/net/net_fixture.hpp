@@ -59,6 +59,13 @@ class Client {
     }
     return true;
   }
+  // Reads until `n` bytes have arrived in all (true) or the server closed the connection.
+  bool read_at_least(std::size_t n) {
+    while (received_.size() < n) {
+      if (!read_some()) return false;
+    }
+    return true;
+  }
   // True when the server has closed the connection (everything it sent is kept).
   bool closed_by_server() {
     while (read_some()) {

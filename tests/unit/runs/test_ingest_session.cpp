@@ -1,5 +1,6 @@
 // The ingest side of the protocol with no socket: frame order, idempotent resends,
-// every bad-stream case, and what reaches the sink.
+// every bad-stream case, and what reaches the sink. These sessions are the
+// in-process rig's, which proves no secret (the proof: test_ingest_session_auth.cpp).
 #include <gtest/gtest.h>
 
 #include <cstring>
@@ -82,11 +83,13 @@ ErrorCode error_code(const IngestSession::Output& out) {
 
 const Frame hello = Hello{"r1", "test"};
 
+rotary::runs::IngestSessionOptions in_process() { return {.peer = "test", .server_name = "rotaryd test"}; }
+
 }  // namespace
 
 TEST(IngestSession, AWholePointReachesTheSinkAndIsAcknowledged) {
   FakeSink sink;
-  IngestSession s(sink, "test", "rotaryd test");
+  IngestSession s(sink, in_process());
   const auto out = s.feed(bytes(
       {hello, begin(1), block(1, 0), block(1, 1), Tunnel{7, 1, 0.1, 380, 25, 1.2, 288}, PointEnd{7, 1, 2, 8, 1}}));
   EXPECT_FALSE(out.close) << out.reason;
@@ -105,7 +108,7 @@ TEST(IngestSession, AWholePointReachesTheSinkAndIsAcknowledged) {
 
 TEST(IngestSession, ByteByByteIsTheSameAsAllAtOnce) {
   FakeSink sink;
-  IngestSession s(sink, "test", "rotaryd test");
+  IngestSession s(sink, in_process());
   const auto all = bytes({hello, begin(1), block(1, 0), PointEnd{7, 1, 1, 4, 0}});
   std::size_t acks = 0;
   for (auto b : all) {
@@ -120,7 +123,7 @@ TEST(IngestSession, ByteByByteIsTheSameAsAllAtOnce) {
 
 TEST(IngestSession, ResentBlocksAndStoredPointsAreIdempotent) {
   FakeSink sink;
-  IngestSession s(sink, "test", "rotaryd test");
+  IngestSession s(sink, in_process());
   // Point 0 is stored already: its resend is acknowledged again, not stored twice.
   auto out = s.feed(bytes({hello, begin(0), block(0, 0), PointEnd{7, 0, 1, 4, 0}}));
   auto frames = replies(out);
@@ -137,11 +140,11 @@ TEST(IngestSession, ResentBlocksAndStoredPointsAreIdempotent) {
 
 TEST(IngestSession, FramesBeforeHelloAndRigOnlyFramesAreRefused) {
   FakeSink sink;
-  IngestSession a(sink, "test", "rotaryd test");
+  IngestSession a(sink, in_process());
   EXPECT_EQ(error_code(a.feed(bytes({begin(1)}))), ErrorCode::malformed);
-  IngestSession b(sink, "test", "rotaryd test");
+  IngestSession b(sink, in_process());
   EXPECT_EQ(error_code(b.feed(bytes({hello, Ack{7, 1, AckStatus::stored, 0, ""}}))), ErrorCode::malformed);
-  IngestSession c(sink, "test", "rotaryd test");
+  IngestSession c(sink, in_process());
   EXPECT_EQ(error_code(c.feed(bytes({hello, hello}))), ErrorCode::malformed);
   // Once failed, the session takes nothing more.
   const auto after = c.feed(bytes({begin(1)}));
@@ -166,7 +169,7 @@ TEST(IngestSession, BadBytesCloseTheConnectionWithTheReason) {
   for (const auto& c : {Case{corrupt(0, 0xFF), ErrorCode::bad_magic}, Case{corrupt(5, 0x40), ErrorCode::unknown_frame},
                         Case{corrupt(14, 0x01), ErrorCode::bad_crc}, Case{absurd, ErrorCode::too_long}}) {
     FakeSink sink;
-    IngestSession s(sink, "test", "rotaryd test");
+    IngestSession s(sink, in_process());
     const auto out = s.feed(c.bytes);
     EXPECT_EQ(error_code(out), c.code) << out.reason;
     EXPECT_FALSE(out.reason.empty());
@@ -175,7 +178,7 @@ TEST(IngestSession, BadBytesCloseTheConnectionWithTheReason) {
 
 TEST(IngestSession, ATruncatedPointIsNeverStored) {
   FakeSink sink;
-  IngestSession s(sink, "test", "rotaryd test");
+  IngestSession s(sink, in_process());
   auto all = bytes({hello, begin(1), block(1, 0), PointEnd{7, 1, 1, 4, 0}});
   all.resize(all.size() - 3);  // the connection drops inside the point end
   const auto out = s.feed(all);
@@ -187,35 +190,35 @@ TEST(IngestSession, ATruncatedPointIsNeverStored) {
 TEST(IngestSession, UnknownRunsPointsAndOrderViolationsAreRefused) {
   FakeSink sink;
   {
-    IngestSession s(sink, "test", "rotaryd test");
+    IngestSession s(sink, in_process());
     PointBegin other = begin(1);
     other.run_id = 8;
     EXPECT_EQ(error_code(s.feed(bytes({hello, other}))), ErrorCode::unknown_run);
   }
   {
-    IngestSession s(sink, "test", "rotaryd test");
+    IngestSession s(sink, in_process());
     EXPECT_EQ(error_code(s.feed(bytes({Hello{"r2", "test"}, begin(1)}))), ErrorCode::unknown_run)
         << "another rig's run";
   }
   {
-    IngestSession s(sink, "test", "rotaryd test");
+    IngestSession s(sink, in_process());
     EXPECT_EQ(error_code(s.feed(bytes({hello, begin(5)}))), ErrorCode::unknown_point);
   }
   {
-    IngestSession s(sink, "test", "rotaryd test");
+    IngestSession s(sink, in_process());
     EXPECT_EQ(error_code(s.feed(bytes({hello, block(1, 0)}))), ErrorCode::unknown_point) << "samples before a begin";
   }
   {
-    IngestSession s(sink, "test", "rotaryd test");
+    IngestSession s(sink, in_process());
     EXPECT_EQ(error_code(s.feed(bytes({hello, begin(1), block(2, 0)}))), ErrorCode::unknown_point)
         << "samples of another point";
   }
   {
-    IngestSession s(sink, "test", "rotaryd test");
+    IngestSession s(sink, in_process());
     EXPECT_EQ(error_code(s.feed(bytes({hello, begin(1), block(1, 1)}))), ErrorCode::out_of_order);
   }
   {
-    IngestSession s(sink, "test", "rotaryd test");
+    IngestSession s(sink, in_process());
     EXPECT_EQ(error_code(s.feed(bytes({hello, begin(1), block(1, 0), PointEnd{7, 1, 2, 8, 0}}))), ErrorCode::malformed)
         << "a point end that counts blocks that never came";
   }
@@ -225,7 +228,7 @@ TEST(IngestSession, UnknownRunsPointsAndOrderViolationsAreRefused) {
 TEST(IngestSession, AStoreFailureIsNotAcknowledged) {
   FakeSink sink;
   sink.fail_store = true;
-  IngestSession s(sink, "test", "rotaryd test");
+  IngestSession s(sink, in_process());
   const auto out = s.feed(bytes({hello, begin(1), block(1, 0), PointEnd{7, 1, 1, 4, 0}}));
   EXPECT_EQ(error_code(out), ErrorCode::internal);
   for (const auto& f : replies(out)) EXPECT_FALSE(std::holds_alternative<Ack>(f));
