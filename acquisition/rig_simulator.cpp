@@ -89,14 +89,26 @@ PointBegin RigSimulator::point_begin(std::size_t index) const {
   return b;
 }
 
-double RigSimulator::window_s(std::size_t index) const {
-  if (is_zero(index)) return 1.0;
-  const double omega = std::abs(arm_rate_rad_s(plan_, plan_.points.at(index - 1)));
-  if (omega == 0.0) return plan_.static_window_s;
+double window_s(const RunPlan& plan, std::size_t index) {
+  if (index == 0 || index > plan.points.size()) return 1.0;  // a zero point
+  const double omega = std::abs(arm_rate_rad_s(plan, plan.points.at(index - 1)));
+  if (omega == 0.0) return plan.static_window_s;
   // A little more than the revolutions asked for: the window never starts or ends
   // on a revolution boundary, and the reduction must find the whole ones.
-  return (plan_.revolutions + 0.3) * two_pi / omega;
+  return (plan.revolutions + 0.3) * two_pi / omega;
 }
+
+std::uint64_t raw_bytes_estimate(const RunPlan& plan) {
+  const std::size_t points = plan.points.size() + (plan.closing_zero ? 2 : 1);
+  double bytes = 0.0;
+  for (std::size_t i = 0; i < points; ++i) {
+    const double samples = std::ceil(window_s(plan, i) * plan.sample_rate_hz);
+    bytes += samples * sample_floats * sizeof(float) * 1.01 + 4096.0;  // blocks' headers, the point's rows
+  }
+  return static_cast<std::uint64_t>(bytes);
+}
+
+double RigSimulator::window_s(std::size_t index) const { return acquisition::window_s(plan_, index); }
 
 double RigSimulator::point_duration_s(std::size_t index) const {
   return (is_zero(index) ? 0.0 : plan_.spin_up_s + plan_.settle_s) + window_s(index);

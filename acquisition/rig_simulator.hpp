@@ -61,6 +61,11 @@ struct RunPlan {
 
 // The arm rate of a set point: Ω = 2VΩ̄/b with the model's span.
 double arm_rate_rad_s(const RunPlan& plan, const SetPoint& p);
+// Seconds of samples point `index` holds (the zero points, 1 s): what the rig sends.
+double window_s(const RunPlan& plan, std::size_t index);
+// The bytes a run's raw sample blocks take in the database: 32 per sample (eight
+// float32) and a little per block and point. For refusing a run the disk cannot hold.
+std::uint64_t raw_bytes_estimate(const RunPlan& plan);
 
 class RigSimulator {
  public:

@@ -11,5 +11,6 @@ rotary_embed_files(rotary_schema
     0006_oscillation_table.sql
     0007_simulation_cancel.sql
     0008_run_point_time.sql
-    0009_rig_secret.sql)
+    0009_rig_secret.sql
+    0010_idempotency_key.sql)
 add_library(rotary::schema ALIAS rotary_schema)

@@ -79,6 +79,7 @@ rotary_unit_test(rotary_api_tests
     unit/api/test_auth.cpp
     unit/api/test_buildup_export.cpp
     unit/api/test_handlers.cpp
+    unit/api/test_hardening_routes.cpp
     unit/api/test_oscillation_routes.cpp
     unit/api/test_prediction_routes.cpp
     unit/api/test_route_table.cpp
@@ -115,11 +116,13 @@ add_executable(rotary_integration_tests
   integration/test_bad_inputs.cpp
   integration/test_crash_safety.cpp
   integration/test_daemon_api.cpp
-  integration/test_runs.cpp)
+  integration/test_runs.cpp
+  integration/test_storage.cpp)
 target_link_libraries(rotary_integration_tests PRIVATE
   rotary_test_support rotary::client rotary::acquisition rotary::analysis rotary::store GTest::gtest_main)
-target_compile_definitions(rotary_integration_tests PRIVATE ROTARY_RIG_SIM_PATH="$<TARGET_FILE:rotary-rig-sim>")
-add_dependencies(rotary_integration_tests rotary-rig-sim)
+target_compile_definitions(rotary_integration_tests PRIVATE ROTARY_RIG_SIM_PATH="$<TARGET_FILE:rotary-rig-sim>"
+  ROTARYCTL_PATH="$<TARGET_FILE:rotaryctl>")
+add_dependencies(rotary_integration_tests rotary-rig-sim rotaryctl)
 rotary_configure_test_target(rotary_integration_tests)
 gtest_discover_tests(rotary_integration_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS integration TIMEOUT 300)
 

@@ -25,6 +25,7 @@ rotary_library(api
     handlers_system.cpp
     handlers_web.cpp
     http_types.cpp
+    idempotency.cpp
     json_codec.cpp
     json_input.cpp
     metrics.cpp

@@ -13,7 +13,14 @@
 #include "server/store/records.hpp"
 #include "server/store/require.hpp"
 
+namespace rotary::store {
+struct CheckResult;
+}
+
 namespace rotary::api {
+
+// A database check as the API shows it (health, POST /api/v1/admin/check).
+boost::json::object check_json(const store::CheckResult& r);
 
 inline constexpr store::Role role_admin = store::Role::admin;
 inline constexpr store::Role role_operator = store::Role::operator_;

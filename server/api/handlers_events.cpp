@@ -79,6 +79,7 @@ Response events_stream(Services& s, const RouteContext& ctx) {
   options.max_queue = client_queue_events;
   options.max_queue_bytes = client_queue_bytes;
   options.detail = detail_of(ctx);
+  if (ctx.principal) options.owner = ctx.principal->token_id;
   Response r;
   r.content_type = "text/event-stream";
   r.with_header("cache-control", "no-store");

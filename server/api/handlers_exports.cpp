@@ -8,6 +8,7 @@
 #include "analysis/aircraft/coefficient_table.hpp"
 #include "analysis/text/number_text.hpp"
 #include "server/api/buildup_export.hpp"
+#include "server/api/export_limit.hpp"
 #include "server/api/handler_support.hpp"
 #include "server/api/services.hpp"
 #include "server/json/json_text.hpp"
@@ -52,6 +53,18 @@ std::vector<Id> configurations_query(const RouteContext& ctx) {
   return ids;
 }
 
+// A place among the exports streaming now, or the 503 that says to come back.
+std::shared_ptr<void> export_place(Services& s) {
+  if (s.exports == nullptr) return std::make_shared<int>(0);
+  auto place = s.exports->try_acquire();
+  if (!place) {
+    throw ApiError(503, "too-many-exports", "Service busy",
+                   std::to_string(s.exports->max()) + " exports are streaming already; retry in a few seconds")
+        .with_header("retry-after", "5");
+  }
+  return place;
+}
+
 Response get_buildup(Services& s, const RouteContext& ctx) {
   const Id aircraft_id = ctx.id("id");
   const std::string format(ctx.query("format").value_or("csv"));
@@ -63,6 +76,7 @@ Response get_buildup(Services& s, const RouteContext& ctx) {
   filter.dr_deg = control_query(ctx, "dr_deg");
   filter.configurations = configurations_query(ctx);
 
+  auto place = export_place(s);  // before the connection it bounds
   auto conn = s.store.open_reader();
   // One snapshot for the header and every condition after it.
   conn->exec("BEGIN");
@@ -90,7 +104,7 @@ Response get_buildup(Services& s, const RouteContext& ctx) {
 
   Response r;
   r.content_type = format == "csv" ? "text/csv; charset=utf-8" : "application/json";
-  r.stream = [exporter](std::string& out) { return exporter->next(out); };
+  r.stream = [exporter, place](std::string& out) { return exporter->next(out); };
   r.with_header("content-disposition",
                 "attachment; filename=\"buildup-aircraft-" + std::to_string(aircraft_id) + "." + format + "\"");
   return r;
@@ -147,6 +161,7 @@ Response get_points(Services& s, const RouteContext& ctx) {
   const Id id = ctx.id("id");
   const std::string format(ctx.query("format").value_or("json"));
   if (format != "json" && format != "csv") throw json::FieldError("format", "must be json or csv");
+  auto place = export_place(s);  // before the connection it bounds
   auto conn = s.store.open_reader();
   conn->exec("BEGIN");  // the header and every point from one snapshot
   const auto d = store::require(store::find_dataset(*conn, id), "dataset", id);
@@ -156,7 +171,7 @@ Response get_points(Services& s, const RouteContext& ctx) {
       std::make_shared<DatasetExport>(d, csv, with_u, std::make_unique<store::PointCursor>(std::move(conn), id));
   Response r;
   r.content_type = csv ? "text/csv; charset=utf-8" : "application/json";
-  r.stream = [exporter](std::string& out) { return exporter->next(out); };
+  r.stream = [exporter, place](std::string& out) { return exporter->next(out); };
   if (csv) r.with_header("content-disposition", "attachment; filename=\"dataset-" + std::to_string(id) + ".csv\"");
   return r;
 }

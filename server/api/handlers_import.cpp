@@ -4,6 +4,7 @@
 
 #include "analysis/aircraft/coefficient_table.hpp"
 #include "server/api/handler_support.hpp"
+#include "server/api/idempotency.hpp"
 #include "server/runs/prediction_service.hpp"
 #include "server/store/aircraft_repository.hpp"
 #include "server/store/dataset_repository.hpp"
@@ -73,10 +74,13 @@ Response import_table(Services& s, const RouteContext& ctx) {
     Id first_configuration = 0;
     boost::json::array configurations;
     boost::json::array datasets;
+    std::optional<Response> answer;  // replayed, or to give
   };
-  const Outcome out = s.store.write([&](Connection& c) {
-    store::require(store::find_aircraft(c, aircraft_id), "aircraft", aircraft_id);
+  const Idempotency idempotency(ctx);
+  Outcome out = s.store.write([&](Connection& c) {
     Outcome o;
+    if ((o.answer = idempotency.replay(c))) return o;
+    store::require(store::find_aircraft(c, aircraft_id), "aircraft", aircraft_id);
     const Id import_id =
         store::insert_import(c, aircraft_id, label, static_cast<std::int64_t>(table.rows.size()),
                              ctx.principal ? std::optional<Id>(ctx.principal->token_id) : std::nullopt);
@@ -106,17 +110,19 @@ Response import_table(Services& s, const RouteContext& ctx) {
     o.first_configuration = config_ids.at(groups.front().config);
     store::append_audit(c, audit_entry(ctx, "dataset.import", "aircraft/" + std::to_string(aircraft_id),
                                        {{"rows", table.rows.size()}, {"datasets", o.datasets}}));
+    o.answer = created({{"import_id", o.import_id},
+                        {"configuration_id", o.first_configuration},
+                        {"configurations", o.configurations},
+                        {"datasets", o.datasets},
+                        {"rows", table.rows.size()}},
+                       "/api/v1/datasets/" + std::to_string(o.datasets.at(0).as_object().at("id").as_int64()));
+    idempotency.remember(c, *o.answer);
     return o;
   });
   if (s.predictions != nullptr) {
     for (const auto& d : out.datasets) s.predictions->dataset_changed(d.as_object().at("id").as_int64());
   }
-  return created({{"import_id", out.import_id},
-                  {"configuration_id", out.first_configuration},
-                  {"configurations", out.configurations},
-                  {"datasets", out.datasets},
-                  {"rows", table.rows.size()}},
-                 "/api/v1/datasets/" + std::to_string(out.datasets.at(0).as_object().at("id").as_int64()));
+  return std::move(*out.answer);
 }
 
 }  // namespace

@@ -6,8 +6,10 @@
 #include <cmath>
 #include <set>
 
+#include "acquisition/rig_simulator.hpp"
 #include "acquisition/run_spec.hpp"
 #include "server/api/handler_support.hpp"
+#include "server/api/idempotency.hpp"
 #include "server/events/event_hub.hpp"
 #include "server/runs/run_json.hpp"
 #include "server/runs/run_manager.hpp"
@@ -98,9 +100,41 @@ acq::RunSpec read_run_spec(const boost::json::value& body) {
   return s;
 }
 
+Response run_queued_response(const store::RunRecord& record) {
+  Response r = json_response(202, boost::json::object{{"id", record.id}, {"state", store::name(record.state)}});
+  r.with_header("location", "/api/v1/runs/" + std::to_string(record.id));
+  return r;
+}
+
+// A run whose raw data would not fit on the database's disk is refused before it
+// is queued (it would fail part way, with the tunnel booked).
+void check_disk_room(Services& s, const acq::RunSpec& spec) {
+  const auto free = s.store.disk_free_bytes();
+  if (!free) return;
+  const auto model = s.store.read([&](Connection& c) {
+    const auto cfg = store::find_configuration(c, spec.configuration_id);
+    if (!cfg) {
+      throw json::FieldError("configuration_id",
+                             "configuration " + std::to_string(spec.configuration_id) + " does not exist");
+    }
+    const auto aircraft = store::require(store::find_aircraft(c, cfg->aircraft_id), "aircraft", cfg->aircraft_id);
+    return runs::model_geometry_of(cfg->model_json, aircraft.reference);
+  });
+  constexpr std::uint64_t reserve_bytes = std::uint64_t{64} << 20;  // the database's own growth, the WAL
+  const std::uint64_t need = acq::raw_bytes_estimate(acq::plan_for(0, spec, model, nullptr));
+  if (need + reserve_bytes > *free) {
+    throw ApiError(507, "disk-full", "Insufficient storage",
+                   "the run's raw data (about " + std::to_string(need >> 20) + " MiB) would not fit in the " +
+                       std::to_string(*free >> 20) +
+                       " MiB free on the database's disk (with 64 MiB kept in reserve): free space, or take a "
+                       "smaller matrix, fewer revolutions or a lower sample rate");
+  }
+}
+
 Response start_run(Services& s, const RouteContext& ctx) {
   auto& manager = run_manager(s);
   const acq::RunSpec spec = read_run_spec(parse_json_body(ctx.http));
+  check_disk_room(s, spec);
   if (spec.truth.kind == acq::TruthSpec::Kind::dataset && spec.kind == acq::PointKind::wind_on) {
     const auto points = s.store.read([&](Connection& c) {
       if (!store::find_dataset(c, spec.truth.dataset_id)) {
@@ -117,7 +151,10 @@ Response start_run(Services& s, const RouteContext& ctx) {
       throw json::FieldError("truth.dataset_id", e.what());
     }
   }
-  const auto record = s.store.write([&](Connection& c) {
+  const Idempotency idempotency(ctx);
+  std::optional<Response> replayed;
+  const auto record = s.store.write([&](Connection& c) -> std::optional<store::RunRecord> {
+    if ((replayed = idempotency.replay(c))) return std::nullopt;
     if (!store::find_configuration(c, spec.configuration_id)) {
       throw json::FieldError("configuration_id",
                              "configuration " + std::to_string(spec.configuration_id) + " does not exist");
@@ -128,13 +165,14 @@ Response start_run(Services& s, const RouteContext& ctx) {
                                        {{"configuration_id", spec.configuration_id},
                                         {"kind", store::name(runs::run_kind_of(spec))},
                                         {"rig", spec.rig}}));
-    return *store::find_run(c, id);
+    auto rec = *store::find_run(c, id);
+    idempotency.remember(c, run_queued_response(rec));
+    return rec;
   });
-  manager.publish_run(record);
-  manager.queued(record.rig);
-  Response r = json_response(202, boost::json::object{{"id", record.id}, {"state", store::name(record.state)}});
-  r.with_header("location", "/api/v1/runs/" + std::to_string(record.id));
-  return r;
+  if (replayed) return std::move(*replayed);
+  manager.publish_run(*record);
+  manager.queued(record->rig);
+  return run_queued_response(*record);
 }
 
 Response list_runs(Services& s, const RouteContext& ctx) {

@@ -1,5 +1,6 @@
 // Health, metrics and the OpenAPI document.
 #include "server/api/assets.hpp"
+#include "server/api/export_limit.hpp"
 #include "server/api/handler_support.hpp"
 #include "server/api/metrics.hpp"
 #include "server/store/dataset_repository.hpp"
@@ -7,6 +8,9 @@
 
 namespace rotary::api {
 namespace {
+
+// Below this the health says so: a run's raw data is tens to hundreds of MiB.
+constexpr std::uintmax_t low_disk_bytes = std::uintmax_t{1} << 30;
 
 Response health(Services& s, const RouteContext&) {
   // A read proves the database answers, not only that the process is alive.
@@ -16,9 +20,25 @@ Response health(Services& s, const RouteContext&) {
   } catch (const std::exception&) {
     db_ok = false;
   }
-  return json_response(db_ok ? 200 : 503, boost::json::object{{"status", db_ok ? "ok" : "unavailable"},
-                                                              {"version", s.version},
-                                                              {"schema_version", s.store.schema_version()}});
+  boost::json::object body{{"version", s.version}, {"schema_version", s.store.schema_version()}};
+  boost::json::array warnings;
+  const auto check = s.store.last_check();
+  if (check) body["integrity"] = check_json(*check);
+  const bool damaged = check && !check->ok;
+  if (damaged) warnings.emplace_back("the database failed its last check: restore the last backup");
+  if (const auto free = s.store.disk_free_bytes()) {
+    body["disk_free_bytes"] = *free;
+    if (*free < low_disk_bytes) {
+      warnings.emplace_back("less than 1 GiB free on the database's disk: runs that do not fit are refused (507)");
+    }
+  }
+  const auto readers = s.store.reader_counts();
+  body["database_readers"] = {{"idle", readers.idle}, {"in_use", readers.leased}};
+  if (s.exports) body["exports"] = {{"streaming", s.exports->active()}, {"max", s.exports->max()}};
+  const bool ok = db_ok && !damaged;
+  body["status"] = !ok ? (damaged ? "damaged" : "unavailable") : (warnings.empty() ? "ok" : "degraded");
+  body["warnings"] = std::move(warnings);
+  return json_response(ok ? 200 : 503, body);
 }
 
 Response metrics(Services& s, const RouteContext&) {
@@ -39,6 +59,16 @@ Response openapi(Services&, const RouteContext&) {
 }
 
 }  // namespace
+
+boost::json::object check_json(const store::CheckResult& r) {
+  boost::json::array problems;
+  for (const auto& p : r.problems) problems.emplace_back(p);
+  return {{"kind", r.kind == store::CheckKind::quick ? "quick_check" : "integrity_check"},
+          {"ok", r.ok},
+          {"problems", std::move(problems)},
+          {"seconds", r.seconds},
+          {"checked_at", r.checked_at}};
+}
 
 void add_system_routes(std::vector<Route>& routes) {
   routes.push_back({Method::get, "/api/v1/health", Permission::public_access(), 0, "Liveness and versions", health});

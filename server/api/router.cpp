@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <charconv>
+#include <chrono>
+#include <system_error>
 
 #include "server/api/problem.hpp"
 #include "server/json/input_error.hpp"
@@ -178,6 +180,42 @@ Response Router::handle(const Request& req) const {
   return resp;
 }
 
+// The process has no file descriptor left: a 503 to retry, and one log line a minute
+// however many requests meet it.
+Response Router::out_of_descriptors(const std::string& what) const {
+  const auto now = std::chrono::steady_clock::now().time_since_epoch().count();
+  auto last = last_descriptor_warning_.load();
+  if (now - last > std::chrono::steady_clock::duration(std::chrono::minutes(1)).count() &&
+      last_descriptor_warning_.compare_exchange_strong(last, now)) {
+    services_.log->warn(
+        "out of file descriptors ({}): requests answered 503 until some are free; raise the limit "
+        "(ulimit -n) or lower the load",
+        what);
+  }
+  Response r = problem_response(503, "out-of-descriptors", "Service unavailable",
+                                "rotaryd has no file descriptor left to serve this request; retry shortly");
+  r.with_header("retry-after", "2");
+  return r;
+}
+
+// SQLite's codes for the storage itself, said as what happened.
+std::optional<Response> Router::storage_problem(const store::SqliteError& e, const RouteContext& ctx) const {
+  if (e.is_disk_full()) {
+    services_.log->error("request {}: the database's disk is full: {}", ctx.http.request_id, e.what());
+    return problem_response(507, "disk-full", "Insufficient storage",
+                            "the database's disk is full: nothing of this request was stored (free space on the disk "
+                            "of the data directory; GET /api/v1/health shows disk_free_bytes)");
+  }
+  if (e.is_cannot_open()) return out_of_descriptors(e.what());
+  if (e.is_corrupt()) {
+    services_.log->critical("request {}: the database is damaged: {}", ctx.http.request_id, e.what());
+    return problem_response(500, "database-corrupt", "Database damaged",
+                            "the database file is damaged (request " + ctx.http.request_id +
+                                "); an admin checks it with POST /api/v1/admin/check and restores the last backup");
+  }
+  return std::nullopt;
+}
+
 Response Router::invoke(const Route& route, const RouteContext& ctx) const {
   try {
     return route.handler(services_, ctx);
@@ -200,10 +238,19 @@ Response Router::invoke(const Route& route, const RouteContext& ctx) const {
     if (e.is_constraint()) {
       return problem_response(409, "conflict", "Conflict", "the change conflicts with stored data");
     }
+    if (auto r = storage_problem(e, ctx)) return std::move(*r);
     services_.log->error("request {} {} {}: database error: {}", ctx.http.request_id, method_name(ctx.http.method),
                          ctx.target.path, e.what());
     return problem_response(500, "internal", "Internal error",
                             "a database error occurred (request " + ctx.http.request_id + ")");
+  } catch (const std::system_error& e) {
+    if (e.code() == std::errc::too_many_files_open || e.code() == std::errc::too_many_files_open_in_system) {
+      return out_of_descriptors(e.what());
+    }
+    services_.log->error("request {} {} {}: {}", ctx.http.request_id, method_name(ctx.http.method), ctx.target.path,
+                         e.what());
+    return problem_response(500, "internal", "Internal error",
+                            "an internal error occurred (request " + ctx.http.request_id + ")");
   } catch (const std::exception& e) {
     services_.log->error("request {} {} {}: {}", ctx.http.request_id, method_name(ctx.http.method), ctx.target.path,
                          e.what());

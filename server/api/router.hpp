@@ -2,8 +2,10 @@
 // The route table and the pure request → response function: path matching (404,
 // 405 with Allow), authentication and roles (401, 403), body rules (411, 413), and
 // the mapping of every exception to problem+json.
+#include <atomic>
 #include <cstddef>
 #include <functional>
+#include <limits>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -14,6 +16,10 @@
 #include "server/api/http_types.hpp"
 #include "server/api/services.hpp"
 #include "server/api/url.hpp"
+
+namespace rotary::store {
+class SqliteError;
+}
 
 namespace rotary::api {
 
@@ -93,8 +99,11 @@ class Router {
   };
   Resolved resolve(const Request& req, const Target& target) const;
   Response invoke(const Route& route, const RouteContext& ctx) const;
+  std::optional<Response> storage_problem(const store::SqliteError& e, const RouteContext& ctx) const;
+  Response out_of_descriptors(const std::string& what) const;
 
   Services& services_;
+  mutable std::atomic<std::int64_t> last_descriptor_warning_{std::numeric_limits<std::int64_t>::min() / 2};
   std::vector<Route> routes_;
   std::vector<std::vector<std::string_view>> pattern_segments_;  // per route, into routes_
 };

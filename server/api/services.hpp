@@ -21,6 +21,7 @@ class SimulationService;
 namespace rotary::api {
 
 class TokenRegistry;
+class ExportLimit;
 class Metrics;
 class WebRoot;
 
@@ -35,7 +36,8 @@ struct Services {
   events::EventHub* events = nullptr;
   runs::PredictionService* predictions = nullptr;
   simulations::SimulationService* simulations = nullptr;
-  const WebRoot* web = nullptr;  // the dashboard's files; none: / answers 404
+  const WebRoot* web = nullptr;    // the dashboard's files; none: / answers 404
+  ExportLimit* exports = nullptr;  // none: exports are not limited (tests)
 };
 
 }  // namespace rotary::api

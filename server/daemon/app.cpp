@@ -7,8 +7,10 @@
 
 #include <csignal>
 #include <cstdio>
+#include <filesystem>
 
 #include "server/api/auth.hpp"
+#include "server/api/export_limit.hpp"
 #include "server/api/metrics.hpp"
 #include "server/api/router.hpp"
 #include "server/api/web_root.hpp"
@@ -23,6 +25,7 @@
 #include "server/runs/rig_keys.hpp"
 #include "server/runs/run_manager.hpp"
 #include "server/simulations/simulation_service.hpp"
+#include "server/store/maintenance.hpp"
 #include "server/store/migrations.hpp"
 #include "server/store/store.hpp"
 #include "server/store/token_repository.hpp"
@@ -79,8 +82,9 @@ class Daemon {
         run_manager_(store_, hub_, logs.acquisition, run_options()),
         sims_(store_, hub_, logs.main, simulation_options()),
         web_(o.web_dir),
-        services_{store_,        tokens_, metrics_,      logs.main, ROTARY_VERSION,
-                  &run_manager_, &hub_,   &predictions_, &sims_,    &web_},
+        exports_(static_cast<std::size_t>(o.max_exports)),
+        services_{store_, tokens_,       metrics_, logs.main, ROTARY_VERSION, &run_manager_,
+                  &hub_,  &predictions_, &sims_,   &web_,     &exports_},
         router_(services_, api::api_routes()),
         io_(o.io_threads),
         http_(io_, router_, http_options(), request_logger(), logs.http),
@@ -156,6 +160,7 @@ class Daemon {
   runs::RunManager run_manager_;
   simulations::SimulationService sims_;
   const api::WebRoot web_;
+  api::ExportLimit exports_;
   api::Services services_;
   const api::Router router_;
   net::IoRuntime io_;
@@ -220,8 +225,25 @@ bool Daemon::start_services() {
   return true;
 }
 
+// Damage found at start: nothing is written into the file, and the message says how
+// to get back to a good database.
+std::string damaged_message(const std::filesystem::path& db, const std::string& problem) {
+  return "the database " + db.string() + " is damaged (" + problem +
+         "); rotaryd will not write into it. To recover: move it aside and restore the last backup into an empty "
+         "data directory (rotaryd --data-dir NEW_DIR --restore BACKUP.db; backups come from rotaryctl backup FILE), "
+         "or salvage what SQLite can read (sqlite3 rotary.db .recover | sqlite3 recovered.db)";
+}
+
 int Daemon::run() {
   log_start();
+  // A quick check of every page before anything is served or written.
+  const auto check = store_.check(store::CheckKind::quick);
+  if (!check.ok) {
+    logs_.main->critical("{}", damaged_message(dir_.database(), check.problems.front()));
+    return 1;
+  }
+  logs_.main->info("database quick_check ok in {:.2f} s", check.seconds);
+  for (const auto& w : dir_.exposure_warnings()) logs_.main->warn("{}", w);
   bootstrap_tokens(store_, tokens_, dir_, *logs_.main);
   // Before a port is announced: whoever reads the port file may signal at once.
   io_.on_signals({SIGINT, SIGTERM}, [this](int sig) {
@@ -242,7 +264,49 @@ int Daemon::run() {
 
 }  // namespace
 
+// rotaryd --restore FILE: a backup checked and copied into an empty data directory.
+int restore_backup(const DaemonOptions& o) {
+  const std::filesystem::path backup = *o.restore;
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(backup, ec)) {
+    std::fprintf(stderr, "rotaryd: --restore %s: no such file\n", backup.c_str());
+    return 1;
+  }
+  std::unique_ptr<DataDir> dir;
+  try {
+    dir = std::make_unique<DataDir>(o.data_dir);
+  } catch (const DataDirError& e) {
+    std::fprintf(stderr, "rotaryd: %s\n", e.what());
+    return 1;
+  }
+  if (std::filesystem::exists(dir->database(), ec) && std::filesystem::file_size(dir->database(), ec) > 0) {
+    std::fprintf(stderr, "rotaryd: %s holds a database already: restore only into an empty data directory\n",
+                 dir->root().c_str());
+    return 1;
+  }
+  const auto check = store::check_database_file(backup, store::CheckKind::full);
+  if (!check.ok) {
+    std::fprintf(stderr, "rotaryd: --restore %s: the backup is damaged (%s)\n", backup.c_str(),
+                 check.problems.front().c_str());
+    return 1;
+  }
+  const auto partial = dir->database().string() + ".restoring";
+  std::filesystem::copy_file(backup, partial, std::filesystem::copy_options::overwrite_existing, ec);
+  for (const char* side : {"-wal", "-shm"}) std::filesystem::remove(dir->database().string() + side);
+  if (!ec) std::filesystem::permissions(partial, std::filesystem::perms(0600), ec);
+  if (!ec) std::filesystem::rename(partial, dir->database(), ec);  // whole or not at all
+  if (ec) {
+    std::filesystem::remove(partial);
+    std::fprintf(stderr, "rotaryd: cannot restore into %s: %s\n", dir->root().c_str(), ec.message().c_str());
+    return 1;
+  }
+  std::printf("rotaryd: restored %s (integrity_check ok in %.2f s) into %s; start rotaryd --data-dir %s\n",
+              backup.c_str(), check.seconds, dir->database().c_str(), dir->root().c_str());
+  return 0;
+}
+
 int run_daemon(const DaemonOptions& o) {
+  if (o.restore) return restore_backup(o);
   std::unique_ptr<DataDir> dir;
   try {
     dir = std::make_unique<DataDir>(o.data_dir);
@@ -251,11 +315,19 @@ int run_daemon(const DaemonOptions& o) {
     return 1;
   }
   const Loggers logs = make_loggers(dir->log_dir(), o.log_level, o.console_log_level);
+  dir->create_private_database();
   try {
     Daemon daemon(o, *dir, logs);
     return daemon.run();
   } catch (const store::SchemaError& e) {
     logs.main->critical("{}", e.what());
+    return 1;
+  } catch (const store::SqliteError& e) {
+    if (e.is_corrupt()) {
+      logs.main->critical("{}", damaged_message(dir->database(), e.what()));
+    } else {
+      logs.main->critical("cannot open the database {}: {}", dir->database().string(), e.what());
+    }
     return 1;
   } catch (const std::exception& e) {
     logs.main->critical("cannot run: {}", e.what());

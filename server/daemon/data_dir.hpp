@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace rotary::daemon {
 
@@ -24,6 +25,12 @@ class DataDir {
 
   [[nodiscard]] const std::filesystem::path& root() const { return root_; }
   [[nodiscard]] std::filesystem::path database() const { return root_ / "rotary.db"; }
+  // What other users of the machine can read that they should not: the directory,
+  // the database, the token file.
+  [[nodiscard]] std::vector<std::string> exposure_warnings() const;
+  // A database that does not exist yet is created empty with mode 0600 (SQLite
+  // would make it 0644; its -wal and -shm files take the database's mode).
+  void create_private_database() const;
   [[nodiscard]] std::filesystem::path log_dir() const { return root_ / "log"; }
   [[nodiscard]] std::filesystem::path port_file() const { return root_ / "rotaryd.port"; }
   // Written before the HTTP port file: whoever sees that one finds this one too.

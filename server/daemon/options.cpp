@@ -53,13 +53,16 @@ struct OptionSet {
         ("idle-timeout-ms", po::value<int>(), "keep-alive connections idle longer are closed (default 60000)")       //
         ("ingest-threads", po::value<int>(), "threads decoding, reducing and storing rig streams (default 2)")       //
         ("simulation-threads", po::value<int>(), "6-DOF simulations run at once (default 1)")                        //
+        ("max-exports", po::value<int>(), "exports streaming at once; beyond, 503 with Retry-After (default 8)")     //
         ("web-dir", po::value<std::string>(),
          "the built dashboard served at / (default: web/dist of the source tree rotaryd was built from)")  //
         ("raw-retention-days", po::value<int>(),
          "drop the raw sample blocks of runs finished this many days ago (default 0: keep them)");
     cli_only.add_options()                                                   //
         ("config", po::value<std::string>(), "read options from this file")  //
-        ("help,h", "show this help")                                         //
+        ("restore", po::value<std::string>(),
+         "copy this backup (rotaryctl backup FILE) into the empty --data-dir after checking it, and exit")  //
+        ("help,h", "show this help")                                                                        //
         ("version", "show the version");
   }
 };
@@ -101,6 +104,7 @@ std::optional<std::string> read_options(const po::variables_map& vm, DaemonOptio
   take(vm, "idle-timeout-ms", o.idle_timeout_ms);
   take(vm, "ingest-threads", o.ingest_threads);
   take(vm, "simulation-threads", o.simulation_threads);
+  take(vm, "max-exports", o.max_exports);
   take(vm, "web-dir", o.web_dir);
   take(vm, "raw-retention-days", o.raw_retention_days);
   return std::nullopt;
@@ -110,6 +114,7 @@ std::optional<std::string> read_options(const po::variables_map& vm, DaemonOptio
 std::optional<std::string> check_ranges(DaemonOptions& o) {
   if (o.ingest_threads < 1 || o.ingest_threads > 64) return "--ingest-threads must be 1 to 64";
   if (o.simulation_threads < 1 || o.simulation_threads > 64) return "--simulation-threads must be 1 to 64";
+  if (o.max_exports < 1 || o.max_exports > 1024) return "--max-exports must be 1 to 1024";
   if (o.raw_retention_days < 0) return "--raw-retention-days must be 0 (keep) or a number of days";
   if (o.header_timeout_ms < 1) return "--header-timeout-ms must be positive";
   if (o.idle_timeout_ms < 1) return "--idle-timeout-ms must be positive";
@@ -163,6 +168,7 @@ ParsedCommandLine parse_command_line(int argc, const char* const* argv) {
   o.web_dir = ROTARY_DEFAULT_WEB_DIR;
   if (const auto error = read_options(vm, o)) return failed(*error);
   if (const auto error = check_ranges(o)) return failed(*error);
+  if (vm.count("restore")) o.restore = vm["restore"].as<std::string>();
   out.options = o;
   return out;
 }

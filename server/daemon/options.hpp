@@ -29,10 +29,13 @@ struct DaemonOptions {
   int idle_timeout_ms = 60'000;    // a kept-alive connection may wait this long for the next request
   int ingest_threads = 2;          // decode, reduce and store rig streams
   int simulation_threads = 1;      // 6-DOF simulations at once
+  int max_exports = 8;             // exports streaming at once (each holds a database connection)
   int raw_retention_days = 0;      // raw sample blocks of finished runs are dropped after this; 0 keeps them
   // The built dashboard served at /; the command line defaults it to the web/dist of
   // the source tree rotaryd was built from.
   std::string web_dir;
+  // rotaryd --restore FILE: copy a backup into the (empty) data directory and exit.
+  std::optional<std::string> restore;
 };
 
 struct ParsedCommandLine {

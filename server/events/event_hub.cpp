@@ -130,6 +130,22 @@ void EventHub::close_all() {
   for (auto& s : live) s->close();
 }
 
+std::size_t EventHub::close_owned_by(std::int64_t owner) {
+  std::vector<std::shared_ptr<Subscription>> owned;
+  {
+    std::lock_guard lock(mutex_);
+    std::erase_if(subscribers_, [&](const std::weak_ptr<Subscription>& w) {
+      auto s = w.lock();
+      if (!s) return true;
+      if (s->options_.owner != owner) return false;
+      owned.push_back(std::move(s));
+      return true;
+    });
+  }
+  for (auto& s : owned) s->close();
+  return owned.size();
+}
+
 std::size_t EventHub::subscribers() const {
   std::lock_guard lock(mutex_);
   return static_cast<std::size_t>(

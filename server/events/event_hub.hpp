@@ -44,6 +44,9 @@ struct SubscriptionOptions {
   std::size_t max_queue = 1024;               // events behind before it is dropped
   std::size_t max_queue_bytes = 16U << 20U;   // or this many bytes of queued event text
   std::set<std::string, std::less<>> detail;  // event types to get in detailed form
+  // The credential (API token id) the stream was opened with: revoking it ends the
+  // stream at once (close_owned_by), not only the next request made with it.
+  std::optional<std::int64_t> owner;
 };
 
 class EventHub;
@@ -88,6 +91,8 @@ class EventHub {
   [[nodiscard]] bool wants_detail(std::string_view type) const;
   // Ends every subscription (daemon shutdown).
   void close_all();
+  // Ends the subscriptions opened with this credential; returns how many.
+  std::size_t close_owned_by(std::int64_t owner);
 
   [[nodiscard]] std::size_t subscribers() const;
   [[nodiscard]] std::uint64_t published() const;

@@ -27,7 +27,9 @@ HttpServer::HttpServer(IoRuntime& io, const api::Router& router, HttpServerOptio
 
 HttpServer::~HttpServer() {
   impl_->context->handlers.stop();
+  impl_->context->streams.stop();
   impl_->context->handlers.join();
+  impl_->context->streams.join();
 }
 
 std::uint16_t HttpServer::start() { return impl_->listener->start(); }

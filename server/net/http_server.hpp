@@ -27,6 +27,7 @@ struct HttpServerOptions {
   std::chrono::milliseconds body_timeout{120'000};
   std::chrono::milliseconds write_timeout{60'000};
   int handler_threads = 4;  // blocking handlers (SQLite) run here, not on io threads
+  int stream_threads = 2;   // the pieces of streamed bodies (exports)
   std::size_t header_limit_bytes = 16 * 1024;
 };
 

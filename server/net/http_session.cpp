@@ -325,9 +325,9 @@ asio::awaitable<void> Session::write_streamed(const api::Response& resp, bool ke
   std::string chunk;
   for (bool more = true; more;) {
     chunk.clear();
-    // The producer may read the database: it runs on the handler pool as well.
+    // The producer reads the database: on a pool of its own, not the handlers'.
     auto produce = [&]() -> asio::awaitable<bool> { co_return resp.stream(chunk); };
-    more = co_await asio::co_spawn(ctx_->handlers, std::move(produce), asio::use_awaitable);
+    more = co_await asio::co_spawn(ctx_->streams, std::move(produce), asio::use_awaitable);
     if (!chunk.empty()) co_await write_piece(chunk, chunked);
   }
   if (chunked) co_await write_last_chunk();
@@ -424,6 +424,7 @@ HttpContext::HttpContext(const api::Router& r, HttpServerOptions o, RequestObser
       observer(std::move(obs)),
       log(std::move(l)),
       handlers(static_cast<std::size_t>(options.handler_threads)),
+      streams(static_cast<std::size_t>(std::max(1, options.stream_threads))),
       id_prefix_(random_hex8()) {}
 
 std::string HttpContext::next_request_id() { return id_prefix_ + "-" + std::to_string(++request_counter_); }

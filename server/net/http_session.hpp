@@ -26,6 +26,9 @@ struct HttpContext {
   RequestObserver observer;
   std::shared_ptr<spdlog::logger> log;
   boost::asio::thread_pool handlers;  // blocking handlers (SQLite) run here
+  // The pieces of streamed bodies (exports) are made here, so that a crowd of
+  // downloads never queues health checks and small reads behind it.
+  boost::asio::thread_pool streams;
   std::atomic<bool> stopping{false};  // no more keep-alive once set
 
   // "<8 random hex digits>-<n>", unless the client sent an acceptable X-Request-Id.

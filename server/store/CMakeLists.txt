@@ -5,6 +5,8 @@ rotary_library(store
     aircraft_repository.cpp
     buildup_cursor.cpp
     dataset_repository.cpp
+    idempotency_repository.cpp
+    maintenance.cpp
     migrations.cpp
     oscillation_repository.cpp
     run_enums.cpp

@@ -11,6 +11,9 @@ SqliteError::SqliteError(int code, int extended_code, const std::string& message
 
 bool SqliteError::is_busy() const { return code_ == SQLITE_BUSY || code_ == SQLITE_LOCKED; }
 bool SqliteError::is_constraint() const { return code_ == SQLITE_CONSTRAINT; }
+bool SqliteError::is_disk_full() const { return code_ == SQLITE_FULL; }
+bool SqliteError::is_cannot_open() const { return code_ == SQLITE_CANTOPEN; }
+bool SqliteError::is_corrupt() const { return code_ == SQLITE_CORRUPT || code_ == SQLITE_NOTADB; }
 
 void throw_sqlite_error(sqlite3* db, int rc, std::string_view context) {
   const int extended = db != nullptr ? sqlite3_extended_errcode(db) : rc;

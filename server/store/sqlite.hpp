@@ -23,6 +23,9 @@ class SqliteError : public std::runtime_error {
   [[nodiscard]] int extended_code() const { return extended_code_; }  // e.g. SQLITE_CONSTRAINT_FOREIGNKEY
   [[nodiscard]] bool is_busy() const;
   [[nodiscard]] bool is_constraint() const;
+  [[nodiscard]] bool is_disk_full() const;    // SQLITE_FULL: the disk (or its quota) is full
+  [[nodiscard]] bool is_cannot_open() const;  // SQLITE_CANTOPEN: often no file descriptor left
+  [[nodiscard]] bool is_corrupt() const;      // SQLITE_CORRUPT, SQLITE_NOTADB
 
  private:
   int code_;

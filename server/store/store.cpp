@@ -1,6 +1,7 @@
 #include "server/store/store.hpp"
 
 #include <sqlite3.h>
+#include <filesystem>
 
 #include <atomic>
 
@@ -168,6 +169,7 @@ void Store::end_snapshot(Reader& r) const {
 
 Store::ReaderLease::ReaderLease(Store& store, Reader reader)
     : store_(store), reader_(std::move(reader)), exceptions_at_start_(std::uncaught_exceptions()) {
+  ++store_.leased_readers_;
   const std::uint64_t now = store_.generation_.load(std::memory_order_acquire);
   if (reader_.snapshot_generation && *reader_.snapshot_generation != now) store_.end_snapshot(reader_);
   if (store_.reuse_snapshots_ && !store_.reuse_paused_.load(std::memory_order_relaxed) &&
@@ -180,6 +182,7 @@ Store::ReaderLease::ReaderLease(Store& store, Reader reader)
 }
 
 Store::ReaderLease::~ReaderLease() {
+  --store_.leased_readers_;
   try {
     reader_.conn->reset_cached();
     const bool failed = std::uncaught_exceptions() > exceptions_at_start_;
@@ -189,7 +192,10 @@ Store::ReaderLease::~ReaderLease() {
       store_.end_snapshot(reader_);
     }
     std::lock_guard lock(store_.readers_mutex_);
-    store_.idle_readers_.push_back(std::move(reader_));
+    // Beyond the pool's size the connection is closed here: a burst leaves nothing behind.
+    if (store_.idle_readers_.size() < store_.options_.max_idle_readers) {
+      store_.idle_readers_.push_back(std::move(reader_));
+    }
   } catch (...) {
     // A reader that cannot end its transaction (or be put back) is dropped.
   }
@@ -206,6 +212,38 @@ Store::ReaderLease Store::lease_reader() {
     }
   }
   return ReaderLease(*this, Reader{open_connection(false), std::nullopt});
+}
+
+std::optional<std::uintmax_t> Store::disk_free_bytes() const {
+  if (options_.path == ":memory:") return std::nullopt;
+  std::error_code ec;
+  const auto dir = std::filesystem::absolute(options_.path, ec).parent_path();
+  const auto space = std::filesystem::space(dir, ec);
+  if (ec) return std::nullopt;
+  return space.available;
+}
+
+CheckResult Store::check(CheckKind kind) {
+  auto conn = open_reader();
+  auto r = check_database(*conn, kind);
+  std::lock_guard lock(check_mutex_);
+  last_check_ = r;
+  return r;
+}
+
+std::optional<CheckResult> Store::last_check() const {
+  std::lock_guard lock(check_mutex_);
+  return last_check_;
+}
+
+BackupResult Store::backup(const std::filesystem::path& target) const {
+  auto conn = open_reader();
+  return backup_database(*conn, target);
+}
+
+Store::ReaderCounts Store::reader_counts() {
+  std::lock_guard lock(readers_mutex_);
+  return {idle_readers_.size(), leased_readers_.load()};
 }
 
 // After a commit, idle readers let go of their old snapshots so that the WAL can be

@@ -18,6 +18,7 @@
 #include <type_traits>
 #include <vector>
 
+#include "server/store/maintenance.hpp"
 #include "server/store/sqlite.hpp"
 
 namespace rotary::store {
@@ -28,6 +29,9 @@ struct StoreOptions {
   std::string path;
   std::chrono::milliseconds busy_timeout{5000};
   std::size_t max_batch = 256;  // jobs per commit
+  // Reader connections kept open between reads: a burst of concurrent reads opens
+  // more, and those beyond this are closed as they finish (each holds a page cache).
+  std::size_t max_idle_readers = 8;
 };
 
 class StoreStopped : public std::runtime_error {
@@ -59,6 +63,20 @@ class Store {
   [[nodiscard]] int schema_version() const { return schema_version_; }
   [[nodiscard]] int schema_version_at_open() const { return schema_version_before_; }
   [[nodiscard]] const std::string& path() const { return options_.path; }
+  // Bytes free for an unprivileged user on the database's file system; nullopt for
+  // an in-memory database or when the file system does not say.
+  [[nodiscard]] std::optional<std::uintmax_t> disk_free_bytes() const;
+  // Checks the database (on a reader of its own) and keeps the result for health.
+  CheckResult check(CheckKind kind);
+  [[nodiscard]] std::optional<CheckResult> last_check() const;
+  // A consistent copy of the database into `target` (a new file), runs going on.
+  BackupResult backup(const std::filesystem::path& target) const;
+  // Reader connections open now: kept idle, and in use by a read.
+  struct ReaderCounts {
+    std::size_t idle = 0;
+    std::size_t leased = 0;
+  };
+  [[nodiscard]] ReaderCounts reader_counts();
 
   // Finishes the queued jobs, stops the writer and closes every connection.
   void stop();
@@ -126,6 +144,9 @@ class Store {
   std::atomic<bool> reuse_paused_{false};     // the log is long: readers keep no snapshot
   std::mutex readers_mutex_;
   std::vector<Reader> idle_readers_;
+  std::atomic<std::size_t> leased_readers_{0};
+  mutable std::mutex check_mutex_;
+  std::optional<CheckResult> last_check_;
 };
 
 template <class R>

@@ -211,6 +211,37 @@ int tokens_cmd(Session& s, Args& a, const std::string& sub) {
   throw CliError(exit_usage, "tokens list|create ROLE|revoke ID");
 }
 
+// The database's copy from POST /api/v1/admin/backup, written beside FILE and
+// renamed once whole.
+int backup(Session& s, Args& a) {
+  const std::string file = a.take_positional("backup file");
+  a.finish();
+  if (std::filesystem::exists(file)) throw CliError(exit_usage, file + " exists already");
+  const auto r = s.http().request("POST", "/api/v1/admin/backup");
+  if (r.status != 200) throw api_error(r);
+  const auto declared = r.header("x-backup-bytes");
+  if (!declared || std::to_string(r.body.size()) != *declared) {
+    throw CliError(exit_connection, "the backup arrived incomplete (" + std::to_string(r.body.size()) + " of " +
+                                        declared.value_or("?") + " bytes)");
+  }
+  write_file(file + ".part", r.body);
+  std::filesystem::rename(file + ".part", file);
+  std::cerr << "wrote a backup of " << r.body.size() << " bytes to " << file
+            << " (restore: rotaryd --data-dir EMPTY_DIR --restore " << file << ")\n";
+  return 0;
+}
+
+int check(Session& s, Args& a) {
+  const bool quick = a.take_switch("--quick");
+  a.finish();
+  const auto v = s.call("POST", std::string("/api/v1/admin/check?kind=") + (quick ? "quick" : "full"));
+  if (s.options().json) return print_json(v), 0;
+  std::cout << (v.at("ok").as_bool() ? "database ok" : "database DAMAGED") << " (" << str(v.at("kind")) << ", "
+            << num(v.at("seconds")) << " s)\n";
+  for (const auto& p : v.at("problems").as_array()) std::cout << "  " << str(p) << "\n";
+  return v.at("ok").as_bool() ? 0 : exit_api;
+}
+
 }  // namespace
 
 int run_command(GlobalOptions options, Args args, const std::string& command) {
@@ -218,6 +249,10 @@ int run_command(GlobalOptions options, Args args, const std::string& command) {
   if (command == "health") {
     Session s(options, "engineer");
     return health(s, args);
+  }
+  if (command == "backup" || command == "check") {
+    Session s(options, "admin");
+    return command == "backup" ? backup(s, args) : check(s, args);
   }
   if (command == "aircraft") {
     const std::string sub = args.take_optional_positional().value_or("list");

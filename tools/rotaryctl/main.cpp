@@ -17,6 +17,8 @@ Global options:
 
 Commands:
   health                                  is rotaryd up; versions
+  backup FILE                             (admin) a consistent copy of the database (restore: rotaryd --restore)
+  check [--quick]                         (admin) check the database for damage (exit 1 if damaged)
   aircraft [list] | show ID | create FILE aircraft definitions (docs/DESIGN.md aircraft JSON)
   load AIRCRAFT.json [TABLE.csv...] [--config NAME]
                                           create the aircraft (or find it by name) and import the

@@ -71,8 +71,10 @@ class ApiFixture : public ::testing::Test {
   }
 
   // A streamed body is taken whole, as a client would read it.
-  api::Response call(const Call& c) {
-    api::Response r = router_.handle(make_request(c));
+  api::Response call(const Call& c, const std::vector<api::Header>& headers = {}) {
+    auto req = make_request(c);
+    req.headers.insert(req.headers.end(), headers.begin(), headers.end());
+    api::Response r = router_.handle(req);
     if (r.stream) {
       while (r.stream(r.body)) {
       }

@@ -40,6 +40,8 @@ const std::map<std::string, std::set<Role>>& expected_policy() {
       {"GET /api/v1/datasets/{id}", all},
       {"GET /api/v1/datasets/{id}/points", all},
       {"GET /api/v1/tokens", admins},
+      {"POST /api/v1/admin/check", admins},
+      {"POST /api/v1/admin/backup", admins},
       {"POST /api/v1/tokens", admins},
       {"DELETE /api/v1/tokens/{id}", admins},
       {"GET /api/v1/audit", admins},

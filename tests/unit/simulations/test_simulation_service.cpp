@@ -135,17 +135,19 @@ TEST_F(SimulationService, ACancelStopsAQueuedOrRunningSimulationKeepingItsHistor
   EXPECT_EQ(q.state, store::SimulationState::cancelled);
   EXPECT_EQ(q.history_rows, 0);
 
-  // A 600 s glide from 1219 m, the ground 2.2 km below (a glide sinks ~3 m/s), cancelled while it runs.
+  // A 600 s glide from 6 km (a glide sinks a few m/s: it cannot reach the ground
+  // before the end, even on a machine fast enough to fly it all before the cancel
+  // comes), cancelled while it runs.
   const auto running = submit(R"({"aircraft_id":)" + std::to_string(aircraft_) +
                               R"(,"duration_s":600,"ground_altitude_m":-1000,)"
-                              R"("initial":{"kind":"trim","velocity_m_s":30}})");
+                              R"("initial":{"kind":"trim","velocity_m_s":40,"altitude_m":6000}})");
   service.start();
   for (int i = 0; i < 2000; ++i) {
     const auto r = store_.read([&](store::Connection& c) { return *store::find_simulation(c, running); });
     if (r.state == store::SimulationState::running) break;
     std::this_thread::sleep_for(std::chrono::milliseconds(1));
   }
-  std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  std::this_thread::sleep_for(std::chrono::milliseconds(10));
   const auto asked = std::chrono::steady_clock::now();
   EXPECT_EQ(service.cancel(running), simulations::SimulationService::CancelOutcome::cancelled);
   const auto waited_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - asked).count();
