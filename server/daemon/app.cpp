@@ -264,6 +264,16 @@ int Daemon::run() {
 
 }  // namespace
 
+// The data directory, locked; null (the reason printed) when it cannot be used.
+std::unique_ptr<DataDir> open_data_dir(const DaemonOptions& o) {
+  try {
+    return std::make_unique<DataDir>(o.data_dir);
+  } catch (const DataDirError& e) {
+    std::fprintf(stderr, "rotaryd: %s\n", e.what());
+    return nullptr;
+  }
+}
+
 // rotaryd --restore FILE: a backup checked and copied into an empty data directory.
 int restore_backup(const DaemonOptions& o) {
   const std::filesystem::path backup = *o.restore;
@@ -272,13 +282,8 @@ int restore_backup(const DaemonOptions& o) {
     std::fprintf(stderr, "rotaryd: --restore %s: no such file\n", backup.c_str());
     return 1;
   }
-  std::unique_ptr<DataDir> dir;
-  try {
-    dir = std::make_unique<DataDir>(o.data_dir);
-  } catch (const DataDirError& e) {
-    std::fprintf(stderr, "rotaryd: %s\n", e.what());
-    return 1;
-  }
+  const auto dir = open_data_dir(o);
+  if (!dir) return 1;
   if (std::filesystem::exists(dir->database(), ec) && std::filesystem::file_size(dir->database(), ec) > 0) {
     std::fprintf(stderr, "rotaryd: %s holds a database already: restore only into an empty data directory\n",
                  dir->root().c_str());
@@ -307,13 +312,8 @@ int restore_backup(const DaemonOptions& o) {
 
 int run_daemon(const DaemonOptions& o) {
   if (o.restore) return restore_backup(o);
-  std::unique_ptr<DataDir> dir;
-  try {
-    dir = std::make_unique<DataDir>(o.data_dir);
-  } catch (const DataDirError& e) {
-    std::fprintf(stderr, "rotaryd: %s\n", e.what());
-    return 1;
-  }
+  const auto dir = open_data_dir(o);
+  if (!dir) return 1;
   const Loggers logs = make_loggers(dir->log_dir(), o.log_level, o.console_log_level);
   dir->create_private_database();
   try {

@@ -1,6 +1,7 @@
 #include "server/runs/prediction_service.hpp"
 
 #include <spdlog/spdlog.h>
+#include <algorithm>
 
 #include <boost/json/parse.hpp>
 
@@ -187,6 +188,33 @@ void PredictionService::keep(const Computation& comp) {
     }
   });
   last = comp.generation;  // only once stored: a failed write is tried by the next computation
+  forget_kept();
+}
+
+// The latest computations of datasets no longer being measured are let go once they
+// are stored: a reader then gets the stored prediction, which is the same one.
+// Without this the process would hold one computation (modes and curves) for every
+// dataset it ever predicted — a soak of 2900 runs into datasets of their own grew
+// by 2 MB a minute. keep_mutex_ is held.
+void PredictionService::forget_kept() {
+  constexpr std::size_t max_latest = 64;
+  std::lock_guard lock(mutex_);
+  if (latest_.size() <= max_latest) return;
+  std::vector<std::pair<std::uint64_t, store::Id>> stored;  // oldest first
+  for (const auto& [id, comp] : latest_) {
+    const auto it = kept_generation_.find(id);
+    if (it != kept_generation_.end() && it->second >= comp->generation) stored.emplace_back(comp->generation, id);
+  }
+  std::sort(stored.begin(), stored.end());
+  for (std::size_t i = 0; i < stored.size() && latest_.size() > max_latest / 2; ++i) {
+    latest_.erase(stored[i].second);
+    kept_generation_.erase(stored[i].second);
+  }
+}
+
+std::size_t PredictionService::held() const {
+  std::lock_guard lock(mutex_);
+  return latest_.size();
 }
 
 std::shared_ptr<const PredictionService::Computation> PredictionService::latest(store::Id dataset_id) const {

@@ -55,6 +55,8 @@ class PredictionService {
   void compute(store::Id dataset_id);
 
   [[nodiscard]] std::uint64_t computed() const;
+  // Datasets whose latest computation is held in memory (at most 64 once stored).
+  [[nodiscard]] std::size_t held() const;
 
   struct Result {
     store::Id mass_case_id = 0;
@@ -84,6 +86,7 @@ class PredictionService {
   void announce(const std::shared_ptr<const Computation>& comp);  // publish, and remember as the latest
   void publish(const Computation& comp);
   void keep(const Computation& comp);  // stores it unless a newer one is stored
+  void forget_kept();
   void loop();
   void keep_loop();
 

@@ -31,15 +31,7 @@ namespace {
 std::string rig_exchange(std::uint16_t port, const std::string& rig, const std::string& secret,
                          const std::vector<std::uint8_t>& bytes, std::chrono::milliseconds timeout = 3000ms) {
   using namespace acquisition;
-  const int fd = ::socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0);
-  sockaddr_in addr{};
-  addr.sin_family = AF_INET;
-  addr.sin_port = htons(port);
-  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  if (::connect(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) != 0) {
-    ::close(fd);
-    throw std::runtime_error("connect failed");
-  }
+  const int fd = connect_loopback(port);
   const auto send_all = [fd](const std::vector<std::uint8_t>& b) {
     for (std::size_t off = 0; off < b.size();) {
       const ssize_t n = ::send(fd, b.data() + off, b.size() - off, MSG_NOSIGNAL);

@@ -155,3 +155,19 @@ TEST_F(StorageTest, ADataDirectoryThatCannotBeUsedIsSaidAsWhatIsWrong) {
   EXPECT_NE(ro.output().find("is not writable by this user"), std::string::npos) << ro.output();
   std::filesystem::permissions(locked, std::filesystem::perms(0700));
 }
+
+TEST_F(StorageTest, ARunWhoseRawDataWouldNotFitIsRefusedBeforeItIsQueued) {
+  auto ops = client("operator");
+  const auto aircraft = create_gtm(ops);
+  const auto cfg = json_of(ops.post_json("/api/v1/aircraft/" + std::to_string(aircraft) + "/configurations",
+                                         R"({"name":"BWHV","components":["B","W","H","V"]})"));
+  // A thousand revolutions at Ω̄ = 0.01 (the arm at about 0.2 rad/s) sampled at 50 kHz:
+  // some 40 GB a point, 80 points — beyond any disk a test runs on.
+  const auto r = ops.post_json("/api/v1/runs", R"({"configuration_id":)" + std::to_string(cfg.at("id").as_int64()) +
+                                                   R"(,"matrix":{"alpha_deg":[0,10,20,30,40,50,60,70],"beta_deg":[0],)"
+                                                   R"("omega_b_2v":[0.01,0.02,0.03,0.04,0.05,-0.01,-0.02,-0.03,-0.04,)"
+                                                   R"(-0.05]},"revolutions":1000,"sample_rate_hz":50000})");
+  expect_problem(r, 507);
+  EXPECT_NE(r.body.find("would not fit"), std::string::npos) << r.body;
+  EXPECT_EQ(json_of(ops.get("/api/v1/runs")).at("runs").as_array().size(), 0u) << "nothing was queued";
+}

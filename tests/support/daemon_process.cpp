@@ -158,8 +158,7 @@ void DaemonProcess::kill_hard() {
   pid_ = -1;
 }
 
-std::string raw_exchange(std::uint16_t port, const std::string& bytes, std::chrono::milliseconds timeout,
-                         bool stop_after_response) {
+int connect_loopback(std::uint16_t port) {
   const int fd = ::socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0);
   sockaddr_in addr{};
   addr.sin_family = AF_INET;
@@ -169,6 +168,12 @@ std::string raw_exchange(std::uint16_t port, const std::string& bytes, std::chro
     ::close(fd);
     throw std::runtime_error("connect failed");
   }
+  return fd;
+}
+
+std::string raw_exchange(std::uint16_t port, const std::string& bytes, std::chrono::milliseconds timeout,
+                         bool stop_after_response) {
+  const int fd = connect_loopback(port);
   std::size_t off = 0;
   while (off < bytes.size()) {
     const ssize_t n = ::send(fd, bytes.data() + off, bytes.size() - off, MSG_NOSIGNAL);

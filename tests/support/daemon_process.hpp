@@ -67,6 +67,9 @@ class DaemonProcess {
 // Sends raw bytes on a new connection and returns what the server answers until it
 // closes or `timeout` passes (for requests no well-behaved client would send).
 // With stop_after_response false, reads on until the server closes.
+// A blocking TCP socket connected to 127.0.0.1:port (the caller closes it); throws.
+int connect_loopback(std::uint16_t port);
+
 std::string raw_exchange(std::uint16_t port, const std::string& bytes,
                          std::chrono::milliseconds timeout = std::chrono::milliseconds(5000),
                          bool stop_after_response = true);

@@ -258,3 +258,20 @@ TEST(RigSimulator, TheSameSeedGivesTheSameBytes) {
   RigSimulator whole({}, shorter);
   EXPECT_EQ(whole.point_count(), 4u);  // the zero, two set-points, the closing zero
 }
+
+// The raw data a run will store, from first principles: 32 bytes a sample (eight
+// float32), the zero points 1 s, a static point its 2 s, a rotating one its
+// revolutions (and 0.3 more) at Ω = 2VΩ̄/b.
+TEST(RawBytesEstimate, IsTheSamplesOfEveryWindow) {
+  rotary::acquisition::RunPlan plan;
+  plan.sample_rate_hz = 1000.0;
+  plan.velocity_m_s = 25.0;
+  plan.model.span_m = 2.0;
+  plan.revolutions = 10;
+  plan.points = {{10.0, 0.0, 0.0}, {10.0, 0.0, 0.2}};  // a static point and one at Ω = 5 rad/s
+  const double rotating_s = 10.3 * 2.0 * 3.141592653589793 / 5.0;
+  const double samples = 1000.0 * (1.0 + 2.0 + rotating_s + 1.0);  // zero, static, rotating, closing zero
+  const double bytes = static_cast<double>(rotary::acquisition::raw_bytes_estimate(plan));
+  EXPECT_NEAR(bytes, samples * 32.0, samples * 32.0 * 0.02 + 4 * 4096.0 + 32.0 * 4);
+  EXPECT_GE(bytes, samples * 32.0) << "never less than the samples themselves";
+}

@@ -186,3 +186,26 @@ TEST_F(PredictionRoutes, TheGtmRightSpinIsRecoverable) {
   EXPECT_EQ(left.at("verdict"), "recoverable with recovery controls");
   expect_problem(get("/api/v1/configurations/999/recovery"), 404);
 }
+
+// The process holds the latest computation of the datasets being measured, not of
+// every dataset it ever predicted: past 64, those already stored are let go, and a
+// reader gets the stored prediction, which is the same.
+TEST_F(PredictionRoutes, OnlyTheLatestComputationsOfSoManyDatasetsAreHeld) {
+  const auto aircraft = create_gtm();
+  const std::string table =
+      "alpha_deg,beta_deg,omega_b_2v,CX,CY,CZ,Cl,Cm,Cn\n"
+      "0,0,0,0.1,0,-0.2,0,0.01,0\n10,0,0,0.05,0,-0.9,0,-0.02,0\n";
+  std::vector<std::int64_t> datasets;
+  for (int i = 0; i < 80; ++i) {
+    const auto r =
+        post_csv("/api/v1/aircraft/" + std::to_string(aircraft) + "/import?config=c" + std::to_string(i), table);
+    ASSERT_EQ(r.status, 201) << r.body;
+    datasets.push_back(json_of(r).at("datasets").at(0).at("id").as_int64());
+    predictions_.compute(datasets.back());
+  }
+  EXPECT_LE(predictions_.held(), 64u);
+  EXPECT_GE(predictions_.held(), 1u) << "the newest is held";
+  const auto first = get("/api/v1/datasets/" + std::to_string(datasets.front()) + "/prediction", store::Role::engineer);
+  ASSERT_EQ(first.status, 200) << "a dataset let go is read from the store: " << first.body;
+  EXPECT_EQ(json_of(first).at("points_used").as_int64(), 2);
+}
