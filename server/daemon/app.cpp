@@ -120,6 +120,11 @@ class Daemon {
     a.listen.address = o_.acquisition.address;
     a.listen.port = o_.acquisition.port;
     a.ingest_threads = o_.ingest_threads;
+    a.listen.max_connections = static_cast<std::size_t>(o_.max_rigs);
+    a.hello_timeout = std::chrono::milliseconds(o_.rig_hello_timeout_ms);
+    a.min_rate_bytes_s = static_cast<std::size_t>(o_.rig_min_rate_bytes_s);
+    a.max_point_bytes = static_cast<std::size_t>(o_.rig_max_point_mib) << 20;
+    a.max_open_point_bytes = static_cast<std::size_t>(o_.rig_max_open_points_mib) << 20;
     a.server_name = std::string("rotaryd ") + ROTARY_VERSION;
     a.audit = [this](const net::RigSessionAudit& r) { audit_rig_session(r); };
     return a;

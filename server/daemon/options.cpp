@@ -54,6 +54,14 @@ struct OptionSet {
         ("ingest-threads", po::value<int>(), "threads decoding, reducing and storing rig streams (default 2)")       //
         ("simulation-threads", po::value<int>(), "6-DOF simulations run at once (default 1)")                        //
         ("max-exports", po::value<int>(), "exports streaming at once; beyond, 503 with Retry-After (default 8)")     //
+        ("max-rigs", po::value<int>(), "authenticated rig connections at once (default 64)")                         //
+        ("rig-hello-timeout-ms", po::value<int>(),
+         "a rig connection must prove its secret this soon after connecting (default 5000)")  //
+        ("rig-min-rate-bytes-s", po::value<int>(),
+         "in the middle of a frame or point a rig must send at least this much (default 256)")                  //
+        ("rig-max-point-mib", po::value<int>(), "an open point's memory per connection, at most (default 64)")  //
+        ("rig-max-open-points-mib", po::value<int>(),
+         "all rig connections' open points' memory, at most (default 512)")  //
         ("web-dir", po::value<std::string>(),
          "the built dashboard served at / (default: web/dist of the source tree rotaryd was built from)")  //
         ("raw-retention-days", po::value<int>(),
@@ -105,6 +113,11 @@ std::optional<std::string> read_options(const po::variables_map& vm, DaemonOptio
   take(vm, "ingest-threads", o.ingest_threads);
   take(vm, "simulation-threads", o.simulation_threads);
   take(vm, "max-exports", o.max_exports);
+  take(vm, "max-rigs", o.max_rigs);
+  take(vm, "rig-hello-timeout-ms", o.rig_hello_timeout_ms);
+  take(vm, "rig-min-rate-bytes-s", o.rig_min_rate_bytes_s);
+  take(vm, "rig-max-point-mib", o.rig_max_point_mib);
+  take(vm, "rig-max-open-points-mib", o.rig_max_open_points_mib);
   take(vm, "web-dir", o.web_dir);
   take(vm, "raw-retention-days", o.raw_retention_days);
   return std::nullopt;
@@ -115,6 +128,14 @@ std::optional<std::string> check_ranges(DaemonOptions& o) {
   if (o.ingest_threads < 1 || o.ingest_threads > 64) return "--ingest-threads must be 1 to 64";
   if (o.simulation_threads < 1 || o.simulation_threads > 64) return "--simulation-threads must be 1 to 64";
   if (o.max_exports < 1 || o.max_exports > 1024) return "--max-exports must be 1 to 1024";
+  if (o.max_rigs < 1 || o.max_rigs > 1024) return "--max-rigs must be 1 to 1024";
+  if (o.rig_hello_timeout_ms < 100 || o.rig_hello_timeout_ms > 600'000) {
+    return "--rig-hello-timeout-ms must be 100 to 600000";
+  }
+  if (o.rig_min_rate_bytes_s < 0) return "--rig-min-rate-bytes-s must not be negative";
+  if (o.rig_max_point_mib < 1 || o.rig_max_open_points_mib < o.rig_max_point_mib) {
+    return "--rig-max-point-mib must be at least 1 and --rig-max-open-points-mib at least as large";
+  }
   if (o.raw_retention_days < 0) return "--raw-retention-days must be 0 (keep) or a number of days";
   if (o.header_timeout_ms < 1) return "--header-timeout-ms must be positive";
   if (o.idle_timeout_ms < 1) return "--idle-timeout-ms must be positive";

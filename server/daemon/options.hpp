@@ -30,7 +30,13 @@ struct DaemonOptions {
   int ingest_threads = 2;          // decode, reduce and store rig streams
   int simulation_threads = 1;      // 6-DOF simulations at once
   int max_exports = 8;             // exports streaming at once (each holds a database connection)
-  int raw_retention_days = 0;      // raw sample blocks of finished runs are dropped after this; 0 keeps them
+  // The rig port's bounds (acquisition/PROTOCOL.md, "Bounds on every connection").
+  int max_rigs = 64;
+  int rig_hello_timeout_ms = 5'000;
+  int rig_min_rate_bytes_s = 256;
+  int rig_max_point_mib = 64;
+  int rig_max_open_points_mib = 512;
+  int raw_retention_days = 0;  // raw sample blocks of finished runs are dropped after this; 0 keeps them
   // The built dashboard served at /; the command line defaults it to the web/dist of
   // the source tree rotaryd was built from.
   std::string web_dir;

@@ -45,7 +45,9 @@ struct AcquisitionServerOptions {
   std::chrono::milliseconds hello_timeout{5'000};
   std::chrono::milliseconds idle_timeout{120'000};  // a rig between points sends nothing for a while
   std::chrono::milliseconds write_timeout{30'000};
-  std::size_t min_rate_bytes_s = 1024;  // a 1 kHz balance sends 32 kB/s
+  // The slowest balance a run may ask for (10 Hz) sends 320 B/s with its tunnel
+  // records; a 1 kHz one 32 kB/s. A trickle of bytes mid-frame is far below either.
+  std::size_t min_rate_bytes_s = 256;
   std::chrono::milliseconds rate_window{10'000};
   std::size_t max_point_bytes = std::size_t{64} << 20;
   std::size_t max_open_point_bytes = std::size_t{512} << 20;  // all connections' open points

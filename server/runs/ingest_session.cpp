@@ -114,8 +114,21 @@ void IngestSession::on_auth(const Frame& f, Output& out) {
   if (!verify_rig_proof(*key, rig_id_, nonce_, auth->proof)) {
     throw Violation{ErrorCode::unauthenticated, "rig '" + rig_id_ + "': the proof does not match its secret"};
   }
+  verified_key_ = *key;
   stage_ = Stage::streaming;
   out.authenticated = true;
+}
+
+// A secret replaced (a leak, a lost rig) cuts off the connections that proved the
+// old one at their next point, not only new ones: the key is looked up again.
+void IngestSession::check_secret_unchanged() const {
+  if (options_.keys == nullptr) return;
+  const auto key = options_.keys->stored_key(rig_id_);
+  if (!key || *key != verified_key_) {
+    throw Violation{ErrorCode::unauthenticated, "rig '" + rig_id_ +
+                                                    "': its secret was replaced since this connection proved it; "
+                                                    "reconnect with the new one"};
+  }
 }
 
 void IngestSession::handle(Frame&& f, Output& out) {
@@ -148,6 +161,7 @@ void IngestSession::on_begin(const PointBegin& b, Output&) {
   // A begin while a point is open: the rig started that point over (or moved on
   // after losing it); what was buffered is dropped, it was never acknowledged.
   drop_current();
+  check_secret_unchanged();
   const auto a = sink_.admit(rig_id_, b);
   if (a.kind == PointSink::Admission::Kind::refuse) throw Violation{a.code, a.message};
   Current c;

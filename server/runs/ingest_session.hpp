@@ -87,6 +87,7 @@ class IngestSession {
   void handle(acquisition::Frame&& f, Output& out);
   void on_hello(const acquisition::Frame& f, Output& out);
   void on_auth(const acquisition::Frame& f, Output& out);
+  void check_secret_unchanged() const;
   void hold(std::size_t bytes, std::uint64_t run, std::uint32_t point);
   void drop_current();
   void on_begin(const acquisition::PointBegin& b, Output& out);
@@ -102,6 +103,7 @@ class IngestSession {
   std::string rig_id_;
   enum class Stage { hello, auth, streaming } stage_ = Stage::hello;
   acquisition::Digest nonce_{};
+  acquisition::Digest verified_key_{};  // the stored key the rig's proof matched
   bool failed_ = false;
   struct Current {
     CompletedPoint point;

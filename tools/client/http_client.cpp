@@ -178,9 +178,17 @@ HttpResponse HttpClient::request(std::string_view method, std::string_view targe
 
 int HttpClient::stream(std::string_view target, const std::function<bool(std::string_view)>& on_data,
                        const std::function<void(int)>& on_status) {
+  return stream("GET", target, on_data, [&](const HttpResponse& head) {
+    if (on_status) on_status(head.status);
+  });
+}
+
+int HttpClient::stream(std::string_view method, std::string_view target,
+                       const std::function<bool(std::string_view)>& on_data,
+                       const std::function<void(const HttpResponse& head)>& on_head) {
   beast::tcp_stream s(impl_->io);
   impl_->connect(s);
-  auto req = impl_->make_request("GET", target, {}, {}, {{"accept", "text/event-stream"}});
+  auto req = impl_->make_request(method, target, {}, {}, {{"accept", "text/event-stream"}});
   s.expires_never();
   http::write(s, req);
   beast::flat_buffer buf;
@@ -188,7 +196,16 @@ int HttpClient::stream(std::string_view target, const std::function<bool(std::st
   parser.body_limit(boost::none);
   http::read_header(s, buf, parser);
   const int status = static_cast<int>(parser.get().result_int());
-  if (on_status) on_status(status);
+  if (on_head) {
+    HttpResponse head;
+    head.status = status;
+    for (const auto& f : parser.get()) {
+      std::string name(f.name_string());
+      for (auto& c : name) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+      head.headers.emplace_back(std::move(name), std::string(f.value()));
+    }
+    on_head(head);
+  }
   std::vector<char> chunk(64 * 1024);
   while (!parser.is_done()) {
     parser.get().body().data = chunk.data();

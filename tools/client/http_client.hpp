@@ -58,6 +58,10 @@ class HttpClient {
   // before the first piece. Uses a connection of its own.
   int stream(std::string_view target, const std::function<bool(std::string_view)>& on_data,
              const std::function<void(int)>& on_status = {});
+  // The same for any method (a POST whose answer is a large body: a backup);
+  // on_head hears the status and headers (an empty body) before the first piece.
+  int stream(std::string_view method, std::string_view target, const std::function<bool(std::string_view)>& on_data,
+             const std::function<void(const HttpResponse& head)>& on_head);
 
  private:
   struct Impl;

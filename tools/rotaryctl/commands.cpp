@@ -4,6 +4,7 @@
 #include <boost/json/serialize.hpp>
 
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 
 #include "tools/rotaryctl/cli.hpp"
@@ -211,22 +212,39 @@ int tokens_cmd(Session& s, Args& a, const std::string& sub) {
   throw CliError(exit_usage, "tokens list|create ROLE|revoke ID");
 }
 
-// The database's copy from POST /api/v1/admin/backup, written beside FILE and
-// renamed once whole.
+// The database's copy from POST /api/v1/admin/backup, streamed to a file beside
+// FILE and renamed once whole (the size the server declared, to the byte).
 int backup(Session& s, Args& a) {
   const std::string file = a.take_positional("backup file");
   a.finish();
   if (std::filesystem::exists(file)) throw CliError(exit_usage, file + " exists already");
-  const auto r = s.http().request("POST", "/api/v1/admin/backup");
-  if (r.status != 200) throw api_error(r);
-  const auto declared = r.header("x-backup-bytes");
-  if (!declared || std::to_string(r.body.size()) != *declared) {
-    throw CliError(exit_connection, "the backup arrived incomplete (" + std::to_string(r.body.size()) + " of " +
+  const std::string part = file + ".part";
+  std::ofstream out(part, std::ios::binary | std::ios::trunc);
+  if (!out) throw CliError(exit_usage, "cannot write " + part);
+  client::HttpResponse head;
+  std::uintmax_t bytes = 0;
+  s.http().stream(
+      "POST", "/api/v1/admin/backup",
+      [&](std::string_view piece) {
+        if (head.status != 200) {
+          head.body.append(piece);
+          return head.body.size() < 64 * 1024;
+        }
+        out.write(piece.data(), static_cast<std::streamsize>(piece.size()));
+        bytes += piece.size();
+        return static_cast<bool>(out);
+      },
+      [&](const client::HttpResponse& h) { head = h; });
+  out.close();
+  const auto declared = head.header("x-backup-bytes");
+  if (head.status != 200 || !out || !declared || std::to_string(bytes) != *declared) {
+    std::filesystem::remove(part);
+    if (head.status != 200) throw api_error(head);
+    throw CliError(exit_connection, "the backup arrived incomplete (" + std::to_string(bytes) + " of " +
                                         declared.value_or("?") + " bytes)");
   }
-  write_file(file + ".part", r.body);
-  std::filesystem::rename(file + ".part", file);
-  std::cerr << "wrote a backup of " << r.body.size() << " bytes to " << file
+  std::filesystem::rename(part, file);
+  std::cerr << "wrote a backup of " << bytes << " bytes to " << file
             << " (restore: rotaryd --data-dir EMPTY_DIR --restore " << file << ")\n";
   return 0;
 }

@@ -72,3 +72,26 @@ TEST(Options, HelpAndVersionExitZero) {
   EXPECT_EQ(p.exit_code, 0);
   EXPECT_NE(p.message.find("rotaryd"), std::string::npos);
 }
+
+TEST(Options, TheRigPortsBoundsAndTheExportLimit) {
+  auto p = parse({"--max-rigs", "8", "--rig-hello-timeout-ms", "2000", "--rig-min-rate-bytes-s", "4096",
+                  "--rig-max-point-mib", "16", "--rig-max-open-points-mib", "64", "--max-exports", "2"});
+  ASSERT_TRUE(p.options) << p.message;
+  EXPECT_EQ(p.options->max_rigs, 8);
+  EXPECT_EQ(p.options->rig_hello_timeout_ms, 2000);
+  EXPECT_EQ(p.options->rig_min_rate_bytes_s, 4096);
+  EXPECT_EQ(p.options->rig_max_point_mib, 16);
+  EXPECT_EQ(p.options->rig_max_open_points_mib, 64);
+  EXPECT_EQ(p.options->max_exports, 2);
+  for (std::vector<const char*> bad : {std::vector<const char*>{"--max-rigs", "0"},
+                                       {"--rig-hello-timeout-ms", "10"},
+                                       {"--rig-max-point-mib", "128", "--rig-max-open-points-mib", "64"},
+                                       {"--max-exports", "0"}}) {
+    const auto q = parse(bad);
+    EXPECT_FALSE(q.options) << bad[0];
+    EXPECT_NE(q.message.find(bad[0]), std::string::npos) << q.message;
+  }
+  p = parse({"--restore", "backup.db"});
+  ASSERT_TRUE(p.options) << p.message;
+  EXPECT_EQ(p.options->restore, "backup.db");
+}

@@ -203,3 +203,22 @@ TEST_F(IngestAuth, OpenPointsShareTheDaemonsCapAndGiveItBack) {
 }
 
 }  // namespace ingest_auth
+
+namespace ingest_auth {
+
+TEST_F(IngestAuth, ANewSecretCutsOffAConnectionThatProvedTheOldOne) {
+  auto s = session();
+  ASSERT_TRUE(prove(s, "tunnel-a", secret).authenticated);
+  std::vector<std::uint8_t> point;
+  for (const Frame& f : {Frame{point_begin(1)}, Frame{samples(1, 0, 4)}, Frame{PointEnd{3, 1, 1, 4, 0}}}) {
+    encode(f, point);
+  }
+  ASSERT_EQ(s.feed(point).points_acknowledged, 1u);
+  keys_.keys["tunnel-a"] = stored_key(generate_rig_secret());  // an admin issued a new secret
+  const auto out = s.feed(encode(point_begin(2)));
+  EXPECT_EQ(refusal(out), ErrorCode::unauthenticated);
+  EXPECT_NE(out.reason.find("secret was replaced"), std::string::npos) << out.reason;
+  EXPECT_EQ(sink_.stored, 1);
+}
+
+}  // namespace ingest_auth
