@@ -29,7 +29,7 @@ echo "rotary: bundling the dashboard (web/dist)"
 rotaryd=build/default/server/daemon/rotaryd
 ctl=(build/default/tools/rotaryctl/rotaryctl --data-dir "$data_dir")
 
-mkdir -p "$data_dir"
+mkdir -p -m 700 "$data_dir"  # its owner's alone: it holds the tokens and the data
 rm -f "$data_dir/rotaryd.port"
 # The console shows warnings only; everything is in $data_dir/log/rotaryd.log.
 "$rotaryd" --data-dir "$data_dir" --http "$http" --acquisition "${ROTARY_ACQUISITION:-127.0.0.1:9090}" \
