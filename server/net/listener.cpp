@@ -105,7 +105,7 @@ void Listener::ended(const Entry* entry) {
   {
     std::lock_guard lock(mutex_);
     entries_.erase(entry);
-    last = stopping_ && entries_.empty();
+    last = stopping_ && entries_.empty() && acceptor_closed_;
     clean = !forced_;
   }
   if (last) finish(clean);
@@ -126,14 +126,22 @@ void Listener::shutdown(std::chrono::milliseconds grace, std::function<void(bool
     for (const auto& [key, e] : entries_) live.push_back(e);
   }
   auto self = shared_from_this();
+  // done() only once the acceptor is closed too: after it, a connect is refused,
+  // not left waiting in the backlog of a socket nobody accepts on.
   asio::dispatch(acceptor_.get_executor(), [self] {
     boost::system::error_code ec;
     self->acceptor_.close(ec);
+    bool last = false;
+    bool clean = false;
+    {
+      std::lock_guard lock(self->mutex_);
+      self->acceptor_closed_ = true;
+      last = self->entries_.empty();
+      clean = !self->forced_;
+    }
+    if (last) self->finish(clean);
   });
-  if (live.empty()) {
-    finish(true);
-    return;
-  }
+  if (live.empty()) return;
   // Asked once: no connection joins after stopping_ is set.
   for (const auto& e : live) e->connection->request_close();
   asio::dispatch(grace_timer_.get_executor(), [self, grace] {

@@ -80,6 +80,7 @@ class Listener : public std::enable_shared_from_this<Listener> {
   mutable std::mutex mutex_;  // guards what follows
   std::map<const Entry*, std::shared_ptr<Entry>> entries_;
   bool stopping_ = false;
+  bool acceptor_closed_ = false;
   bool forced_ = false;
   std::function<void(bool)> done_;
 };

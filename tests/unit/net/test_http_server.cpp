@@ -107,7 +107,17 @@ TEST_F(HttpServerTest, AGracefulShutdownEndsWhenTheLastConnectionHas) {
   EXPECT_TRUE(*clean);
   // Nowhere near the 60 s of grace: the end of the last connection says so.
   EXPECT_LT(std::chrono::steady_clock::now() - t0, 30s);
-  EXPECT_THROW(test::Client late(port_), boost::system::system_error) << "no longer accepting";
+  // No longer accepting. The port itself proves nothing: a test running beside this
+  // one may bind it as soon as it is free. So a request sent there must not reach
+  // this server, whether the connect fails or some other listener took it.
+  const int handled = handled_.load();
+  try {
+    test::Client late(port_);
+    late.send(get_ok);
+    late.closed_by_server();
+  } catch (const boost::system::system_error&) {
+  }
+  EXPECT_EQ(handled_.load(), handled) << "no longer accepting";
 }
 
 TEST_F(HttpServerTest, AConnectionStillMidRequestIsCancelledAfterTheGrace) {
