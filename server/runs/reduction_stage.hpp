@@ -39,7 +39,6 @@ struct StoredOutcome {
   std::optional<acquisition::ZeroReading> zero;  // a zero point's bridges and time
 };
 
-
 StoredOutcome reduce_and_store(store::Connection& c, const RunContext& ctx, const CompletedPoint& p, bool keep_raw);
 
 struct RereductionSummary {
