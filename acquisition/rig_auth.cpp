@@ -25,15 +25,6 @@ Digest hmac_sha256(std::string_view key, std::string_view message) {
   return out;
 }
 
-Digest sha256(const Digest& in) {
-  Digest out{};
-  unsigned int len = 0;
-  if (EVP_Digest(in.data(), in.size(), out.data(), &len, EVP_sha256(), nullptr) != 1 || len != out.size()) {
-    throw std::runtime_error("SHA-256 failed");
-  }
-  return out;
-}
-
 std::string_view as_text(const Digest& d) { return {reinterpret_cast<const char*>(d.data()), d.size()}; }
 
 Digest client_key(std::string_view secret) { return hmac_sha256(secret, "Rotary rig client key"); }
@@ -55,6 +46,15 @@ Digest exclusive_or(const Digest& a, const Digest& b) {
 
 }  // namespace
 
+Digest sha256(std::string_view data) {
+  Digest out{};
+  unsigned int len = 0;
+  if (EVP_Digest(data.data(), data.size(), out.data(), &len, EVP_sha256(), nullptr) != 1 || len != out.size()) {
+    throw std::runtime_error("SHA-256 failed");
+  }
+  return out;
+}
+
 std::string to_hex(const Digest& d) {
   static constexpr char digits[] = "0123456789abcdef";
   std::string s(d.size() * 2, '0');
@@ -65,7 +65,7 @@ std::string to_hex(const Digest& d) {
   return s;
 }
 
-std::optional<Digest> stored_key_from_hex(std::string_view hex) {
+std::optional<Digest> digest_from_hex(std::string_view hex) {
   if (hex.size() != 64) return std::nullopt;
   Digest out{};
   for (std::size_t i = 0; i < hex.size(); ++i) {
@@ -85,14 +85,14 @@ std::string parse_rig_secret(std::string_view text) {
   while (!text.empty() && std::isspace(static_cast<unsigned char>(text.front()))) text.remove_prefix(1);
   while (!text.empty() && std::isspace(static_cast<unsigned char>(text.back()))) text.remove_suffix(1);
   if (text.substr(0, secret_prefix.size()) != secret_prefix || text.size() != secret_prefix.size() + secret_hex_chars ||
-      !stored_key_from_hex(text.substr(secret_prefix.size()))) {
+      !digest_from_hex(text.substr(secret_prefix.size()))) {
     throw std::invalid_argument(
         "a rig secret is 'rrs_' and 64 lower-case hex characters, as POST /api/v1/rigs gave it");
   }
   return std::string(text);
 }
 
-Digest stored_key(std::string_view secret) { return sha256(client_key(secret)); }
+Digest stored_key(std::string_view secret) { return sha256(as_text(client_key(secret))); }
 
 std::string stored_key_hex(std::string_view secret) { return to_hex(stored_key(secret)); }
 
@@ -108,7 +108,7 @@ Digest rig_proof(std::string_view secret, std::string_view rig_id, const Digest&
 
 bool verify_rig_proof(const Digest& stored, std::string_view rig_id, const Digest& nonce, const Digest& proof) {
   const Digest recovered = exclusive_or(proof, signature(stored, rig_id, nonce));
-  const Digest check = sha256(recovered);
+  const Digest check = sha256(as_text(recovered));
   return CRYPTO_memcmp(check.data(), stored.data(), stored.size()) == 0;
 }
 

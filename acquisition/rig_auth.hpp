@@ -29,7 +29,10 @@ std::string parse_rig_secret(std::string_view text);
 
 Digest stored_key(std::string_view secret);
 std::string stored_key_hex(std::string_view secret);
-std::optional<Digest> stored_key_from_hex(std::string_view hex);
+
+// The digests and random bytes beneath (OpenSSL's), also what the API tokens use.
+Digest sha256(std::string_view data);
+std::optional<Digest> digest_from_hex(std::string_view hex);  // 64 lower-case hex characters
 
 Digest random_nonce();
 Digest rig_proof(std::string_view secret, std::string_view rig_id, const Digest& nonce);

@@ -53,9 +53,10 @@ std::vector<Id> configurations_query(const RouteContext& ctx) {
   return ids;
 }
 
-// A place among the exports streaming now, or the 503 that says to come back.
+// A place among the exports streaming now (null when exports are not limited), or
+// the 503 that says to come back.
 std::shared_ptr<void> export_place(Services& s) {
-  if (s.exports == nullptr) return std::make_shared<int>(0);
+  if (s.exports == nullptr) return nullptr;
   auto place = s.exports->try_acquire();
   if (!place) {
     throw ApiError(503, "too-many-exports", "Service busy",

@@ -63,8 +63,8 @@ TEST(RigAuth, SecretsAndNoncesAreFreshAndSecretsParseStrictly) {
        {std::string(""), secret.substr(1), secret + "0", "rty_" + secret.substr(4), "rrs_" + std::string(64, 'G')}) {
     EXPECT_THROW(parse_rig_secret(bad), std::invalid_argument) << bad;
   }
-  const auto back = stored_key_from_hex(stored_key_hex(secret));
+  const auto back = digest_from_hex(stored_key_hex(secret));
   ASSERT_TRUE(back.has_value());
   EXPECT_EQ(*back, stored_key(secret));
-  EXPECT_FALSE(stored_key_from_hex("zz").has_value());
+  EXPECT_FALSE(digest_from_hex("zz").has_value());
 }
