@@ -13,6 +13,8 @@
 #                verdict                                               -> aircraft, atmosphere, text
 #   simulation/  6-DOF time histories, glide trim, spin metrics, test
 #                cards                                                 -> aero, prediction, atmosphere
+#   trainer/     the spin trainer: phase equations, normal-flight models, the
+#                scripted pilot, flights                                -> simulation, atmosphere
 add_subdirectory(text)
 add_subdirectory(aircraft)
 add_subdirectory(atmosphere)
@@ -20,9 +22,10 @@ add_subdirectory(aero)
 add_subdirectory(buildup)
 add_subdirectory(prediction)
 add_subdirectory(simulation)
+add_subdirectory(trainer)
 
 add_library(rotary_analysis INTERFACE)
 add_library(rotary::analysis ALIAS rotary_analysis)
 target_link_libraries(rotary_analysis INTERFACE
   rotary::analysis_text rotary::analysis_aircraft rotary::analysis_atmosphere rotary::analysis_aero
-  rotary::analysis_buildup rotary::analysis_prediction rotary::analysis_simulation)
+  rotary::analysis_buildup rotary::analysis_prediction rotary::analysis_simulation rotary::analysis_trainer)

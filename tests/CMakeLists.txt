@@ -73,6 +73,12 @@ rotary_unit_test(rotary_simulations_tests
     unit/simulations/test_simulation_service.cpp
   LIBRARIES rotary::simulations)
 
+# Spin trainers: the phase equations, flights, parameter sets and cards, acceptance.
+rotary_unit_test(rotary_trainers_tests
+  SOURCES
+    unit/trainers/test_ta4j_acceptance.cpp
+  LIBRARIES rotary::trainers)
+
 # Request handling through the router, no sockets.
 rotary_unit_test(rotary_api_tests
   SOURCES

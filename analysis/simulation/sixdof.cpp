@@ -246,6 +246,8 @@ InitialState initial_state_on_mode(const SpinMode& mode, const ReferenceGeometry
   return s;
 }
 
+TimeHistoryRow history_row(const SixDofSystem& sys, const SixDofState& x, double t_s) { return make_row(sys, x, t_s); }
+
 std::string_view stop_reason_name(StopReason r) {
   constexpr EnumNames<StopReason, 5> names{{{{StopReason::duration, "duration"},
                                              {StopReason::diverged, "diverged"},

@@ -124,4 +124,8 @@ TimeHistory simulate(const SimulationInputs& in);
 // The integrated state for an initial state (for tests and callers of SixDofSystem).
 SixDofState initial_vector(const InitialState& s);
 
+// A state as a history row (Euler angles, α, β, rates, load factor), for callers that
+// step a SixDofSystem themselves (the trainer's normal flight).
+TimeHistoryRow history_row(const SixDofSystem& sys, const SixDofState& x, double t_s);
+
 }  // namespace rotary::analysis

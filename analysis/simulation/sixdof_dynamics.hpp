@@ -7,6 +7,7 @@
 #include <array>
 #include <cstddef>
 #include <optional>
+#include <utility>
 #include <vector>
 
 #include "analysis/aero/aero_model.hpp"
@@ -102,6 +103,9 @@ class SixDofSystem {
   // What the aero model is asked at (x, t), without asking it (the envelope check).
   [[nodiscard]] FlowState flow(const SixDofState& x, double t_s) const;
   [[nodiscard]] const SixDofParameters& parameters() const { return p_; }
+  // The controls from here on (a trainer steps the system a frame at a time with the
+  // pilot's surfaces).
+  void set_controls(ControlSchedule controls) { p_.controls = std::move(controls); }
   [[nodiscard]] double density_at(double altitude_m) const;
 
  private:

@@ -18,6 +18,10 @@ void check(const SpinTrace& tr) {
                         &tr.p_rad_s, &tr.q_rad_s, &tr.r_rad_s}) {
     if (c->size() != n) throw std::invalid_argument("spin_metrics: the trace's columns differ in length");
   }
+  for (const auto* c : {&tr.aoa_units, &tr.ias_kt, &tr.turn_needle, &tr.load_factor}) {
+    if (!c->empty() && c->size() != n)
+      throw std::invalid_argument("spin_metrics: the trace's columns differ in length");
+  }
   if (!tr.outside_data.empty() && tr.outside_data.size() != n) {
     throw std::invalid_argument("spin_metrics: the trace's columns differ in length");
   }
@@ -128,6 +132,13 @@ PhaseMetrics phase_metrics(const std::string& name, const SpinTrace& tr, const T
   p.theta_deg = oscillation(t, tr.theta_deg, i0, i1);
   p.phi_deg = oscillation(t, tr.phi_deg, i0, i1);
   p.velocity_m_s = oscillation(t, tr.velocity_m_s, i0, i1);
+  std::vector<double> rate_deg_s(tu.rate_rad_s.size());
+  for (std::size_t i = 0; i < rate_deg_s.size(); ++i) rate_deg_s[i] = tu.rate_rad_s[i] * deg_per_rad;
+  p.turn_rate_deg_s = oscillation(t, rate_deg_s, i0, i1);
+  if (!tr.aoa_units.empty()) p.aoa_units = oscillation(t, tr.aoa_units, i0, i1);
+  if (!tr.ias_kt.empty()) p.ias_kt = oscillation(t, tr.ias_kt, i0, i1);
+  if (!tr.turn_needle.empty()) p.turn_needle = oscillation(t, tr.turn_needle, i0, i1);
+  if (!tr.load_factor.empty()) p.load_factor = oscillation(t, tr.load_factor, i0, i1);
   p.outside_s = outside_s(tr, t0, t1);
   p.beyond_data = p.outside_s > 0.5 * duration;
   return p;
@@ -213,6 +224,28 @@ std::optional<double> recovered_at(const SpinMetricsInputs& in, const Turning& t
   return std::nullopt;
 }
 
+// The end of a roll in [t0, t1]: after the last time the wings were past inverted
+// (|φ| > 150°), the first time they are back within 10° of level.
+std::optional<double> last_inverted(const SpinTrace& tr, double t0, double t1) {
+  std::optional<std::size_t> last;
+  for (std::size_t i = 0; i < tr.t_s.size() && tr.t_s[i] <= t1; ++i) {
+    if (tr.t_s[i] >= t0 && std::abs(tr.phi_deg[i]) > 150.0) last = i;
+  }
+  if (!last) return std::nullopt;
+  for (std::size_t i = *last; i < tr.t_s.size() && tr.t_s[i] <= t1; ++i) {
+    if (std::abs(tr.phi_deg[i]) < 10.0) return tr.t_s[i];
+  }
+  return std::nullopt;
+}
+
+// The first time after `from` the nose is at or above the horizon.
+std::optional<double> first_level(const SpinTrace& tr, double from) {
+  for (std::size_t i = 0; i < tr.t_s.size(); ++i) {
+    if (tr.t_s[i] > from && tr.theta_deg[i] >= 0.0) return tr.t_s[i];
+  }
+  return std::nullopt;
+}
+
 }  // namespace
 
 SpinMetrics spin_metrics(const SpinMetricsInputs& in) {
@@ -231,6 +264,9 @@ SpinMetrics spin_metrics(const SpinMetricsInputs& in) {
   if (entry_end > t_begin) {
     out.phases.push_back(phase_metrics("entry", tr, tu, t_begin, entry_end));
     if (!developed && out.phases.back().beyond_data) out.kind = SpinKind::beyond_data;
+    if (const auto rolled = last_inverted(tr, t_begin, entry_end); rolled && *rolled < entry_end) {
+      out.phases.push_back(phase_metrics("incipient", tr, tu, *rolled, entry_end));
+    }
   }
   if (developed && spin_end > *developed) {
     out.phases.push_back(phase_metrics("developed", tr, tu, *developed, spin_end));
@@ -248,6 +284,10 @@ SpinMetrics spin_metrics(const SpinMetricsInputs& in) {
       out.turns_to_recover = std::abs(out.phases.back().turns);
       out.height_to_recover_m = out.phases.back().height_loss_m;
       out.seconds_to_recover = *done - rs;
+      if (const auto level = first_level(tr, *done)) {
+        out.phases.push_back(phase_metrics("pullout", tr, tu, *done, *level));
+        out.height_to_level_m = at(tr.t_s, tr.altitude_m, rs) - at(tr.t_s, tr.altitude_m, *level);
+      }
     }
   }
   return out;

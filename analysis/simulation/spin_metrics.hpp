@@ -27,6 +27,12 @@ struct SpinTrace {
   // 1 where the sample is outside the aerodynamic data (any table); empty when the
   // source declares no envelope (all inside).
   std::vector<std::uint8_t> outside_data;
+  // A trainer's cockpit instruments (issue 16), empty when the source has none: the
+  // AOA indicator (units), indicated airspeed (kt), the turn needle (−1 … 1).
+  std::vector<double> aoa_units;
+  std::vector<double> ias_kt;
+  std::vector<double> turn_needle;
+  std::vector<double> load_factor;  // g; empty when not recorded
 };
 
 struct SpinMetricsInputs {
@@ -68,6 +74,9 @@ struct PhaseMetrics {
   double outside_s = 0.0;
   bool beyond_data = false;
   Oscillation alpha_deg, beta_deg, theta_deg, phi_deg, velocity_m_s;
+  Oscillation turn_rate_deg_s;  // about the vertical, signed
+  // The instruments, where the trace has them.
+  std::optional<Oscillation> aoa_units, ias_kt, turn_needle, load_factor;
 };
 
 // beyond_data: the developed spin (or, with none, the whole spin before any
@@ -77,13 +86,18 @@ std::string_view spin_kind_name(SpinKind k);
 
 struct SpinMetrics {
   SpinKind kind = SpinKind::none;
-  std::vector<PhaseMetrics> phases;  // in time order; only those that happened
+  // In time order; only those that happened. Besides entry, developed and recovery:
+  // "incipient", the entry after its first roll (from the wings' return to within
+  // 10° of level after they were last past inverted, |φ| > 150°), when the entry rolled; "pullout", from the turn's
+  // stop to the nose reaching the horizon (θ ≥ 0), when it recovered.
+  std::vector<PhaseMetrics> phases;
   std::optional<double> recovered_at_s;
   std::optional<double> turns_to_recover;  // from the recovery input to the end of the turn rate
   std::optional<double> height_to_recover_m;
   std::optional<double> seconds_to_recover;
-  double duration_s = 0.0;  // of the whole trace
-  double outside_s = 0.0;   // of it, outside the aerodynamic data
+  std::optional<double> height_to_level_m;  // from the recovery input to θ ≥ 0 after the stop
+  double duration_s = 0.0;                  // of the whole trace
+  double outside_s = 0.0;                   // of it, outside the aerodynamic data
 
   [[nodiscard]] const PhaseMetrics* phase(const std::string& name) const;
 };

@@ -1,6 +1,7 @@
 #include "analysis/simulation/spin_test_card.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <functional>
 #include <map>
 
@@ -18,6 +19,20 @@ void add_oscillation(std::map<std::string, PhaseGetter>& g, const std::string& n
   g[name + "_period_s"] = [member](const PhaseMetrics& p) { return (p.*member).period_s; };
 }
 
+// An instrument's oscillation, measured only where the trace has the instrument.
+void add_instrument(std::map<std::string, PhaseGetter>& g, const std::string& name, const std::string& unit,
+                    std::optional<Oscillation> PhaseMetrics::*member) {
+  const auto get = [member](double Oscillation::*field) {
+    return [member, field](const PhaseMetrics& p) {
+      return (p.*member) ? std::optional((*(p.*member)).*field) : std::nullopt;
+    };
+  };
+  g[name + "_mean_" + unit] = get(&Oscillation::mean);
+  g[name + "_min_" + unit] = get(&Oscillation::min);
+  g[name + "_max_" + unit] = get(&Oscillation::max);
+  g[name + "_amplitude_" + unit] = get(&Oscillation::amplitude);
+}
+
 const std::map<std::string, PhaseGetter>& phase_getters() {
   static const auto getters = [] {
     std::map<std::string, PhaseGetter> g;
@@ -32,15 +47,31 @@ const std::map<std::string, PhaseGetter>& phase_getters() {
     add_oscillation(g, "theta", "deg", &PhaseMetrics::theta_deg);
     add_oscillation(g, "phi", "deg", &PhaseMetrics::phi_deg);
     add_oscillation(g, "velocity", "m_s", &PhaseMetrics::velocity_m_s);
+    add_oscillation(g, "turn_rate", "deg_s", &PhaseMetrics::turn_rate_deg_s);
+    add_instrument(g, "aoa", "units", &PhaseMetrics::aoa_units);
+    add_instrument(g, "ias", "kt", &PhaseMetrics::ias_kt);
+    add_instrument(g, "turn_needle", "fraction", &PhaseMetrics::turn_needle);
+    add_instrument(g, "load_factor", "g", &PhaseMetrics::load_factor);
     return g;
   }();
   return getters;
 }
 
-const std::vector<std::string> spin_quantities = {"kind", "turns_to_recover", "height_to_recover_m",
-                                                  "seconds_to_recover"};
+// turn_rate_change_deg_s and phi_amplitude_change_deg: the "recovery" phase (from the
+// item's input on) against the developed spin before it, for an input that changes
+// the spin rather than ending it (Table A2 item 9: forward elevator).
+const std::vector<std::string> spin_quantities = {"kind",
+                                                  "turns_to_recover",
+                                                  "height_to_recover_m",
+                                                  "seconds_to_recover",
+                                                  "turn_rate_change_deg_s",
+                                                  "phi_amplitude_change_deg",
+                                                  "height_to_level_m",
+                                                  "recovered"};
 
-bool is_phase(const std::string& p) { return p == "entry" || p == "developed" || p == "recovery"; }
+bool is_phase(const std::string& p) {
+  return p == "entry" || p == "incipient" || p == "developed" || p == "recovery" || p == "pullout";
+}
 
 std::string path(std::size_t item, std::size_t check, const char* field) {
   return "items[" + std::to_string(item) + "].checks[" + std::to_string(check) + "]." + field;
@@ -101,7 +132,7 @@ void validate_card(const TestCard& card) {
     const auto& item = card.items[i];
     if (!is_phase(item.phase) && item.phase != "spin") {
       throw CardError("items[" + std::to_string(i) + "].phase",
-                      "must be entry, developed, recovery or spin, not '" + item.phase + "'");
+                      "must be entry, incipient, developed, recovery, pullout or spin, not '" + item.phase + "'");
     }
     const auto& known = card_quantities(item.phase);
     for (std::size_t j = 0; j < item.checks.size(); ++j) {
@@ -110,15 +141,18 @@ void validate_card(const TestCard& card) {
         throw CardError(path(i, j, "quantity"), "'" + c.quantity + "' is not a quantity of the " + item.phase +
                                                     " phase (see the card format in analysis/spin_test_card.hpp)");
       }
-      const bool textual = c.quantity == "kind";
+      const bool textual = c.quantity == "kind" || c.quantity == "recovered";
       if (textual && (c.min || c.max || !c.equals))
-        throw CardError(path(i, j, "equals"), "kind is checked with equals");
+        throw CardError(path(i, j, "equals"), c.quantity + " is checked with equals");
       if (!textual && c.equals) throw CardError(path(i, j, "equals"), "a number is checked with min and max");
       if (!textual && !c.min && !c.max) throw CardError(path(i, j, "min"), "give min, max or both");
       if (c.min && c.max && *c.min > *c.max) throw CardError(path(i, j, "max"), "is below min");
-      if (textual && *c.equals != "steady" && *c.equals != "oscillatory" && *c.equals != "none" &&
+      if (c.quantity == "kind" && *c.equals != "steady" && *c.equals != "oscillatory" && *c.equals != "none" &&
           *c.equals != "beyond_data") {
         throw CardError(path(i, j, "equals"), "must be steady, oscillatory, none or beyond_data");
+      }
+      if (c.quantity == "recovered" && *c.equals != "yes" && *c.equals != "no") {
+        throw CardError(path(i, j, "equals"), "must be yes or no");
       }
     }
   }
@@ -127,10 +161,20 @@ void validate_card(const TestCard& card) {
 Measured measure(const SpinMetrics& m, const std::string& phase, const std::string& quantity) {
   if (phase == "spin") {
     if (quantity == "kind") return std::string(spin_kind_name(m.kind));
+    if (quantity == "recovered") return std::string(m.recovered_at_s ? "yes" : "no");
     std::optional<double> v;
     if (quantity == "turns_to_recover") v = m.turns_to_recover;
     if (quantity == "height_to_recover_m") v = m.height_to_recover_m;
     if (quantity == "seconds_to_recover") v = m.seconds_to_recover;
+    if (quantity == "height_to_level_m") v = m.height_to_level_m;
+    const auto* before = m.phase("developed");
+    const auto* after = m.phase("recovery");
+    if (before != nullptr && after != nullptr) {
+      if (quantity == "turn_rate_change_deg_s") {
+        v = std::abs(after->mean_turn_rate_deg_s) - std::abs(before->mean_turn_rate_deg_s);
+      }
+      if (quantity == "phi_amplitude_change_deg") v = after->phi_deg.amplitude - before->phi_deg.amplitude;
+    }
     return v ? Measured(*v) : Measured(std::monostate{});
   }
   const auto* p = m.phase(phase);

@@ -23,7 +23,7 @@ struct CardCheck {
 struct CardItem {
   std::string id;             // "2"
   std::string test_item;      // "Classic erect spin (to the right)"
-  std::string phase;          // entry, developed, recovery, or spin (the whole)
+  std::string phase;          // entry, incipient, developed, recovery, pullout, or spin (the whole)
   std::string control_input;  // as the card says it, e.g. "full pro-spin rudder, stick full aft"
   std::vector<CardCheck> checks;
 };

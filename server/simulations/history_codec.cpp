@@ -18,6 +18,10 @@ namespace rotary::simulations {
 // machines of different byte order, and every machine Rotary runs on is little-endian.
 static_assert(std::endian::native == std::endian::little, "history blobs are little-endian doubles");
 
+namespace {
+constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+}  // namespace
+
 HistoryRow row_of(const analysis::TimeHistoryRow& r) {
   return {r.t_s,
           r.north_m,
@@ -40,7 +44,33 @@ HistoryRow row_of(const analysis::TimeHistoryRow& r) {
           r.controls.dr_deg,
           r.load_factor,
           r.outside_tables != 0 ? 1.0 : 0.0,
-          static_cast<double>(r.outside_tables)};
+          static_cast<double>(r.outside_tables),
+          nan,
+          nan,
+          nan,
+          nan,
+          nan};
+}
+
+HistoryRow row_of(const analysis::TrainerRow& r) {
+  HistoryRow out = row_of(r.row);
+  out[phase_column] = static_cast<double>(r.phase);
+  out[phase_column + 1] = r.aoa_units;
+  out[phase_column + 2] = r.ias_kt;
+  out[phase_column + 3] = r.altitude_ft;
+  out[phase_column + 4] = r.turn_needle;
+  return out;
+}
+
+std::vector<HistoryRow> rows_of(const analysis::TrainerFlight& f) {
+  std::vector<HistoryRow> out;
+  out.reserve(f.rows.size());
+  for (const auto& r : f.rows) out.push_back(row_of(r));
+  return out;
+}
+
+bool is_trainer_history(const std::vector<HistoryRow>& rows) {
+  return !rows.empty() && std::isfinite(rows.front()[phase_column]);
 }
 
 std::vector<HistoryRow> rows_of(const analysis::TimeHistory& h) {
@@ -51,28 +81,30 @@ std::vector<HistoryRow> rows_of(const analysis::TimeHistory& h) {
 }
 
 std::vector<std::uint8_t> pack_history(const std::vector<HistoryRow>& rows) {
-  std::vector<std::uint8_t> out(rows.size() * sizeof(HistoryRow));
-  if (!rows.empty()) std::memcpy(out.data(), rows.data(), out.size());
+  const std::size_t width = is_trainer_history(rows) ? history_columns.size() : sixdof_history_width;
+  const std::size_t row_bytes = width * sizeof(double);
+  std::vector<std::uint8_t> out(rows.size() * row_bytes);
+  for (std::size_t i = 0; i < rows.size(); ++i) std::memcpy(out.data() + i * row_bytes, rows[i].data(), row_bytes);
   return out;
 }
 
 std::vector<HistoryRow> unpack_history(std::span<const std::uint8_t> bytes, std::int64_t rows) {
   const auto n = static_cast<std::size_t>(std::max<std::int64_t>(rows, 0));
-  const std::size_t legacy_row_bytes = legacy_history_width * sizeof(double);
-  const bool current = bytes.size() == n * sizeof(HistoryRow);
-  if (rows < 0 || (!current && bytes.size() != n * legacy_row_bytes)) {
+  std::size_t width = 0;
+  for (const std::size_t w : {history_columns.size(), sixdof_history_width, legacy_history_width}) {
+    if (rows >= 0 && bytes.size() == n * w * sizeof(double)) width = w;
+  }
+  if (width == 0 || (n == 0 && !bytes.empty())) {
     throw std::invalid_argument("a stored history of " + std::to_string(bytes.size()) + " bytes is not " +
                                 std::to_string(rows) + " rows");
   }
+  // Narrower rows leave the columns they lack unknown: a legacy history's envelope,
+  // a 6-DOF's trainer columns.
   std::vector<HistoryRow> out(n);
-  if (current) {
-    if (!out.empty()) std::memcpy(out.data(), bytes.data(), bytes.size());
-    return out;
-  }
-  // Stored before the envelope was tracked: whether it left its data is unknown.
+  const std::size_t row_bytes = width * sizeof(double);
   for (std::size_t i = 0; i < n; ++i) {
-    out[i].fill(std::numeric_limits<double>::quiet_NaN());
-    std::memcpy(out[i].data(), bytes.data() + i * legacy_row_bytes, legacy_row_bytes);
+    out[i].fill(nan);
+    std::memcpy(out[i].data(), bytes.data() + i * row_bytes, row_bytes);
   }
   return out;
 }
@@ -89,7 +121,7 @@ void append_value(std::string& out, double v, const char* missing) {
   }
 }
 
-constexpr std::size_t outside_tables_column = history_columns.size() - 1;
+constexpr std::size_t outside_tables_column = sixdof_history_width - 1;
 
 // RFC 4180: a field with a comma, quote or line break is quoted, quotes doubled.
 void append_csv_field(std::string& out, const std::string& text) {
@@ -108,7 +140,23 @@ void append_csv_field(std::string& out, const std::string& text) {
 }  // namespace
 
 HistoryWriter::HistoryWriter(std::vector<HistoryRow> rows, bool csv, std::vector<std::string> tables)
-    : rows_(std::move(rows)), csv_(csv), tables_(std::move(tables)) {}
+    : rows_(std::move(rows)),
+      csv_(csv),
+      tables_(std::move(tables)),
+      width_(is_trainer_history(rows_) ? history_columns.size() : sixdof_history_width) {}
+
+void HistoryWriter::append_phase(std::string& out, double phase) const {
+  const auto name = std::isfinite(phase)
+                        ? analysis::trainer_phase_name(static_cast<analysis::TrainerPhase>(static_cast<int>(phase)))
+                        : std::string_view();
+  if (csv_) {
+    out += name;
+  } else {
+    out += '"';
+    out += name;
+    out += '"';
+  }
+}
 
 void HistoryWriter::append_tables(std::string& out, double mask) const {
   if (!std::isfinite(mask)) {
@@ -133,7 +181,7 @@ bool HistoryWriter::next(std::string& out) {
   if (!begun_) {
     begun_ = true;
     if (!csv_) out += "{\"columns\":[";
-    for (std::size_t k = 0; k < history_columns.size(); ++k) {
+    for (std::size_t k = 0; k < width_; ++k) {
       if (k > 0) out += ',';
       if (!csv_) out += '"';
       out += history_columns[k];
@@ -145,9 +193,11 @@ bool HistoryWriter::next(std::string& out) {
   for (; next_row_ < rows_.size() && out.size() < limit; ++next_row_) {
     const auto& r = rows_[next_row_];
     if (!csv_) out += next_row_ > 0 ? ",[" : "[";
-    for (std::size_t k = 0; k < r.size(); ++k) {
+    for (std::size_t k = 0; k < width_; ++k) {
       if (k > 0) out += ',';
-      if (k == outside_tables_column) {
+      if (k == phase_column) {
+        append_phase(out, r[k]);
+      } else if (k == outside_tables_column) {
         append_tables(out, r[k]);
       } else {
         append_value(out, r[k], csv_ ? "" : "null");
@@ -167,10 +217,17 @@ analysis::SpinTrace spin_trace_of(const std::vector<HistoryRow>& rows) {
     }
     throw std::logic_error("no history column " + std::string(name));
   };
+  // A trainer's metrics begin at its departure (the first row in its entry phase).
+  std::size_t first = 0;
+  if (is_trainer_history(rows)) {
+    const auto entry = static_cast<double>(analysis::TrainerPhase::entry);
+    while (first < rows.size() && rows[first][phase_column] != entry) ++first;
+    if (first == rows.size()) first = 0;  // no departure: the whole flight
+  }
   const auto take = [&](std::vector<double>& out, std::string_view name) {
     const std::size_t k = col(name);
-    out.reserve(rows.size());
-    for (const auto& r : rows) out.push_back(r[k]);
+    out.reserve(rows.size() - first);
+    for (std::size_t i = first; i < rows.size(); ++i) out.push_back(rows[i][k]);
   };
   analysis::SpinTrace tr;
   take(tr.t_s, "t_s");
@@ -185,9 +242,16 @@ analysis::SpinTrace spin_trace_of(const std::vector<HistoryRow>& rows) {
   take(tr.r_rad_s, "r_rad_s");
   // Unknown (a legacy history) counts as inside: nothing is claimed either way.
   const std::size_t outside = col("outside_data");
-  if (std::any_of(rows.begin(), rows.end(), [&](const HistoryRow& r) { return r[outside] == 1.0; })) {
-    tr.outside_data.reserve(rows.size());
-    for (const auto& r : rows) tr.outside_data.push_back(r[outside] == 1.0 ? 1 : 0);
+  if (std::any_of(rows.begin() + static_cast<std::ptrdiff_t>(first), rows.end(),
+                  [&](const HistoryRow& r) { return r[outside] == 1.0; })) {
+    tr.outside_data.reserve(rows.size() - first);
+    for (std::size_t i = first; i < rows.size(); ++i) tr.outside_data.push_back(rows[i][outside] == 1.0 ? 1 : 0);
+  }
+  if (is_trainer_history(rows)) {
+    take(tr.aoa_units, "aoa_units");
+    take(tr.ias_kt, "ias_kt");
+    take(tr.turn_needle, "turn_needle");
+    take(tr.load_factor, "load_factor");
   }
   return tr;
 }

@@ -23,13 +23,13 @@ std::string field_of(const std::string& text) {
 
 }  // namespace
 
-TEST(CardJson, TheShippedTableA2CardParses) {
-  const auto card = simulations::read_test_card(
-      boost::json::parse(test::read_text(std::filesystem::path(ROTARY_SOURCE_DIR) / "data/cards/ta4j-table-a2.json")));
+TEST(CardJson, TheShippedGtmCardParses) {
+  const auto card = simulations::read_test_card(boost::json::parse(
+      test::read_text(std::filesystem::path(ROTARY_SOURCE_DIR) / "data/cards/gtm-t2-spin-right.json")));
   ASSERT_EQ(card.items.size(), 3u);
   EXPECT_EQ(card.items[1].phase, "developed");
-  EXPECT_EQ(card.items[1].checks.at(4).quantity, "seconds_per_turn");
-  EXPECT_EQ(*card.items[1].checks.at(4).min, 3.5);
+  EXPECT_EQ(card.items[1].checks.at(0).quantity, "seconds_per_turn");
+  EXPECT_EQ(card.items[2].checks.at(0).equals, "oscillatory");
 }
 
 TEST(CardJson, BadCardsNameTheField) {
