@@ -76,7 +76,10 @@ rotary_unit_test(rotary_simulations_tests
 # Spin trainers: the phase equations, flights, parameter sets and cards, acceptance.
 rotary_unit_test(rotary_trainers_tests
   SOURCES
+    unit/trainers/test_jet_flight_model.cpp
     unit/trainers/test_ta4j_acceptance.cpp
+    unit/trainers/test_trainer_json.cpp
+    unit/trainers/test_trainer_model.cpp
   LIBRARIES rotary::trainers)
 
 # Request handling through the router, no sockets.

@@ -7,6 +7,7 @@ rotary_library(analysis_trainer
     sixdof_normal_flight.cpp
     spin_phases.cpp
     trainer_acceptance.cpp
+    trainer_fit.cpp
     trainer_flight.cpp
     trainer_model.cpp
     trainer_parameters.cpp

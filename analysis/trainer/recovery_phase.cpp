@@ -44,8 +44,9 @@ void recovery_attitude(TrainerState& s, const ModeParameters& m, double tn, doub
   const double fade = 1.0 - r;
   s.theta_deg =
       s.theta_mean_deg + fade * s.theta_amp_deg * sine(tn, s.t_star_s, m.theta_deg.period_s.at(d.theta_period));
+  const double t_alpha = m.alpha_deg.period_s.at(d.alpha_period);
   s.alpha_deg =
-      s.alpha_mean_deg + fade * s.alpha_amp_deg * sine(tn, s.t_star_s, m.alpha_deg.period_s.at(d.alpha_period));
+      s.alpha_mean_deg + fade * s.alpha_amp_deg * sine(tn + 0.25 * t_alpha, s.t_star_s, t_alpha);  // the spin's lead
   s.ias_kt =
       std::max(0.0, s.ias_mean_kt + fade * s.ias_amp_kt * sine(tn, s.t_star_s, m.ias_kt.period_s.at(d.ias_period)));
   s.tas_m_s = tas_of_ias_m_s(s.ias_kt, s.altitude_m);
@@ -80,7 +81,7 @@ void stage_two(TrainerState& s, const RecoveryRule& rule, double dt, double tn) 
 
 }  // namespace
 
-void begin_recovery(const TrainerContext& ctx, TrainerState& s, const RecoveryRule& rule) {
+void begin_recovery(const TrainerContext& ctx, TrainerState& s, const RecoveryRule& rule, double now_s) {
   const ModeParameters& m = mode_of(ctx, s);
   const FlightDraws& d = s.draws;
   s.phase = TrainerPhase::recovery;
@@ -95,7 +96,7 @@ void begin_recovery(const TrainerContext& ctx, TrainerState& s, const RecoveryRu
   const bool above = s.mean_rate_deg_s > m.stage_rate_deg_s && !rule.seconds;
   s.recovery_stage = above ? 1 : 2;
   if (!above) {
-    s.t_prime_s = s.t_s;
+    s.t_prime_s = now_s;
     s.stage2_rate0_deg_s = s.mean_rate_deg_s;
   }
   s.recovery_from_deg = s.theta_mean_deg;
@@ -106,8 +107,10 @@ void begin_recovery(const TrainerContext& ctx, TrainerState& s, const RecoveryRu
 void step_recovery(const TrainerContext& ctx, TrainerState& s, const PilotControls& c, double dt) {
   const ModeParameters& m = mode_of(ctx, s);
   const RecoveryRule* rule = recovery_rule(m, c, s.ksign);
-  s.uncovered_controls = rule == nullptr || rule->effect == RecoveryEffect::not_covered;
   const bool recovering = rule != nullptr && rule->effect == RecoveryEffect::recovers;
+  // Below the stopped rate the controls no longer matter: nothing is uncovered.
+  s.uncovered_controls =
+      s.mean_rate_deg_s > stopped_rate_deg_s && (rule == nullptr || rule->effect == RecoveryEffect::not_covered);
   if (!recovering && s.mean_rate_deg_s > stopped_rate_deg_s) {
     // Premature removal of the recovery controls: back to the spin, whose equations
     // bring the turn rate, θ, α and the airspeed back to it smoothly.

@@ -67,14 +67,14 @@ double roll_pitch_deg(const TrainerState& s, const ModeParameters& m, double rho
 
 }  // namespace
 
-void begin_entry(const TrainerContext& ctx, TrainerState& s, SpinModeKind mode, double ksign) {
+void begin_entry(const TrainerContext& ctx, TrainerState& s, SpinModeKind mode, double ksign, double now_s) {
   s.phase = TrainerPhase::entry;
   s.mode = mode;
   s.ksign = ksign;
   const ModeParameters& m = mode_of(ctx, s);
   const FlightDraws& d = s.draws;
   const double roll = m.roll_s.at(d.roll_s);
-  s.t0_s = s.t_s;
+  s.t0_s = now_s;
   s.t_star_s = s.t0_s + roll;
   s.t_dev_s = s.t0_s + std::max(m.entry_s.at(d.entry_s), roll + 1.0);
   s.phi0_deg = s.phi_deg;
@@ -101,9 +101,10 @@ void step_entry(const TrainerContext& ctx, TrainerState& s, const PilotControls&
   // entry's last turn over a quarter slower than the developed spin's, so that the
   // spin is developed, by the metrics' rule, where the entry ends.
   const double te = s.t_dev_s - s.t0_s;
-  constexpr double g = 0.72;
   const double delta = std::min(0.5, 1.0 / te);
   const double mean = m.entry_turns.at(d.entry_turns) * 360.0 / (s.spin_rate_deg_s * te);
+  // An entry that turns nearly as fast as the spin (mean above g/1.1) needs a higher g.
+  const double g = std::clamp(1.1 * mean, 0.72, 0.95);
   const double k = std::clamp(g / std::max(1e-3, mean - (1.0 - g) * delta / 2.0) - 1.0, 0.1, 10.0);
   const double sigma = std::clamp((tn - s.t0_s) / te, 0.0, 1.0);
   const double base = g * std::pow(sigma, k);
@@ -135,7 +136,7 @@ void step_entry(const TrainerContext& ctx, TrainerState& s, const PilotControls&
   }
   advance_displayed(s, wrap_deg(s.phi_deg - phi_before), spin_descent_m_s(m, s, s.mean_rate_deg_s), dt);
   if (const RecoveryRule* r = recovering(m, s, c)) {
-    begin_recovery(ctx, s, *r);
+    begin_recovery(ctx, s, *r, tn);
   } else if (tn >= s.t_dev_s) {
     s.phase = TrainerPhase::developed;
   }
@@ -169,15 +170,15 @@ void step_developed(const TrainerContext& ctx, TrainerState& s, const PilotContr
   approach(s.ias_mean_kt, m.ias_kt.mean.at(d.ias_mean), dt, m.ias_time_constant_s.at(d.ias_tau));
   oscillate_attitude(s, m, tn, dt, 1.0);
   advance_displayed(s, wrap_deg(s.phi_deg - phi_before), spin_descent_m_s(m, s, s.mean_rate_deg_s), dt);
-  if (const RecoveryRule* r = recovering(m, s, c)) begin_recovery(ctx, s, *r);
+  if (const RecoveryRule* r = recovering(m, s, c)) begin_recovery(ctx, s, *r, tn);
 }
 
-void begin_gyration(const TrainerContext& ctx, TrainerState& s, double ksign) {
+void begin_gyration(const TrainerContext& ctx, TrainerState& s, double ksign, double now_s) {
   const EntryRule& e = ctx.parameters->entry;
   s.phase = TrainerPhase::gyration;
   s.ksign = ksign;
-  s.t0_s = s.t_s;
-  s.gyration_end_s = s.t_s + e.gyration_s.at(s.draws.gyration_s);
+  s.t0_s = now_s;
+  s.gyration_end_s = now_s + e.gyration_s.at(s.draws.gyration_s);
   s.phi0_deg = s.phi_deg;
   s.theta0_deg = s.theta_deg;
   s.alpha0_deg = s.alpha_deg;

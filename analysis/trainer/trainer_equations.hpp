@@ -20,12 +20,13 @@ double tas_of_ias_m_s(double ias_kt, double altitude_m);
 double ias_kt_of_tas(double tas_m_s, double altitude_m);
 
 // The phases of the spin, one frame each (the equations are in spin_phases.cpp).
-void begin_entry(const TrainerContext& ctx, TrainerState& s, SpinModeKind mode, double ksign);
+// The begin_ functions are called at the end of a frame: `now_s` is its end time.
+void begin_entry(const TrainerContext& ctx, TrainerState& s, SpinModeKind mode, double ksign, double now_s);
 void step_entry(const TrainerContext& ctx, TrainerState& s, const PilotControls& c, double dt);
 void step_developed(const TrainerContext& ctx, TrainerState& s, const PilotControls& c, double dt);
-void begin_recovery(const TrainerContext& ctx, TrainerState& s, const RecoveryRule& rule);
+void begin_recovery(const TrainerContext& ctx, TrainerState& s, const RecoveryRule& rule, double now_s);
 void step_recovery(const TrainerContext& ctx, TrainerState& s, const PilotControls& c, double dt);
-void begin_gyration(const TrainerContext& ctx, TrainerState& s, double ksign);
+void begin_gyration(const TrainerContext& ctx, TrainerState& s, double ksign, double now_s);
 void step_gyration(const TrainerContext& ctx, TrainerState& s, double dt);
 
 // Normal flight on the aerodynamic model, and the hand-overs to and from it.

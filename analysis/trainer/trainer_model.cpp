@@ -26,7 +26,8 @@ std::string_view trainer_phase_name(TrainerPhase p) {
 ControlSetting surfaces_of(const PilotControls& c, const ControlGearing& g) {
   // Aft stick: trailing edge up (δe < 0); right stick: right aileron up (δa < 0);
   // right pedal: trailing edge right (δr < 0). Nose-up trim adds up elevator.
-  return {-g.elevator_max_deg * std::clamp(c.stick_longitudinal, -1.0, 1.0) - g.elevator_per_trim_deg * c.trim_deg,
+  const double trim = std::clamp(c.trim_deg, std::min(g.trim_min_deg, g.trim_max_deg), g.trim_max_deg);
+  return {-g.elevator_max_deg * std::clamp(c.stick_longitudinal, -1.0, 1.0) - g.elevator_per_trim_deg * trim,
           -g.aileron_max_deg * std::clamp(c.stick_lateral, -1.0, 1.0),
           -g.rudder_max_deg * std::clamp(c.rudder, -1.0, 1.0)};
 }
@@ -154,14 +155,14 @@ SpinModeKind mode_for_loading(const TrainerParameters& p, const TrainerLoading& 
   if (!p.erect_spin) return SpinModeKind::diving_spiral;
   if (!p.diving_spiral) return SpinModeKind::erect_spin;
   if (p.loading.erect_needs_tanks && !l.tanks) return SpinModeKind::diving_spiral;
-  const double fuel = std::max(0.0, l.external_fuel_lb);
+  const double fuel = std::clamp(l.external_fuel_lb, 0.0, p.external_fuel_max_lb);
   if (fuel > p.loading.classic_min_external_fuel_lb) return SpinModeKind::erect_spin;
   if (fuel <= 0.0) return SpinModeKind::diving_spiral;
   return u01 < fuel / p.loading.classic_min_external_fuel_lb ? SpinModeKind::erect_spin : SpinModeKind::diving_spiral;
 }
 
 // The departure (seed 001 Appendix: pro-spin controls at 20–21 units AOA).
-void check_departure(const TrainerContext& ctx, TrainerState& s, const PilotControls& c) {
+void check_departure(const TrainerContext& ctx, TrainerState& s, const PilotControls& c, double now_s) {
   const TrainerParameters& p = *ctx.parameters;
   const EntryRule& e = p.entry;
   if (aoa_units(p.instruments, s.alpha_deg) < e.aoa_units) return;
@@ -169,13 +170,15 @@ void check_departure(const TrainerContext& ctx, TrainerState& s, const PilotCont
   const bool aileron = !rudder && std::abs(c.stick_lateral) >= e.aileron_entry && p.diving_spiral.has_value();
   if (!rudder && !aileron) return;
   const double ksign = rudder ? (c.rudder > 0.0 ? 1.0 : -1.0) : (c.stick_lateral > 0.0 ? 1.0 : -1.0);
-  if (c.trim_deg < e.min_trim_deg) {
-    begin_gyration(ctx, s, ksign);
-    return;
-  }
   const SpinModeKind mode =
       aileron ? SpinModeKind::diving_spiral : mode_for_loading(p, ctx.loading, s.draws.mode_choice);
-  begin_entry(ctx, s, mode, ksign);
+  // Table A2 item 4: a nose-down trim gives post-stall gyrations, no erect spin; the
+  // diving spiral's entries are "TRIM: any" (Table A3).
+  if (mode == SpinModeKind::erect_spin && c.trim_deg < e.min_trim_deg) {
+    begin_gyration(ctx, s, ksign, now_s);
+    return;
+  }
+  begin_entry(ctx, s, mode, ksign, now_s);
 }
 
 double total_mass_kg(const TrainerParameters& p, const TrainerLoading& l) {
@@ -218,11 +221,12 @@ void step_normal(const TrainerContext& ctx, TrainerState& s, const PilotControls
   }
   s.turn_rate_deg_s = 0.0;  // set from the body rates by step_trainer
   s.ias_kt = ias_kt_of_tas(s.tas_m_s, s.altitude_m);
-  check_departure(ctx, s, c);
+  check_departure(ctx, s, c, s.t_s + dt);
 }
 
 void resume_normal_flight(const TrainerContext& ctx, TrainerState& s) {
   s.phase = TrainerPhase::normal;
+  s.uncovered_controls = false;  // in normal flight every combination is the aerodynamic model's
   s.recovery_stage = 0;
   if (ctx.parameters->normal_flight == NormalFlightKind::sixdof && ctx.sixdof != nullptr) {
     ctx.sixdof->resume(s);
@@ -248,6 +252,9 @@ TrainerState start_trainer(const TrainerContext& ctx, const TrainerStart& start,
   TrainerState s;
   seed_rng(s, seed);
   draw_flight(s);
+  if (p.normal_flight == NormalFlightKind::sixdof && ctx.sixdof == nullptr) {
+    throw std::invalid_argument("this trainer flies normal flight on its aircraft's 6-DOF, and none was given");
+  }
   const double altitude = start.altitude_ft * m_per_ft;
   const double tas = tas_of_ias_m_s(start.ias_kt, altitude);
   double de = 0.0;

@@ -93,6 +93,7 @@ void mode(const ModeParameters& m, const std::string& f) {
     throw TrainerParameterError(f + ".turn_rate_amplitude_deg_s", "would reverse the turn");
   }
   if (m.recovery.empty()) throw TrainerParameterError(f + ".recovery", "must name at least one control combination");
+  if (m.recovery.size() > 32) throw TrainerParameterError(f + ".recovery", "has more than 32 rules");
   for (std::size_t i = 0; i < m.recovery.size(); ++i) {
     recovery_rule(m.recovery[i], f + ".recovery[" + std::to_string(i) + "]");
   }
@@ -115,11 +116,12 @@ void validate_trainer(const TrainerParameters& p) {
   positive(p.instruments.aoa_units_per_deg, "instruments.aoa_units_per_deg");
   positive(p.instruments.aoa_units_max, "instruments.aoa_units_max");
   positive(p.instruments.turn_needle_full_deg_s, "instruments.turn_needle_full_deg_s");
-  positive(p.jet.cl_alpha_per_deg, "jet.cl_alpha_per_deg");
-  positive(p.jet.cl_max, "jet.cl_max");
-  positive(p.jet.roll_time_constant_s, "jet.roll_time_constant_s");
+  positive(p.jet.cl_alpha_per_deg, "normal_flight.model.cl_alpha_per_deg");
+  positive(p.jet.cl_max, "normal_flight.model.cl_max");
+  positive(p.jet.roll_time_constant_s, "normal_flight.model.roll_time_constant_s");
   if (!(p.jet.cm_de_per_deg < 0.0))
-    throw TrainerParameterError("jet.cm_de_per_deg", "must be negative (a down elevator pitches the nose down)");
+    throw TrainerParameterError("normal_flight.model.cm_de_per_deg",
+                                "must be negative (a down elevator pitches the nose down)");
   range(p.entry.gyration_s, "entry.gyration_s", true);
   range(p.entry.gyration_phi_amplitude_deg, "entry.gyration_phi_amplitude_deg", false);
   positive(p.entry.aoa_units, "entry.aoa_units");

@@ -23,6 +23,7 @@ rotary_library(api
     handlers_runs.cpp
     handlers_simulations.cpp
     handlers_system.cpp
+    handlers_trainers.cpp
     handlers_web.cpp
     http_types.cpp
     idempotency.cpp
@@ -34,6 +35,6 @@ rotary_library(api
     routes.cpp
     url.cpp
     web_root.cpp
-  PUBLIC rotary::json rotary::store rotary::runs rotary::simulations rotary::events rotary::analysis
+  PUBLIC rotary::json rotary::store rotary::runs rotary::simulations rotary::trainers rotary::events rotary::analysis
     Boost::json spdlog::spdlog
   PRIVATE rotary_api_assets OpenSSL::Crypto)

@@ -16,6 +16,7 @@
 #include "server/store/require.hpp"
 #include "server/store/simulation_repository.hpp"
 #include "server/store/store.hpp"
+#include "server/trainers/trainer_flight_request.hpp"
 
 namespace rotary::api {
 namespace {
@@ -31,7 +32,8 @@ simulations::SimulationService& service(Services& s) {
 
 boost::json::object to_json(const store::SimulationRecord& r, bool with_request) {
   boost::json::object o{{"id", r.id},
-                        {"aircraft_id", r.aircraft_id},
+                        {"aircraft_id", json::or_null(r.aircraft_id)},
+                        {"trainer_id", json::or_null(r.trainer_id)},
                         {"state", store::name(r.state)},
                         {"rows", r.history_rows},
                         {"created_at", r.created_at},
@@ -46,7 +48,7 @@ boost::json::object to_json(const store::SimulationRecord& r, bool with_request)
 Response submit(Services& s, const RouteContext& ctx) {
   auto& sims = service(s);
   const auto body = parse_json_body(ctx.http);
-  auto prepared = s.store.read([&](store::Connection& c) { return simulations::prepare_simulation(c, body); });
+  auto prepared = s.store.read([&](store::Connection& c) { return trainers::prepare_any_simulation(c, body); });
   const std::string text = json::to_json_text(body);
   Id id = 0;
   try {
@@ -137,6 +139,9 @@ Response card(Services& s, const RouteContext& ctx) {
   if (const auto* t = request.as_object().if_contains("recovery_at_s"); t && t->is_number()) {
     recovery_at = t->to_number<double>();
   }
+  // A trainer flight's recovery input is where its script fired it, kept with its metrics.
+  if (rec.metrics_json && rec.trainer_id)
+    recovery_at = simulations::trainer_recovery_at(boost::json::parse(*rec.metrics_json));
   const auto metrics = simulations::metrics_of(rows, recovery_at);
   auto out = simulations::to_json(analysis::evaluate_card(test_card, metrics));
   out["simulation_id"] = id;
@@ -169,7 +174,8 @@ Response cancel(Services& s, const RouteContext& ctx) {
 void add_simulation_routes(std::vector<Route>& routes) {
   const auto any = Permission::any_role();
   const auto eng = Permission::only({role_engineer});
-  routes.push_back({Method::post, "/api/v1/simulations", eng, default_body_limit, "Queue a 6-DOF simulation", submit});
+  routes.push_back({Method::post, "/api/v1/simulations", eng, default_body_limit,
+                    "Queue a 6-DOF simulation or a trainer flight", submit});
   routes.push_back(
       {Method::get, "/api/v1/simulations", any, 0, "Simulations, newest first (?limit=N)", list_simulations});
   routes.push_back(

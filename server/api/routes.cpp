@@ -15,6 +15,7 @@ std::vector<Route> api_routes() {
   add_prediction_routes(routes);
   add_export_routes(routes);
   add_simulation_routes(routes);
+  add_trainer_routes(routes);
   add_oscillation_routes(routes);
   add_web_routes(routes);
   return routes;

@@ -17,6 +17,9 @@ class EventHub;
 namespace rotary::simulations {
 class SimulationService;
 }
+namespace rotary::trainers {
+class TrainerService;
+}
 
 namespace rotary::api {
 
@@ -38,6 +41,7 @@ struct Services {
   simulations::SimulationService* simulations = nullptr;
   const WebRoot* web = nullptr;    // the dashboard's files; none: / answers 404
   ExportLimit* exports = nullptr;  // none: exports are not limited (tests)
+  trainers::TrainerService* trainers = nullptr;  // trainer generation; none: 503
 };
 
 }  // namespace rotary::api

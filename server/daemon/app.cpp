@@ -29,6 +29,8 @@
 #include "server/store/migrations.hpp"
 #include "server/store/store.hpp"
 #include "server/store/token_repository.hpp"
+#include "server/trainers/trainer_flight_request.hpp"
+#include "server/trainers/trainer_service.hpp"
 
 namespace rotary::daemon {
 namespace {
@@ -81,10 +83,11 @@ class Daemon {
         predictions_(store_, hub_, logs.main),
         run_manager_(store_, hub_, logs.acquisition, run_options()),
         sims_(store_, hub_, logs.main, simulation_options()),
+        trainers_(store_, sims_, hub_, logs.main),
         web_(o.web_dir),
         exports_(static_cast<std::size_t>(o.max_exports)),
         services_{store_, tokens_,       metrics_, logs.main, ROTARY_VERSION, &run_manager_,
-                  &hub_,  &predictions_, &sims_,   &web_,     &exports_},
+                  &hub_,  &predictions_, &sims_,   &web_,     &exports_,      &trainers_},
         router_(services_, api::api_routes()),
         io_(o.io_threads),
         http_(io_, router_, http_options(), request_logger(), logs.http),
@@ -164,6 +167,7 @@ class Daemon {
   runs::PredictionService predictions_;
   runs::RunManager run_manager_;
   simulations::SimulationService sims_;
+  trainers::TrainerService trainers_;
   const api::WebRoot web_;
   api::ExportLimit exports_;
   api::Services services_;
@@ -210,8 +214,12 @@ bool Daemon::start_services() {
   dir_.write_acquisition_port(acquisition_port);
   predictions_.start();
   run_manager_.start();
+  // Trainer flights are simulations too: taken up again knowing their kind.
+  sims_.set_preparer(trainers::prepare_any_simulation_text);
   if (const auto n = sims_.recover()) logs_.main->info("{} simulations left queued or running are queued again", n);
   sims_.start();
+  if (const auto n = trainers_.fail_interrupted()) logs_.main->info("{} trainer jobs left unfinished are failed", n);
+  trainers_.start();
   std::uint16_t port = 0;
   try {
     port = http_.start();
@@ -260,6 +268,7 @@ int Daemon::run() {
   acquisition_.drain();
   run_manager_.stop();
   predictions_.stop();
+  trainers_.stop();
   sims_.stop();
   dir_.remove_port();
   store_.stop();

@@ -75,6 +75,45 @@ void add_integration(boost::json::object& metrics, const analysis::TimeHistory& 
   metrics["envelope"] = to_json(h.envelope);
 }
 
+void add_trainer_flight(boost::json::object& metrics, const analysis::TrainerFlight& f, long long trainer_id,
+                        std::uint64_t seed) {
+  boost::json::array events;
+  bool uncovered = false;
+  for (const auto& e : f.events) {
+    events.push_back({{"t_s", e.t_s}, {"kind", e.kind}, {"detail", e.detail}});
+    uncovered = uncovered || e.kind == "uncovered_controls";
+  }
+  metrics["trainer"] = {
+      {"trainer_id", trainer_id},
+      {"seed", seed},
+      {"mode", f.mode ? boost::json::value(analysis::spin_mode_kind_name(*f.mode)) : boost::json::value(nullptr)},
+      {"side", f.ksign > 0.0   ? "right"
+               : f.ksign < 0.0 ? "left"
+                               : "none"},
+      {"departure_at_s", json::or_null(f.departure_at_s)},
+      {"recovery_at_s", json::or_null(f.recovery_at_s)},
+      {"frames", f.frames},
+      {"uncovered_controls", uncovered},
+      {"events", std::move(events)}};
+  const bool ground = !f.rows.empty() && f.rows.back().row.altitude_m <= 0.0;
+  metrics["steps"] = f.frames;
+  metrics["diverged_at_s"] = nullptr;
+  metrics["stopped"] = ground ? "ground" : "duration";
+  metrics["stopped_outside"] = nullptr;
+  metrics["envelope"] = {{"tables", boost::json::array()},
+                         {"outside_s", 0.0},
+                         {"first_exit_s", nullptr},
+                         {"excursions", boost::json::array()}};
+}
+
+std::optional<double> trainer_recovery_at(const boost::json::value& metrics) {
+  const auto* o = metrics.if_object();
+  const auto* t = o != nullptr ? o->if_contains("trainer") : nullptr;
+  const auto* r = t != nullptr && t->is_object() ? t->as_object().if_contains("recovery_at_s") : nullptr;
+  if (r == nullptr || !r->is_number()) return std::nullopt;
+  return r->to_number<double>();
+}
+
 std::vector<std::string> envelope_tables(const boost::json::value& metrics) {
   std::vector<std::string> out;
   const auto* o = metrics.if_object();

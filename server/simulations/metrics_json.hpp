@@ -2,11 +2,14 @@
 // Spin metrics as JSON (kept with a simulation, and answered by the API).
 #include <boost/json/object.hpp>
 
+#include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "analysis/simulation/sixdof.hpp"
 #include "analysis/simulation/spin_metrics.hpp"
+#include "analysis/trainer/trainer_flight.hpp"
 
 namespace rotary::simulations {
 
@@ -18,6 +21,15 @@ boost::json::object to_json(const analysis::SpinMetrics& m);
 // "envelope": {tables, outside_s, first_exit_s, excursions: [{table, variable,
 // range: [lo, hi], first_exit_s, outside_s, worst}]}.
 void add_integration(boost::json::object& metrics, const analysis::TimeHistory& h);
+
+// What a trainer flight adds (issue 16): "trainer": {trainer_id, seed, mode, side,
+// departure_at_s, recovery_at_s, frames, uncovered_controls, events: [{t_s, kind,
+// detail}]}, and "stopped" and "envelope" as a 6-DOF's (a trainer has no tables to
+// leave: outside_s 0).
+void add_trainer_flight(boost::json::object& metrics, const analysis::TrainerFlight& f, long long trainer_id,
+                        std::uint64_t seed);
+// The recovery input of a stored simulation's metrics (a trainer flight's), if any.
+std::optional<double> trainer_recovery_at(const boost::json::value& metrics);
 
 // The envelope's table names in the order of a history row's outside_tables bits;
 // empty for metrics stored before they were tracked.

@@ -153,10 +153,10 @@ void stop_options(json::FieldReader& r, analysis::SimulationInputs& in) {
 PreparedSimulation prepare_simulation(store::Connection& c, const boost::json::value& body) {
   json::FieldReader r(body, "");
   PreparedSimulation out;
-  out.aircraft_id = r.integer("aircraft_id");
-  const auto aircraft = store::find_aircraft(c, out.aircraft_id);
-  if (!aircraft)
-    throw json::FieldError("aircraft_id", "aircraft " + std::to_string(out.aircraft_id) + " does not exist");
+  const Id aircraft_id = r.integer("aircraft_id");
+  out.aircraft_id = aircraft_id;
+  const auto aircraft = store::find_aircraft(c, aircraft_id);
+  if (!aircraft) throw json::FieldError("aircraft_id", "aircraft " + std::to_string(aircraft_id) + " does not exist");
   auto& in = out.inputs;
   in.reference = aircraft->reference;
   in.mass_case = mass_case_of(c, r, aircraft->id);

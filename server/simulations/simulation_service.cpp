@@ -4,6 +4,7 @@
 
 #include <algorithm>
 
+#include "analysis/trainer/sixdof_normal_flight.hpp"
 #include "server/json/json_text.hpp"
 #include "server/simulations/history_codec.hpp"
 #include "server/simulations/metrics_json.hpp"
@@ -63,8 +64,10 @@ store::Id SimulationService::submit(PreparedSimulation sim, const std::string& r
       throw QueueFull(std::to_string(queue_.size()) + " simulations are waiting already");
     }
   }
-  const store::Id id = store_.write(
-      [&](store::Connection& c) { return store::insert_simulation(c, sim.aircraft_id, request_json, token_id); });
+  const store::Id id = store_.write([&](store::Connection& c) {
+    return store::insert_simulation(c, sim.aircraft_id, request_json, token_id,
+                                    sim.trainer ? std::optional(sim.trainer->trainer_id) : std::nullopt);
+  });
   {
     std::lock_guard lock(mutex_);
     queue_.push_back({id, std::move(sim)});
@@ -85,8 +88,7 @@ std::size_t SimulationService::recover() {
   std::size_t queued = 0;
   for (const auto& r : left) {
     try {
-      PreparedSimulation sim =
-          store_.read([&](store::Connection& c) { return prepare_simulation_text(c, r.request_json); });
+      PreparedSimulation sim = store_.read([&](store::Connection& c) { return preparer_(c, r.request_json); });
       // Queued again, in the store too: a cancel of it finds it queued.
       if (r.state == store::SimulationState::running) {
         store_.write([&](store::Connection& c) { store::requeue_simulation(c, r.id); });
@@ -137,6 +139,11 @@ void SimulationService::execute(store::Id id, const PreparedSimulation& sim, con
   try {
     store_.write([&](store::Connection& c) { store::mark_simulation_running(c, id); });
     publish(id, store::SimulationState::running);
+    if (sim.trainer) {
+      fly_trainer(id, *sim.trainer);
+      finished(id);
+      return;
+    }
     analysis::SimulationInputs inputs = sim.inputs;
     inputs.cancel = &running->cancel;
     const auto history = analysis::simulate(inputs);
@@ -170,10 +177,29 @@ void SimulationService::store_history(store::Id id, const PreparedSimulation& si
   boost::json::object metrics =
       to_json(rows.size() >= 2 ? metrics_of(rows, sim.recovery_at_s) : analysis::SpinMetrics{});
   add_integration(metrics, history);
-  const std::string text = json::to_json_text(metrics);
-  const auto packed = pack_history(rows);
   const auto state = history.stopped == analysis::StopReason::cancelled ? store::SimulationState::cancelled
                                                                         : store::SimulationState::completed;
+  store_rows(id, rows, metrics, state);
+}
+
+void SimulationService::fly_trainer(store::Id id, const TrainerFlightJob& job) {
+  std::optional<analysis::SixDofNormalFlight> sixdof;
+  if (job.sixdof) sixdof.emplace(*job.sixdof);
+  analysis::TrainerContext ctx;
+  ctx.parameters = &job.parameters;
+  ctx.sixdof = sixdof ? &*sixdof : nullptr;
+  const analysis::TrainerFlight flight = analysis::fly_spec(ctx, job.spec, job.seed);
+  const auto rows = rows_of(flight);
+  boost::json::object metrics =
+      to_json(rows.size() >= 2 ? metrics_of(rows, flight.recovery_at_s) : analysis::SpinMetrics{});
+  add_trainer_flight(metrics, flight, job.trainer_id, job.seed);
+  store_rows(id, rows, metrics, store::SimulationState::completed);
+}
+
+void SimulationService::store_rows(store::Id id, const std::vector<HistoryRow>& rows,
+                                   const boost::json::object& metrics, store::SimulationState state) {
+  const std::string text = json::to_json_text(metrics);
+  const auto packed = pack_history(rows);
   store_.write([&](store::Connection& c) {
     store::finish_simulation(c, id, state, text, static_cast<std::int64_t>(rows.size()), packed);
   });

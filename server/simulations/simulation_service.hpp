@@ -53,6 +53,11 @@ class SimulationService {
   SimulationService& operator=(const SimulationService&) = delete;
   ~SimulationService();
 
+  // How a request kept as text is prepared again at start (recover()): by default
+  // prepare_simulation_text; the daemon gives one that knows trainer flights too.
+  using Preparer = std::function<PreparedSimulation(store::Connection&, const std::string&)>;
+  void set_preparer(Preparer p) { preparer_ = std::move(p); }
+
   void start();
   // Interrupts the running simulations (within a step) and puts them back in the
   // queue, where those still waiting stay: recover() takes them all up again at the
@@ -90,6 +95,9 @@ class SimulationService {
   void worker_loop();
   void execute(store::Id id, const PreparedSimulation& sim, const std::shared_ptr<Running>& running);
   void store_history(store::Id id, const PreparedSimulation& sim, const analysis::TimeHistory& history);
+  void fly_trainer(store::Id id, const TrainerFlightJob& job);
+  void store_rows(store::Id id, const std::vector<HistoryRow>& rows, const boost::json::object& metrics,
+                  store::SimulationState state);
   void finished(store::Id id);
   void publish(store::Id id, store::SimulationState state, const boost::json::object& extra = {});
 
@@ -97,6 +105,7 @@ class SimulationService {
   events::EventHub& events_;
   std::shared_ptr<spdlog::logger> log_;
   SimulationServiceOptions options_;
+  Preparer preparer_ = prepare_simulation_text;
   mutable std::mutex mutex_;
   std::condition_variable cv_;
   std::deque<Job> queue_;

@@ -16,4 +16,5 @@ rotary_library(store
     store.cpp
     test_point_columns.cpp
     token_repository.cpp
+    trainer_repository.cpp
   PUBLIC rotary::analysis rotary::schema SQLite::SQLite3 Threads::Threads)

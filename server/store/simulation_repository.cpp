@@ -6,7 +6,7 @@ namespace rotary::store {
 namespace {
 
 constexpr const char* select_simulation =
-    "SELECT id, aircraft_id, state, request_json, metrics_json, error, history_rows, token_id, created_at, "
+    "SELECT id, aircraft_id, trainer_id, state, request_json, metrics_json, error, history_rows, token_id, created_at, "
     "started_at, finished_at FROM simulation ";
 
 SimulationState state_of(const std::string& text) {
@@ -19,7 +19,8 @@ SimulationRecord read_simulation(const Statement& st) {
   Row row(st);
   SimulationRecord r;
   r.id = row.integer();
-  r.aircraft_id = row.integer();
+  r.aircraft_id = row.optional_integer();
+  r.trainer_id = row.optional_integer();
   r.state = state_of(row.text());
   r.request_json = row.text();
   r.metrics_json = row.optional_text();
@@ -34,9 +35,11 @@ SimulationRecord read_simulation(const Statement& st) {
 
 }  // namespace
 
-Id insert_simulation(Connection& c, Id aircraft_id, const std::string& request_json, std::optional<Id> token_id) {
-  c.cached("INSERT INTO simulation(aircraft_id, state, request_json, token_id) VALUES (?, 'queued', ?, ?)")
-      .bind_all(aircraft_id, request_json, token_id)
+Id insert_simulation(Connection& c, std::optional<Id> aircraft_id, const std::string& request_json,
+                     std::optional<Id> token_id, std::optional<Id> trainer_id) {
+  c.cached(
+       "INSERT INTO simulation(aircraft_id, trainer_id, state, request_json, token_id) VALUES (?, ?, 'queued', ?, ?)")
+      .bind_all(aircraft_id, trainer_id, request_json, token_id)
       .run();
   return c.last_insert_rowid();
 }

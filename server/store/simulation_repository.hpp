@@ -14,7 +14,8 @@ namespace rotary::store {
 
 struct SimulationRecord {
   Id id = 0;
-  Id aircraft_id = 0;
+  std::optional<Id> aircraft_id;  // none: a flight of a trainer that has no aircraft
+  std::optional<Id> trainer_id;   // a trainer flight (issue 16)
   SimulationState state = SimulationState::queued;
   std::string request_json;
   std::optional<std::string> metrics_json;
@@ -26,7 +27,8 @@ struct SimulationRecord {
   std::optional<std::string> finished_at;
 };
 
-Id insert_simulation(Connection& c, Id aircraft_id, const std::string& request_json, std::optional<Id> token_id);
+Id insert_simulation(Connection& c, std::optional<Id> aircraft_id, const std::string& request_json,
+                     std::optional<Id> token_id, std::optional<Id> trainer_id = std::nullopt);
 std::optional<SimulationRecord> find_simulation(Connection& c, Id id);
 // Newest first.
 std::vector<SimulationRecord> list_simulations(Connection& c, std::int64_t limit);

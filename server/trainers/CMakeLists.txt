@@ -3,6 +3,10 @@
 # an aircraft's 6-DOF.
 rotary_library(trainers
   SOURCES
+    generation_plan.cpp
     trainer_card_json.cpp
+    trainer_flight_request.cpp
+    trainer_generation.cpp
     trainer_json.cpp
-  PUBLIC rotary::analysis rotary::simulations rotary::store rotary::json Boost::json)
+    trainer_service.cpp
+  PUBLIC rotary::analysis rotary::simulations rotary::store rotary::events rotary::json Boost::json spdlog::spdlog)

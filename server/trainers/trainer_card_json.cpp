@@ -183,6 +183,59 @@ analysis::TrainerCard read_trainer_card(const boost::json::value& v) {
   return card;
 }
 
+boost::json::object to_json(const analysis::ScriptStep& s) {
+  boost::json::object at;
+  switch (s.trigger) {
+    case analysis::TriggerKind::time:
+      at["t_s"] = s.value;
+      break;
+    case analysis::TriggerKind::after:
+      at["after_s"] = s.value;
+      break;
+    case analysis::TriggerKind::aoa_units:
+      at["aoa_units"] = s.value;
+      break;
+    case analysis::TriggerKind::turns:
+      at["turns"] = s.value;
+      break;
+    case analysis::TriggerKind::phase:
+      at["phase"] = analysis::trainer_phase_name(s.phase);
+      break;
+    case analysis::TriggerKind::stopped:
+      at["stopped"] = true;
+      break;
+  }
+  boost::json::object o{{"at", std::move(at)}};
+  if (s.delay_s > 0.0) o["delay_s"] = s.delay_s;
+  if (s.ramp_s > 0.0) o["ramp_s"] = s.ramp_s;
+  if (s.stick_longitudinal) o["stick_longitudinal"] = *s.stick_longitudinal;
+  if (s.stick_lateral) o["stick_lateral"] = *s.stick_lateral;
+  if (s.rudder) o["rudder"] = *s.rudder;
+  if (s.trim_deg) o["trim_deg"] = *s.trim_deg;
+  if (s.longitudinal) {
+    o["technique"] = analysis::longitudinal_mode_name(*s.longitudinal);
+    if (*s.longitudinal == analysis::LongitudinalMode::pull_out) o["pull_out_g"] = s.pull_out_g;
+  }
+  if (s.recovery) o["recovery"] = true;
+  if (!s.note.empty()) o["note"] = s.note;
+  return o;
+}
+
+boost::json::object to_json(const analysis::TrainerFlightSpec& f) {
+  boost::json::array steps;
+  for (const auto& s : f.steps) steps.push_back(to_json(s));
+  boost::json::object o{{"start",
+                         {{"ias_kt", f.start.ias_kt},
+                          {"altitude_ft", f.start.altitude_ft},
+                          {"psi_deg", f.start.psi_deg},
+                          {"trim_deg", f.start.trim_deg}}},
+                        {"loading", {{"tanks", f.loading.tanks}, {"external_fuel_lb", f.loading.external_fuel_lb}}},
+                        {"duration_s", f.duration_s},
+                        {"steps", std::move(steps)}};
+  o["stop_after_recovery_s"] = f.stop_after_recovery_s ? boost::json::value(*f.stop_after_recovery_s) : nullptr;
+  return o;
+}
+
 boost::json::object to_json(const analysis::AcceptanceResult& r) {
   boost::json::array items;
   for (const auto& a : r.items) {

@@ -19,5 +19,7 @@ analysis::TrainerFlightSpec read_flight_spec(const boost::json::value& v, const 
 analysis::TrainerCard read_trainer_card(const boost::json::value& v);
 
 boost::json::object to_json(const analysis::AcceptanceResult& r);
+boost::json::object to_json(const analysis::ScriptStep& s);
+boost::json::object to_json(const analysis::TrainerFlightSpec& f);
 
 }  // namespace rotary::trainers

@@ -269,6 +269,8 @@ void read_normal_flight(FieldReader r, TrainerDocument& d) {
   r.finish();
 }
 
+}  // namespace
+
 boost::json::object mass_case_json(const analysis::MassCase& m) {
   return {{"name", m.name},
           {"mass_kg", m.mass_kg},
@@ -279,8 +281,6 @@ boost::json::object mass_case_json(const analysis::MassCase& m) {
           {"cg_x_frac_chord", m.cg_x_frac_chord},
           {"altitude_m", m.altitude_m}};
 }
-
-}  // namespace
 
 TrainerDocument read_trainer(const boost::json::value& v) {
   FieldReader r(v, "");
@@ -325,7 +325,6 @@ boost::json::object to_json(const TrainerDocument& d) {
   const auto& k = p.instruments;
   const auto& e = p.entry;
   boost::json::object o{{"name", p.name},
-                        {"notes", p.notes},
                         {"reference", json::to_json(p.reference)},
                         {"mass_case", mass_case_json(p.mass_case)},
                         {"tank_empty_mass_lb", p.tank_empty_mass_lb},
@@ -354,6 +353,7 @@ boost::json::object to_json(const TrainerDocument& d) {
                         {"loading",
                          {{"classic_min_external_fuel_lb", p.loading.classic_min_external_fuel_lb},
                           {"erect_needs_tanks", p.loading.erect_needs_tanks}}}};
+  if (!p.notes.empty()) o["notes"] = p.notes;
   if (p.erect_spin) o["erect_spin"] = to_json(*p.erect_spin);
   if (p.diving_spiral) o["diving_spiral"] = to_json(*p.diving_spiral);
   if (!d.sources.empty()) o["sources"] = d.sources;

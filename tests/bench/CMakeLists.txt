@@ -26,3 +26,10 @@ add_executable(rotary_bench_sixdof bench_sixdof.cpp)
 target_link_libraries(rotary_bench_sixdof PRIVATE rotary::analysis benchmark::benchmark)
 target_compile_definitions(rotary_bench_sixdof PRIVATE ROTARY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 rotary_configure_test_target(rotary_bench_sixdof)
+
+# The spin trainer (issue 16): step_trainer for one frame in each phase, and one
+# whole Table A2 acceptance. Goal: ≤ 1 µs a frame.
+add_executable(rotary_bench_trainer_frame bench_trainer_frame.cpp)
+target_link_libraries(rotary_bench_trainer_frame PRIVATE rotary::trainers benchmark::benchmark)
+target_compile_definitions(rotary_bench_trainer_frame PRIVATE ROTARY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+rotary_configure_test_target(rotary_bench_trainer_frame)

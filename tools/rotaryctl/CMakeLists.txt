@@ -5,6 +5,7 @@ target_include_directories(rotary_cli PUBLIC "${PROJECT_SOURCE_DIR}")
 target_link_libraries(rotary_cli PUBLIC rotary::client Boost::json)
 rotary_configure_target(rotary_cli)
 
-add_executable(rotaryctl commands.cpp export_commands.cpp main.cpp run_commands.cpp simulation_commands.cpp)
+add_executable(rotaryctl commands.cpp export_commands.cpp main.cpp run_commands.cpp simulation_commands.cpp
+                         trainer_commands.cpp)
 target_link_libraries(rotaryctl PRIVATE rotary::cli Boost::json)
 rotary_configure_target(rotaryctl)

@@ -84,5 +84,6 @@ int oscillation_cmd(const GlobalOptions& options, Args& a, const std::string& su
 int configuration_cmd(const GlobalOptions& options, Args& args, const std::string& sub);
 int rigs_cmd(const GlobalOptions& options, Args& args, const std::string& sub);
 int predictions_cmd(const GlobalOptions& options, Args& args);
+int trainer_cmd(const GlobalOptions& options, Args& args, const std::string& sub);
 
 }  // namespace rotary::ctl

@@ -322,6 +322,7 @@ int run_command(GlobalOptions options, Args args, const std::string& command) {
   }
   if (command == "oscillation") return oscillation_cmd(options, args, args.take_optional_positional().value_or("list"));
   if (command == "rigs") return rigs_cmd(options, args, args.take_optional_positional().value_or("list"));
+  if (command == "trainer") return trainer_cmd(options, args, args.take_optional_positional().value_or("list"));
   if (command == "get") {
     // Any GET, body to stdout: for scripts and for looking at what the API says.
     Session s(options, "engineer");

@@ -62,6 +62,19 @@ Commands:
   rigs register RIG [--secret-file F]     (admin) register a rig for the rig port; its secret, shown once,
                                           goes to F (mode 0600) or stdout
   rigs secret RIG [--secret-file F]       (admin) issue the rig a new secret; the old one stops working
+  trainer [list] | show ID [--parameters-out FILE] [--card-out FILE] | job ID
+                                          spin trainers (docs/TRAINER.md); show: a generated trainer's
+                                          residuals against its 6-DOF flights and its acceptance
+  trainer load TRAINER.json               (operator) store a trainer parameter set
+  trainer acceptance --trainer ID --card CARD.json|generated [--seeds N]
+                                          fly a trainer card's items for seeds 1..N (default 20);
+                                          exit 1 if the card fails
+  trainer generate --aircraft ID [--mass-case ID] [--direction right|left] [--altitude M] [--velocity M_S]
+                   [--name NAME] [--aero-datasets ID,ID,... | --aero-configuration ID]
+                   [--oscillation-tables ID,ID,ID] [--no-wait]
+                                          (engineer) fit a trainer to the aircraft's 6-DOF flights on its data;
+                                          a job: waits, then prints the residuals (exit 1 if the job fails)
+                                          (one trainer flight: simulate --file with "dynamics": {"kind": "trainer"})
   get PATH                                any GET; the body as the server sent it
 
 Exit status: 0 success, 1 the server refused (its problem detail is printed), 2 usage, 3 no connection.

@@ -5,7 +5,6 @@
 
 #include <filesystem>
 #include <fstream>
-#include <iostream>
 #include <sstream>
 
 #include "server/trainers/trainer_card_json.hpp"
@@ -49,38 +48,3 @@ TEST(Ta4jAcceptance, TableA3PassesForTwentySeeds) { expect_passes("data/cards/ta
 }  // namespace
 }  // namespace rotary::ta4j_acceptance
 
-namespace rotary::ta4j_acceptance {
-// ROTARY_TRAINER_DUMP=flight-name[:seed] writes that flight of the A2 card as CSV to
-// /tmp/trainer-flight.csv (a look at a flight while tuning; no assertion).
-TEST(Ta4jAcceptance, DumpAFlightWhenAsked) {
-  const char* want = std::getenv("ROTARY_TRAINER_DUMP");
-  if (want == nullptr) GTEST_SKIP() << "set ROTARY_TRAINER_DUMP=flight[:seed][:card]";
-  std::string name = want, card_file = "data/cards/ta4j-table-a2.json";
-  std::uint64_t seed = 1;
-  if (auto c = name.find(':'); c != std::string::npos) {
-    seed = std::stoull(name.substr(c + 1));
-    name = name.substr(0, c);
-  }
-  if (std::getenv("ROTARY_TRAINER_CARD")) card_file = std::getenv("ROTARY_TRAINER_CARD");
-  const auto doc = trainers::read_trainer(load("data/trainers/ta4j.json"));
-  const auto card = trainers::read_trainer_card(load(card_file));
-  analysis::TrainerContext ctx;
-  ctx.parameters = &doc.parameters;
-  const auto f = analysis::fly_spec(ctx, card.flights.at(name), seed);
-  std::ofstream out("/tmp/trainer-flight.csv");
-  out << "t,phase,phi,theta,psi,alpha,ias,alt_ft,rate,nz,de,da,dr\n";
-  for (const auto& r : f.rows) {
-    out << r.row.t_s << ',' << analysis::trainer_phase_name(r.phase) << ',' << r.row.phi_deg << ',' << r.row.theta_deg
-        << ',' << r.row.psi_deg << ',' << r.row.alpha_deg << ',' << r.ias_kt << ',' << r.altitude_ft << ','
-        << r.row.omega_rad_s * 57.29578 << ',' << r.row.load_factor << ',' << r.row.controls.de_deg << ','
-        << r.row.controls.da_deg << ',' << r.row.controls.dr_deg << '\n';
-  }
-  for (const auto& e : f.events) std::cout << e.t_s << " " << e.kind << " " << e.detail << "\n";
-  const auto m = analysis::trainer_metrics(f);
-  for (const auto& p : m.phases) {
-    std::cout << p.name << " " << p.start_s << ".." << p.end_s << " turns " << p.turns << " spt "
-              << p.seconds_per_turn.value_or(-1) << " phi amp " << p.phi_deg.amplitude << "\n";
-  }
-  std::cout << "turns to recover " << m.turns_to_recover.value_or(-1) << "\n";
-}
-}  // namespace rotary::ta4j_acceptance
