@@ -220,6 +220,22 @@ for aero in datasets database; do
     --controls "$recovery_controls" --recovery-at 10 "${aero_flags[@]}" --wait
 done
 
+# The spin trainer (issue 16): the TA-4J's parameters from the paper's Tables A1-A3,
+# flown through its Table A2 and A3 acceptance tests for 20 seeds; then a trainer
+# generated from the GTM's own data through the 6-DOF, with its residuals.
+ta4j_id=$("${ctl[@]}" --json trainer list | python3 -c '
+import json, sys
+print(next((t["id"] for t in json.load(sys.stdin)["trainers"] if t["name"].startswith("TA-4J")), ""))')
+if [ -z "$ta4j_id" ]; then
+  ta4j_id=$("${ctl[@]}" --json trainer load data/trainers/ta4j.json | python3 -c 'import json,sys; print(json.load(sys.stdin)["id"])')
+fi
+for table in a2 a3; do
+  echo "rotary: TA-4J trainer $ta4j_id: Table ${table^^} acceptance, 20 seeds"
+  "${ctl[@]}" trainer acceptance --trainer "$ta4j_id" --card "data/cards/ta4j-table-$table.json" --seeds 20
+done
+echo "rotary: a trainer generated from the GTM T2's data (6-DOF flights, fit, residuals, its own card)"
+"${ctl[@]}" trainer generate --aircraft "$gtm_id"
+
 cat <<MSG
 
   Page     $url/   (the live dashboard: sign in with a token from the file below)
