@@ -126,7 +126,8 @@ add_executable(rotary_integration_tests
   integration/test_crash_safety.cpp
   integration/test_daemon_api.cpp
   integration/test_runs.cpp
-  integration/test_storage.cpp)
+  integration/test_storage.cpp
+  integration/test_trainers.cpp)
 target_link_libraries(rotary_integration_tests PRIVATE
   rotary_test_support rotary::client rotary::acquisition rotary::analysis rotary::store GTest::gtest_main)
 target_compile_definitions(rotary_integration_tests PRIVATE ROTARY_RIG_SIM_PATH="$<TARGET_FILE:rotary-rig-sim>"

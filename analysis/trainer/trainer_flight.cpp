@@ -42,18 +42,24 @@ class Pilot {
   PilotControls frame(const TrainerState& s, double turns, double aoa_units_now, double dt, TrainerFlight& out) {
     aoa_ = aoa_units_now;
     fire_due(s, turns, out);
-    const double f = ramp_s_ > 0.0 ? std::clamp((s.t_s - ramp_start_s_) / ramp_s_, 0.0, 1.0) : 1.0;
-    PilotControls c;
-    c.stick_longitudinal = from_.stick_longitudinal + f * (to_.stick_longitudinal - from_.stick_longitudinal);
-    c.stick_lateral = from_.stick_lateral + f * (to_.stick_lateral - from_.stick_lateral);
-    c.rudder = from_.rudder + f * (to_.rudder - from_.rudder);
-    c.trim_deg = from_.trim_deg + f * (to_.trim_deg - from_.trim_deg);
+    PilotControls c = ramp_at(s.t_s);
     if (mode_ != LongitudinalMode::manual) c.stick_longitudinal = technique(s, dt);
     controls_ = c;
     return c;
   }
 
  private:
+  // The ramp in progress at time t (its end values once it is over).
+  [[nodiscard]] PilotControls ramp_at(double t) const {
+    const double f = ramp_s_ > 0.0 ? std::clamp((t - ramp_start_s_) / ramp_s_, 0.0, 1.0) : 1.0;
+    PilotControls c;
+    c.stick_longitudinal = from_.stick_longitudinal + f * (to_.stick_longitudinal - from_.stick_longitudinal);
+    c.stick_lateral = from_.stick_lateral + f * (to_.stick_lateral - from_.stick_lateral);
+    c.rudder = from_.rudder + f * (to_.rudder - from_.rudder);
+    c.trim_deg = from_.trim_deg + f * (to_.trim_deg - from_.trim_deg);
+    return c;
+  }
+
   bool triggered(const ScriptStep& st, const TrainerState& s, double turns) const {
     switch (st.trigger) {
       case TriggerKind::time:
@@ -90,8 +96,11 @@ class Pilot {
   }
 
   void apply(const ScriptStep& st, const TrainerState& s, TrainerFlight& out) {
-    from_ = controls_;
-    to_ = controls_;
+    // A new step starts from where the ramp before it is now (not from the last
+    // frame's controls: a step that fires as that ramp ends must start at its end).
+    from_ = ramp_at(s.t_s);
+    if (mode_ != LongitudinalMode::manual) from_.stick_longitudinal = controls_.stick_longitudinal;
+    to_ = from_;
     if (st.stick_longitudinal) {
       to_.stick_longitudinal = *st.stick_longitudinal;
       mode_ = LongitudinalMode::manual;

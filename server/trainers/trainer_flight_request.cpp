@@ -32,20 +32,26 @@ analysis::SixDofParameters sixdof_of(store::Connection& c, const TrainerDocument
 
 // A knot's controls as pilot inputs: given as such, or from surface deflections
 // through the trainer's gearing (trim 0).
-analysis::PilotControls knot_controls(FieldReader& k, const analysis::ControlGearing& g) {
+// A knot's controls; `trim` is the knot's trim when it gives one, else the trim it
+// is flown at (surfaces: the start's, the stick giving the rest of δe).
+analysis::PilotControls knot_controls(FieldReader& k, const analysis::ControlGearing& g, double trim_deg,
+                                      std::optional<double>& trim) {
   analysis::PilotControls c;
   const bool surfaces = k.has("de_deg") || k.has("da_deg") || k.has("dr_deg");
   const bool pilot = k.has("stick_longitudinal") || k.has("stick_lateral") || k.has("rudder") || k.has("trim_deg");
   if (surfaces && pilot) throw FieldError(k.path(), "give pilot inputs or surface deflections, not both");
   if (surfaces) {
-    c.stick_longitudinal = -k.optional_number("de_deg").value_or(0.0) / g.elevator_max_deg;
+    c.trim_deg = trim_deg;
+    c.stick_longitudinal =
+        -(k.optional_number("de_deg").value_or(0.0) + g.elevator_per_trim_deg * trim_deg) / g.elevator_max_deg;
     c.stick_lateral = -k.optional_number("da_deg").value_or(0.0) / g.aileron_max_deg;
     c.rudder = -k.optional_number("dr_deg").value_or(0.0) / g.rudder_max_deg;
   } else {
     c.stick_longitudinal = k.optional_number("stick_longitudinal").value_or(0.0);
     c.stick_lateral = k.optional_number("stick_lateral").value_or(0.0);
     c.rudder = k.optional_number("rudder").value_or(0.0);
-    c.trim_deg = k.optional_number("trim_deg").value_or(0.0);
+    trim = k.optional_number("trim_deg");
+    c.trim_deg = trim.value_or(trim_deg);
   }
   for (const auto& [name, v] :
        {std::pair{"stick_longitudinal / de_deg", c.stick_longitudinal},
@@ -61,7 +67,7 @@ analysis::PilotControls knot_controls(FieldReader& k, const analysis::ControlGea
 
 std::vector<analysis::ScriptStep> script_of_knots(const boost::json::value& knots, const std::string& path,
                                                   const analysis::ControlGearing& gearing,
-                                                  std::optional<double> recovery_at_s) {
+                                                  std::optional<double> recovery_at_s, double trim_deg) {
   if (!knots.is_array() || knots.as_array().empty()) throw FieldError(path, "must be a non-empty array of knots");
   std::vector<analysis::ScriptStep> out;
   double last_t = -1.0;
@@ -70,7 +76,8 @@ std::vector<analysis::ScriptStep> script_of_knots(const boost::json::value& knot
     FieldReader k(knots.as_array()[i], path + "[" + std::to_string(i) + "]");
     const double t = k.number("t_s");
     if (!(t > last_t)) throw FieldError(k.path_of("t_s"), "knots must be in increasing time");
-    const analysis::PilotControls c = knot_controls(k, gearing);
+    std::optional<double> trim;
+    const analysis::PilotControls c = knot_controls(k, gearing, trim_deg, trim);
     k.finish();
     analysis::ScriptStep s;
     // Reached at t from the knot before: the step starts there and ramps to t.
@@ -80,7 +87,7 @@ std::vector<analysis::ScriptStep> script_of_knots(const boost::json::value& knot
     s.stick_longitudinal = c.stick_longitudinal;
     s.stick_lateral = c.stick_lateral;
     s.rudder = c.rudder;
-    s.trim_deg = c.trim_deg;
+    s.trim_deg = trim;  // none: the trim stays where it is
     if (recovery_at_s && !recovery_marked && s.value >= *recovery_at_s - 1e-9) {
       s.recovery = true;
       recovery_marked = true;
@@ -129,7 +136,8 @@ simulations::PreparedSimulation prepare_trainer_flight(store::Connection& c, con
   const auto* controls = r.optional_value("controls");
   if ((script == nullptr) == (controls == nullptr)) throw FieldError("script", "give a script or controls (knots)");
   job->spec.steps = script != nullptr ? read_script(*script, "script")
-                                      : script_of_knots(*controls, "controls", job->parameters.gearing, recovery_at);
+                                      : script_of_knots(*controls, "controls", job->parameters.gearing, recovery_at,
+                                                        job->spec.start.trim_deg);
   if (script != nullptr && recovery_at) throw FieldError("recovery_at_s", "a script marks its recovery step itself");
   job->spec.duration_s = r.optional_number("duration_s").value_or(120.0);
   if (!(job->spec.duration_s > 0.0 && job->spec.duration_s <= 600.0)) {

@@ -37,8 +37,10 @@ simulations::PreparedSimulation prepare_any_simulation_text(store::Connection& c
 // Knots in time ([{t_s, stick_longitudinal, …}] or [{t_s, de_deg, da_deg, dr_deg}]) as
 // script steps: each knot's values reached linearly from the knot before, the first
 // at once; the recovery input at the first knot at or after `recovery_at_s`.
+// Surface knots are flown at `trim_deg` (the start's), the stick giving the rest of
+// δe; a pilot knot without trim_deg leaves the trim where it is.
 std::vector<analysis::ScriptStep> script_of_knots(const boost::json::value& knots, const std::string& path,
                                                   const analysis::ControlGearing& gearing,
-                                                  std::optional<double> recovery_at_s);
+                                                  std::optional<double> recovery_at_s, double trim_deg = 0.0);
 
 }  // namespace rotary::trainers
