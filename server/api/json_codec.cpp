@@ -14,18 +14,10 @@ boost::json::object to_json(const store::AircraftRecord& a) {
 }
 
 boost::json::object to_json(const store::MassCaseRecord& r) {
-  const auto& m = r.mass_case;
-  return {{"id", r.id},
-          {"aircraft_id", r.aircraft_id},
-          {"name", m.name},
-          {"mass_kg", m.mass_kg},
-          {"ixx_kg_m2", m.ixx_kg_m2},
-          {"iyy_kg_m2", m.iyy_kg_m2},
-          {"izz_kg_m2", m.izz_kg_m2},
-          {"ixz_kg_m2", m.ixz_kg_m2},
-          {"cg_x_frac_chord", m.cg_x_frac_chord},
-          {"altitude_m", m.altitude_m},
-          {"updated_at", r.updated_at}};
+  boost::json::object o{{"id", r.id}, {"aircraft_id", r.aircraft_id}};
+  for (const auto& kv : json::to_json(r.mass_case)) o[kv.key()] = kv.value();
+  o["updated_at"] = r.updated_at;
+  return o;
 }
 
 boost::json::object to_json(const store::ConfigurationRecord& c) {

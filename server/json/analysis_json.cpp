@@ -32,6 +32,17 @@ boost::json::object to_json(const analysis::ReferenceGeometry& ref) {
           {"mrc_x_frac_chord", ref.mrc_x_frac_chord}};
 }
 
+boost::json::object to_json(const analysis::MassCase& m) {
+  return {{"name", m.name},
+          {"mass_kg", m.mass_kg},
+          {"ixx_kg_m2", m.ixx_kg_m2},
+          {"iyy_kg_m2", m.iyy_kg_m2},
+          {"izz_kg_m2", m.izz_kg_m2},
+          {"ixz_kg_m2", m.ixz_kg_m2},
+          {"cg_x_frac_chord", m.cg_x_frac_chord},
+          {"altitude_m", m.altitude_m}};
+}
+
 boost::json::object to_json(const analysis::ControlSetting& c) {
   return {{"de_deg", c.de_deg}, {"da_deg", c.da_deg}, {"dr_deg", c.dr_deg}};
 }

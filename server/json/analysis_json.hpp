@@ -15,6 +15,7 @@ namespace rotary::json {
 
 boost::json::object to_json(const analysis::ReferenceGeometry& ref);
 boost::json::object to_json(const analysis::ControlSetting& c);
+boost::json::object to_json(const analysis::MassCase& m);
 
 // `reader` must be positioned on the object.
 analysis::ReferenceGeometry read_reference(FieldReader reader);

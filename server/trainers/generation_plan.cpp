@@ -102,7 +102,7 @@ double travel(FieldReader& r, std::string_view key, double fallback) {
 
 boost::json::object base_request(const GenerationPlan& p, double duration_s) {
   boost::json::object o{{"aircraft_id", p.aircraft_id},
-                        {"mass_case", mass_case_json(p.mass_case)},
+                        {"mass_case", json::to_json(p.mass_case)},
                         {"initial", {{"kind", "trim"}, {"velocity_m_s", p.velocity_m_s}, {"altitude_m", p.altitude_m}}},
                         {"duration_s", duration_s},
                         {"output_interval_s", 0.05}};

@@ -271,17 +271,6 @@ void read_normal_flight(FieldReader r, TrainerDocument& d) {
 
 }  // namespace
 
-boost::json::object mass_case_json(const analysis::MassCase& m) {
-  return {{"name", m.name},
-          {"mass_kg", m.mass_kg},
-          {"ixx_kg_m2", m.ixx_kg_m2},
-          {"iyy_kg_m2", m.iyy_kg_m2},
-          {"izz_kg_m2", m.izz_kg_m2},
-          {"ixz_kg_m2", m.ixz_kg_m2},
-          {"cg_x_frac_chord", m.cg_x_frac_chord},
-          {"altitude_m", m.altitude_m}};
-}
-
 TrainerDocument read_trainer(const boost::json::value& v) {
   FieldReader r(v, "");
   TrainerDocument d;
@@ -326,7 +315,7 @@ boost::json::object to_json(const TrainerDocument& d) {
   const auto& e = p.entry;
   boost::json::object o{{"name", p.name},
                         {"reference", json::to_json(p.reference)},
-                        {"mass_case", mass_case_json(p.mass_case)},
+                        {"mass_case", json::to_json(p.mass_case)},
                         {"tank_empty_mass_lb", p.tank_empty_mass_lb},
                         {"external_fuel_max_lb", p.external_fuel_max_lb},
                         {"normal_flight", std::move(normal)},

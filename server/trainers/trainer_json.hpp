@@ -25,7 +25,6 @@ struct TrainerDocument {
 };
 
 TrainerDocument read_trainer(const boost::json::value& v);
-boost::json::object mass_case_json(const analysis::MassCase& m);
 boost::json::object to_json(const TrainerDocument& d);
 
 }  // namespace rotary::trainers

@@ -21,6 +21,7 @@
 #include "analysis/trainer/trainer_model.hpp"
 #include "server/trainers/trainer_card_json.hpp"
 #include "server/trainers/trainer_json.hpp"
+#include "tests/unit/trainers/trainer_test_data.hpp"
 
 namespace rotary::bench_trainer_frame {
 
@@ -32,13 +33,7 @@ using analysis::TrainerState;
 constexpr double dt = 1.0 / 60.0;
 constexpr double trim_deg = 4.0;
 
-boost::json::value load_json(const std::string& rel) {
-  std::ifstream f(std::filesystem::path(ROTARY_SOURCE_DIR) / rel);
-  if (!f) throw std::runtime_error("cannot open " + rel);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return boost::json::parse(ss.str());
-}
+using trainer_test::load_json;
 
 const analysis::TrainerParameters& ta4j() {
   static const trainers::TrainerDocument doc = trainers::read_trainer(load_json("data/trainers/ta4j.json"));

@@ -1,5 +1,7 @@
 #pragma once
 // rotaryctl's shared pieces: global options, the connection, output and errors.
+#include <boost/json/array.hpp>
+#include <boost/json/object.hpp>
 #include <boost/json/value.hpp>
 
 #include <optional>
@@ -79,6 +81,11 @@ int run_command(GlobalOptions options, Args args, const std::string& command);
 int runs_cmd(const GlobalOptions& options, Args& args, const std::string& sub);
 int export_cmd(Session& s, Args& a);
 int simulate_cmd(const GlobalOptions& options, Args& a);
+// "3,4,7" → [3, 4, 7] (a usage error naming `flag` otherwise).
+boost::json::array id_list(const std::string& spec, const std::string& flag);
+// --aero-datasets ID,ID | --aero-configuration ID [--oscillation-tables ID,ID] as a
+// request's "aero" (none: the GTM database).
+std::optional<boost::json::object> aero_from_flags(Args& a, const std::string& command);
 int simulations_cmd(const GlobalOptions& options, Args& a, const std::string& sub);
 int oscillation_cmd(const GlobalOptions& options, Args& a, const std::string& sub);
 int configuration_cmd(const GlobalOptions& options, Args& args, const std::string& sub);

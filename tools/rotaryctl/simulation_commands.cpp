@@ -12,6 +12,50 @@
 namespace json = boost::json;
 
 namespace rotary::ctl {
+
+// "3,4,7" → [3, 4, 7].
+json::array id_list(const std::string& spec, const std::string& flag) {
+  json::array ids;
+  std::size_t start = 0;
+  for (;;) {
+    const auto comma = spec.find(',', start);
+    const std::string item = spec.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+    std::size_t used = 0;
+    long long id = 0;
+    try {
+      id = std::stoll(item, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used == 0 || used != item.size() || id < 1) {
+      throw CliError(exit_usage, flag + ": '" + item + "' is not an id (give ID,ID,...)");
+    }
+    ids.push_back(id);
+    if (comma == std::string::npos) return ids;
+    start = comma + 1;
+  }
+}
+
+std::optional<json::object> aero_from_flags(Args& a, const std::string& command) {
+  const auto datasets = a.take_flag("--aero-datasets");
+  const auto configuration = a.take_flag("--aero-configuration");
+  const auto oscillation = a.take_flag("--oscillation-tables");
+  if (datasets && configuration) {
+    throw CliError(exit_usage, command + ": --aero-datasets or --aero-configuration, not both");
+  }
+  if (!datasets && !configuration) {
+    if (oscillation) {
+      throw CliError(exit_usage, command + ": --oscillation-tables go with --aero-datasets or --aero-configuration");
+    }
+    return std::nullopt;
+  }
+  json::object aero{{"model", "datasets"}};
+  if (datasets) aero["dataset_ids"] = id_list(*datasets, "--aero-datasets");
+  if (configuration) aero["configuration_id"] = std::stoll(*configuration);
+  if (oscillation) aero["oscillation_table_ids"] = id_list(*oscillation, "--oscillation-tables");
+  return aero;
+}
+
 namespace {
 
 std::string opt(const json::value& v, int precision = 4) { return v.is_null() ? "-" : num(v, precision); }
@@ -33,29 +77,6 @@ json::array control_knots(const std::string& spec) {
     start = comma + 1;
   }
   return knots;
-}
-
-// "3,4,7" → [3, 4, 7].
-json::array id_list(const std::string& spec, const char* flag) {
-  json::array ids;
-  std::size_t start = 0;
-  for (;;) {
-    const auto comma = spec.find(',', start);
-    const std::string item = spec.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
-    std::size_t used = 0;
-    long long id = 0;
-    try {
-      id = std::stoll(item, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used == 0 || used != item.size() || id < 1) {
-      throw CliError(exit_usage, std::string(flag) + ": '" + item + "' is not an id (give ID,ID,...)");
-    }
-    ids.push_back(id);
-    if (comma == std::string::npos) return ids;
-    start = comma + 1;
-  }
 }
 
 json::object request_from_flags(Args& a) {
@@ -85,21 +106,7 @@ json::object request_from_flags(Args& a) {
   if (auto v = a.take_flag("--stepper")) body["stepper"] = *v;
   if (auto v = a.take_flag("--outside-data")) body["outside_data"] = *v;
   if (auto v = a.take_flag("--ground")) body["ground_altitude_m"] = std::stod(*v);
-  const auto datasets = a.take_flag("--aero-datasets");
-  const auto configuration = a.take_flag("--aero-configuration");
-  const auto oscillation = a.take_flag("--oscillation-tables");
-  if (datasets && configuration) {
-    throw CliError(exit_usage, "simulate: --aero-datasets or --aero-configuration, not both");
-  }
-  if (datasets || configuration) {
-    json::object aero{{"model", "datasets"}};
-    if (datasets) aero["dataset_ids"] = id_list(*datasets, "--aero-datasets");
-    if (configuration) aero["configuration_id"] = std::stoll(*configuration);
-    if (oscillation) aero["oscillation_table_ids"] = id_list(*oscillation, "--oscillation-tables");
-    body["aero"] = std::move(aero);
-  } else if (oscillation) {
-    throw CliError(exit_usage, "simulate: --oscillation-tables go with --aero-datasets or --aero-configuration");
-  }
+  if (auto aero = aero_from_flags(a, "simulate")) body["aero"] = std::move(*aero);
   return body;
 }
 

@@ -68,29 +68,6 @@ double number(const std::string& flag, const std::string& value) {
   return v;
 }
 
-// "3,4,7" → [3, 4, 7].
-json::array id_list(const std::string& spec, const std::string& flag) {
-  json::array ids;
-  std::size_t start = 0;
-  for (;;) {
-    const auto comma = spec.find(',', start);
-    const std::string item = spec.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
-    std::size_t used = 0;
-    long long id = 0;
-    try {
-      id = std::stoll(item, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used == 0 || used != item.size() || id < 1) {
-      throw CliError(exit_usage, flag + ": '" + item + "' is not an id (give ID,ID,...)");
-    }
-    ids.push_back(id);
-    if (comma == std::string::npos) return ids;
-    start = comma + 1;
-  }
-}
-
 json::value parse_file(const std::string& path, const char* what) {
   boost::system::error_code ec;
   auto v = json::parse(read_file(path), ec);
@@ -328,22 +305,7 @@ json::object generation_request(Args& a) {
   if (auto v = a.take_flag("--altitude")) body["altitude_m"] = number("--altitude", *v);
   if (auto v = a.take_flag("--velocity")) body["velocity_m_s"] = number("--velocity", *v);
   if (auto v = a.take_flag("--name")) body["name"] = *v;
-  const auto datasets = a.take_flag("--aero-datasets");
-  const auto configuration = a.take_flag("--aero-configuration");
-  const auto oscillation = a.take_flag("--oscillation-tables");
-  if (datasets && configuration) {
-    throw CliError(exit_usage, "trainer generate: --aero-datasets or --aero-configuration, not both");
-  }
-  if (datasets || configuration) {
-    json::object aero{{"model", "datasets"}};
-    if (datasets) aero["dataset_ids"] = id_list(*datasets, "--aero-datasets");
-    if (configuration) aero["configuration_id"] = integer("--aero-configuration", *configuration);
-    if (oscillation) aero["oscillation_table_ids"] = id_list(*oscillation, "--oscillation-tables");
-    body["aero"] = std::move(aero);
-  } else if (oscillation) {
-    throw CliError(exit_usage,
-                   "trainer generate: --oscillation-tables go with --aero-datasets or --aero-configuration");
-  }
+  if (auto aero = aero_from_flags(a, "trainer generate")) body["aero"] = std::move(*aero);
   return body;
 }
 

@@ -21,6 +21,7 @@
 #include "analysis/trainer/jet_flight_model.hpp"
 #include "analysis/trainer/trainer_flight.hpp"
 #include "server/trainers/trainer_json.hpp"
+#include "tests/unit/trainers/trainer_test_data.hpp"
 
 namespace rotary::jet_flight_model_tests {
 
@@ -32,18 +33,9 @@ using analysis::TrainerParameters;
 constexpr double g = analysis::standard_gravity_m_s2;
 constexpr double kg_per_lb = 0.45359237;
 
-boost::json::value load_json(const std::string& rel) {
-  std::ifstream f(std::filesystem::path(ROTARY_SOURCE_DIR) / rel);
-  if (!f) throw std::runtime_error("cannot open " + rel);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return boost::json::parse(ss.str());
-}
+using trainer_test::load_json;
 
-const TrainerParameters& ta4j() {
-  static const trainers::TrainerDocument doc = trainers::read_trainer(load_json("data/trainers/ta4j.json"));
-  return doc.parameters;
-}
+const TrainerParameters& ta4j() { return trainer_test::ta4j_document().parameters; }
 
 const JetAeroParameters& aero() { return ta4j().jet; }
 

@@ -9,16 +9,10 @@
 
 #include "server/trainers/trainer_card_json.hpp"
 #include "server/trainers/trainer_json.hpp"
+#include "tests/unit/trainers/trainer_test_data.hpp"
 
 namespace rotary::ta4j_acceptance {
 namespace {
-
-boost::json::value load(const std::string& rel) {
-  std::ifstream f(std::filesystem::path(ROTARY_SOURCE_DIR) / rel);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return boost::json::parse(ss.str());
-}
 
 std::vector<std::uint64_t> seeds(int n) {
   std::vector<std::uint64_t> s;
@@ -27,8 +21,8 @@ std::vector<std::uint64_t> seeds(int n) {
 }
 
 void expect_passes(const std::string& card_file) {
-  const auto doc = trainers::read_trainer(load("data/trainers/ta4j.json"));
-  const auto card = trainers::read_trainer_card(load(card_file));
+  const auto doc = trainer_test::ta4j_document();
+  const auto card = trainers::read_trainer_card(trainer_test::load_json(card_file));
   analysis::TrainerContext ctx;
   ctx.parameters = &doc.parameters;
   const auto r = analysis::run_acceptance(ctx, card, seeds(20));
@@ -47,4 +41,3 @@ TEST(Ta4jAcceptance, TableA3PassesForTwentySeeds) { expect_passes("data/cards/ta
 
 }  // namespace
 }  // namespace rotary::ta4j_acceptance
-

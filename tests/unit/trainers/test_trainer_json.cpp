@@ -18,6 +18,7 @@
 #include "server/json/input_error.hpp"
 #include "server/trainers/trainer_card_json.hpp"
 #include "server/trainers/trainer_json.hpp"
+#include "tests/unit/trainers/trainer_test_data.hpp"
 
 namespace rotary::trainer_json_tests {
 
@@ -27,13 +28,7 @@ using analysis::Range;
 using analysis::RecoveryRule;
 using analysis::TrainerParameters;
 
-boost::json::value load_json(const std::string& rel) {
-  std::ifstream f(std::filesystem::path(ROTARY_SOURCE_DIR) / rel);
-  if (!f) throw std::runtime_error("cannot open " + rel);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return boost::json::parse(ss.str());
-}
+using trainer_test::load_json;
 
 const boost::json::value& ta4j_json() {
   static const boost::json::value v = load_json("data/trainers/ta4j.json");

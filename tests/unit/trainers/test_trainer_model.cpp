@@ -24,6 +24,7 @@
 #include "analysis/trainer/trainer_flight.hpp"
 #include "analysis/trainer/trainer_model.hpp"
 #include "server/trainers/trainer_json.hpp"
+#include "tests/unit/trainers/trainer_test_data.hpp"
 
 namespace rotary::trainer_model_tests {
 
@@ -41,18 +42,9 @@ using analysis::TrainerState;
 constexpr double dt = 1.0 / 60.0;  // the frame the cards fly (trainer_acceptance.hpp)
 constexpr double a2_trim_deg = 4.0;
 
-boost::json::value load_json(const std::string& rel) {
-  std::ifstream f(std::filesystem::path(ROTARY_SOURCE_DIR) / rel);
-  if (!f) throw std::runtime_error("cannot open " + rel);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return boost::json::parse(ss.str());
-}
+using trainer_test::load_json;
 
-const TrainerParameters& ta4j() {
-  static const trainers::TrainerDocument doc = trainers::read_trainer(load_json("data/trainers/ta4j.json"));
-  return doc.parameters;
-}
+const TrainerParameters& ta4j() { return trainer_test::ta4j_document().parameters; }
 
 const ModeParameters& erect() { return *ta4j().erect_spin; }
 const ModeParameters& spiral() { return *ta4j().diving_spiral; }
