@@ -1,6 +1,7 @@
 #include "analysis/trainer/trainer_acceptance.hpp"
 
 #include <algorithm>
+#include <cstdio>
 
 #include "analysis/text/number_text.hpp"
 
@@ -41,7 +42,11 @@ void add(CheckAcrossSeeds& sum, const CheckResult& r, std::uint64_t seed) {
     ++sum.seeds_passed;
   } else if (sum.first_failure.empty()) {
     std::string value;
-    if (const auto* v = std::get_if<double>(&r.measured)) value = " (" + format_shortest(*v) + ")";
+    if (const auto* v = std::get_if<double>(&r.measured)) {
+      char text[32];
+      std::snprintf(text, sizeof text, "%.4g", *v);  // a failure's figure, to read: four digits
+      value = std::string(" (") + text + ")";
+    }
     if (const auto* s = std::get_if<std::string>(&r.measured)) value = " (" + *s + ")";
     sum.first_failure = "seed " + std::to_string(seed) + ": " + r.why + value;
   }

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "analysis/text/number_text.hpp"
 #include "server/api/json_codec.hpp"
 #include "server/api/problem.hpp"
 #include "server/api/router.hpp"
@@ -46,7 +47,8 @@ T ranged(json::FieldReader& r, std::string_view key, T fallback, double lo, doub
   if (!r.has(key)) return fallback;
   const double v = std::is_integral_v<T> ? static_cast<double>(r.integer(key)) : r.number(key);
   if (v < lo || v > hi) {
-    throw json::FieldError(r.path_of(key), "must be within [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+    throw json::FieldError(r.path_of(key),
+                           "must be within [" + analysis::format_shortest(lo) + ", " + analysis::format_shortest(hi) + "]");
   }
   return static_cast<T>(v);
 }

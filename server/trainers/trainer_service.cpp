@@ -107,7 +107,7 @@ void TrainerService::run(store::Id job_id, const GenerationPlan& plan) {
         const auto r = store::find_simulation(c, ids[i]);
         if (r->state != store::SimulationState::completed) {
           throw std::runtime_error("simulation " + std::to_string(ids[i]) + " (" + plan.flights[i].role + ") " +
-                                   std::string(store::name(r->state)) + ": " + r->error.value_or(""));
+                                   std::string(store::name(r->state)) + (r->error ? ": " + *r->error : ""));
         }
         flown.push_back({&plan.flights[i], ids[i],
                          simulations::unpack_history(store::simulation_history(c, ids[i]), r->history_rows)});

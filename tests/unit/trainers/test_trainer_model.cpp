@@ -306,6 +306,32 @@ TEST(TrainerDeveloped, RollAmplitudeFollowsEquationSix) {
   }
 }
 
+// Table A3 item 1: the diving spiral's roll amplitude grows with airspeed, φ_ac =
+// φ'_ac + per_kt·(IAS̄ − IAS̄_lo), followed with Eq. 4's lag T_φ; once the mean
+// airspeed has settled (5 of its time constants) the amplitude is the target within
+// the lag of what is left of the airspeed's change.
+TEST(TrainerDeveloped, DivingSpiralRollAmplitudeGrowsWithAirspeed) {
+  const TrainerContext ctx = context(false);
+  int tested = 0;
+  for (std::uint64_t seed = 1; seed <= 12; ++seed) {
+    TrainerState s = developed(ctx, seed, 1.0);
+    ASSERT_EQ(s.mode, analysis::SpinModeKind::diving_spiral);
+    const FlightDraws& d = s.draws;
+    const double ias_target = spiral().ias_kt.mean.at(d.ias_mean);
+    if (ias_target - spiral().ias_kt.mean.lo < 4.0) continue;  // too little growth to see
+    step_for(ctx, s, pro_spin(1.0), 5.0 * spiral().ias_time_constant_s.at(d.ias_tau));
+    ASSERT_EQ(s.phase, TrainerPhase::developed);
+    const double base = spiral().phi_amplitude_deg.at(d.phi_amp);
+    const double growth = spiral().phi_amplitude_per_kt * (s.ias_mean_kt - spiral().ias_kt.mean.lo);
+    const double target = std::min(base + growth, spiral().phi_amplitude_max_deg);
+    EXPECT_GT(growth, 3.0) << "seed " << seed;  // the airspeed grew enough to see it
+    EXPECT_NEAR(s.phi_amp_deg, target, 0.5) << "seed " << seed;
+    EXPECT_GT(s.phi_amp_deg, base + 3.0) << "seed " << seed;
+    ++tested;
+  }
+  EXPECT_GE(tested, 3);
+}
+
 // Eq. 6's φ''_ac and Table A2 item 9: forward stick (δe above a₁) adds Δφ to the
 // roll amplitude and forward_turn_rate_increase to the turn rate (2 s lag).
 TEST(TrainerDeveloped, ForwardElevatorSpeedsTheSpinUp) {
