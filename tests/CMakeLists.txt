@@ -80,6 +80,7 @@ rotary_unit_test(rotary_trainers_tests
     unit/trainers/test_ta4j_acceptance.cpp
     unit/trainers/test_trainer_json.cpp
     unit/trainers/test_trainer_model.cpp
+    unit/trainers/test_trainer_recovery.cpp
   LIBRARIES rotary::trainers)
 
 # Request handling through the router, no sockets.
@@ -127,6 +128,7 @@ add_executable(rotary_integration_tests
   integration/test_daemon_api.cpp
   integration/test_runs.cpp
   integration/test_storage.cpp
+  integration/test_trainer_generation.cpp
   integration/test_trainers.cpp)
 target_link_libraries(rotary_integration_tests PRIVATE
   rotary_test_support rotary::client rotary::acquisition rotary::analysis rotary::store GTest::gtest_main)

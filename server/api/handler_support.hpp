@@ -47,8 +47,8 @@ T ranged(json::FieldReader& r, std::string_view key, T fallback, double lo, doub
   if (!r.has(key)) return fallback;
   const double v = std::is_integral_v<T> ? static_cast<double>(r.integer(key)) : r.number(key);
   if (v < lo || v > hi) {
-    throw json::FieldError(r.path_of(key),
-                           "must be within [" + analysis::format_shortest(lo) + ", " + analysis::format_shortest(hi) + "]");
+    throw json::FieldError(r.path_of(key), "must be within [" + analysis::format_shortest(lo) + ", " +
+                                               analysis::format_shortest(hi) + "]");
   }
   return static_cast<T>(v);
 }

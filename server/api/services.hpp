@@ -39,8 +39,8 @@ struct Services {
   events::EventHub* events = nullptr;
   runs::PredictionService* predictions = nullptr;
   simulations::SimulationService* simulations = nullptr;
-  const WebRoot* web = nullptr;    // the dashboard's files; none: / answers 404
-  ExportLimit* exports = nullptr;  // none: exports are not limited (tests)
+  const WebRoot* web = nullptr;                  // the dashboard's files; none: / answers 404
+  ExportLimit* exports = nullptr;                // none: exports are not limited (tests)
   trainers::TrainerService* trainers = nullptr;  // trainer generation; none: 503
 };
 
