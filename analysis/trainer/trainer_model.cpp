@@ -247,6 +247,18 @@ void resume_normal_flight(const TrainerContext& ctx, TrainerState& s) {
 
 }  // namespace trainer_detail
 
+namespace {
+
+// The rate about the earth's vertical of a state's body rates (°/s).
+double vertical_rate_deg_s(const TrainerState& s) {
+  const double ph = s.phi_deg * rad_per_deg, th = s.theta_deg * rad_per_deg;
+  return (-std::sin(th) * s.p_rad_s + std::sin(ph) * std::cos(th) * s.q_rad_s +
+          std::cos(ph) * std::cos(th) * s.r_rad_s) *
+         deg_per_rad;
+}
+
+}  // namespace
+
 TrainerState start_trainer(const TrainerContext& ctx, const TrainerStart& start, std::uint64_t seed) {
   const TrainerParameters& p = *ctx.parameters;
   TrainerState s;
@@ -275,6 +287,32 @@ TrainerState start_trainer(const TrainerContext& ctx, const TrainerStart& start,
   s.ias_kt = ias_kt_of_tas(s.tas_m_s, s.altitude_m);
   s.trim_stick = -(de + p.gearing.elevator_per_trim_deg * start.trim_deg) / p.gearing.elevator_max_deg;
   return s;
+}
+
+void step_trainer_hosted(const TrainerContext& ctx, TrainerState& s, const PilotControls& c,
+                         const HostFlightState& host, double dt_s) {
+  if (s.phase != TrainerPhase::normal) {
+    step_trainer(ctx, s, c, dt_s);
+    return;
+  }
+  if (!(dt_s > 0.0 && dt_s <= 0.1)) throw std::invalid_argument("trainer frame time must be in (0, 0.1] s");
+  s.north_m = host.north_m;
+  s.east_m = host.east_m;
+  s.altitude_m = host.altitude_m;
+  s.tas_m_s = host.tas_m_s;
+  s.alpha_deg = host.alpha_deg;
+  s.beta_deg = host.beta_deg;
+  s.phi_deg = wrap_deg(host.phi_deg);
+  s.theta_deg = host.theta_deg;
+  s.psi_deg = wrap_deg(host.psi_deg);
+  s.p_rad_s = host.p_rad_s;
+  s.q_rad_s = host.q_rad_s;
+  s.r_rad_s = host.r_rad_s;
+  s.load_factor = host.load_factor;
+  s.ias_kt = ias_kt_of_tas(s.tas_m_s, s.altitude_m);
+  s.turn_rate_deg_s = vertical_rate_deg_s(s);
+  check_departure(ctx, s, c, s.t_s + dt_s);
+  s.t_s += dt_s;
 }
 
 void step_trainer(const TrainerContext& ctx, TrainerState& s, const PilotControls& c, double dt_s) {

@@ -127,6 +127,26 @@ TrainerState start_trainer(const TrainerContext& ctx, const TrainerStart& start,
 // One frame of Δt seconds (0 < Δt ≤ 0.1).
 void step_trainer(const TrainerContext& ctx, TrainerState& s, const PilotControls& controls, double dt_s);
 
+// For a host simulator that flies normal flight on its own aerodynamic model: its
+// state at the end of a frame (angles in degrees, rates in rad/s body axes).
+struct HostFlightState {
+  double north_m = 0.0, east_m = 0.0, altitude_m = 0.0;
+  double tas_m_s = 0.0;
+  double alpha_deg = 0.0, beta_deg = 0.0;
+  double phi_deg = 0.0, theta_deg = 0.0, psi_deg = 0.0;
+  double p_rad_s = 0.0, q_rad_s = 0.0, r_rad_s = 0.0;
+  double load_factor = 1.0;
+};
+
+// One frame for such a host: in normal flight the trainer takes the host's state as
+// its own and checks the departure on it (the host keeps flying until the phase
+// leaves normal); in the spin phases `host` is ignored and the phase equations drive
+// the state, as step_trainer. When the phase is back to normal after a recovery, the
+// host starts its model from the displayed state (position, TAS, α, β, φ, θ, ψ, no
+// rates): the hand-over the paper makes to "the aerodynamic model" for the dive.
+void step_trainer_hosted(const TrainerContext& ctx, TrainerState& s, const PilotControls& controls,
+                         const HostFlightState& host, double dt_s);
+
 // The cockpit's readings of a state.
 double aoa_units(const InstrumentScaling& k, double alpha_deg);
 double turn_needle(const InstrumentScaling& k, double turn_rate_deg_s);  // −1 … +1, pegged at the ends

@@ -271,3 +271,59 @@ TEST(TrainerDeveloped, ForwardElevatorSpeedsTheSpinUp) {
 }
 
 }  // namespace rotary::trainer_model_tests
+
+namespace rotary::trainer_model_tests {
+
+// --- A host's own normal flight (step_trainer_hosted) --------------------------------
+
+// A host flying normal flight on its own model: the trainer takes the host's state in
+// normal flight and departs on it (AOA units with the rudder), then the phase
+// equations drive the state whatever the host says, until the turn has stopped.
+TEST(TrainerHosted, TheHostFliesNormalFlightAndTheTrainerTheSpin) {
+  const TrainerContext ctx = context();
+  TrainerState s = analysis::start_trainer(ctx, TrainerStart{150.0, 30000.0, 0.0, a2_trim_deg}, 5);
+  analysis::HostFlightState host;
+  host.altitude_m = 9000.0;
+  host.tas_m_s = 120.0;
+  host.theta_deg = 5.0;
+  const double units_per_deg = ta4j().instruments.aoa_units_per_deg;
+  const double entry_alpha = (ta4j().entry.aoa_units - ta4j().instruments.aoa_units_offset) / units_per_deg;
+  int frames = 0;
+  for (; s.phase == TrainerPhase::normal && frames < 60 * 30; ++frames) {
+    host.alpha_deg = 10.0 + frames * dt;  // the host's α rises 1°/s
+    host.north_m += host.tas_m_s * dt;
+    analysis::step_trainer_hosted(ctx, s, pro_spin(1.0), host, dt);
+    if (s.phase == TrainerPhase::normal) {
+      EXPECT_EQ(s.alpha_deg, host.alpha_deg);  // in normal flight the host's state is the trainer's
+      EXPECT_EQ(s.north_m, host.north_m);
+    }
+  }
+  ASSERT_EQ(s.phase, TrainerPhase::entry);
+  // It departed in the frame the host's α reached the entry AOA (within that frame's α step).
+  EXPECT_NEAR(host.alpha_deg, entry_alpha, 1.0 * dt + 1e-9);
+  EXPECT_NEAR(s.t0_s, s.t_s, 1e-12) << "t0 is the end of the departing frame";
+  // Past the departure the host's numbers change nothing.
+  TrainerState a = s, b = s;
+  analysis::HostFlightState wild = host;
+  wild.alpha_deg = -40.0;
+  wild.altitude_m = 100.0;
+  for (int i = 0; i < 600; ++i) {
+    analysis::step_trainer_hosted(ctx, a, pro_spin(1.0), host, dt);
+    analysis::step_trainer_hosted(ctx, b, pro_spin(1.0), wild, dt);
+  }
+  EXPECT_EQ(a.phase, b.phase);
+  EXPECT_EQ(a.alpha_deg, b.alpha_deg);
+  EXPECT_EQ(a.altitude_m, b.altitude_m);
+  EXPECT_EQ(a.psi_deg, b.psi_deg);
+  // Recovered, the host takes over again from the displayed state.
+  step_for(ctx, a, pro_spin(1.0), 20.0);
+  for (int i = 0; i < 60 * 30 && a.phase != TrainerPhase::normal; ++i) {
+    analysis::step_trainer_hosted(ctx, a, optimum(1.0), host, dt);
+  }
+  ASSERT_EQ(a.phase, TrainerPhase::normal);
+  host.alpha_deg = 3.0;
+  analysis::step_trainer_hosted(ctx, a, controls(0.0, 0.0, 0.0), host, dt);
+  EXPECT_EQ(a.alpha_deg, 3.0);
+}
+
+}  // namespace rotary::trainer_model_tests
