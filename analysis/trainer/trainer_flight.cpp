@@ -129,6 +129,9 @@ class Pilot {
     const double gamma_rate = has_gamma_ ? (gamma - last_gamma_) / dt : 0.0;
     last_gamma_ = gamma;
     has_gamma_ = true;
+    // The stick does nothing to the spin's equations: a loop closed on them would wind
+    // up (and hand a full-aft stick to the aerodynamic model). It waits for normal flight.
+    if (s.phase != TrainerPhase::normal) return integral_;
     if (mode_ == LongitudinalMode::pull_out && !level_ && s.theta_deg >= 0.0) level_ = true;
     if (level_) {
       integral_ += 0.3 * (-gamma / 3.0 - gamma_rate) * dt;
