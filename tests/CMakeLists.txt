@@ -81,6 +81,7 @@ rotary_unit_test(rotary_trainers_tests
     unit/trainers/test_trainer_json.cpp
     unit/trainers/test_trainer_model.cpp
     unit/trainers/test_trainer_recovery.cpp
+    unit/trainers/test_trainer_session.cpp
   LIBRARIES rotary::trainers)
 
 # Request handling through the router, no sockets.

@@ -158,37 +158,6 @@ class Pilot {
   double aoa_ = 0.0;  // the AOA indicator, units
 };
 
-TrainerRow row_of(const TrainerState& s, const PilotControls& c, const TrainerParameters& p) {
-  TrainerRow r;
-  TimeHistoryRow& h = r.row;
-  h.t_s = s.t_s;
-  h.north_m = s.north_m;
-  h.east_m = s.east_m;
-  h.altitude_m = s.altitude_m;
-  h.velocity_m_s = s.tas_m_s;
-  h.alpha_deg = s.alpha_deg;
-  h.beta_deg = s.beta_deg;
-  h.phi_deg = s.phi_deg;
-  h.theta_deg = s.theta_deg;
-  h.psi_deg = s.psi_deg;
-  h.p_rad_s = s.p_rad_s;
-  h.q_rad_s = s.q_rad_s;
-  h.r_rad_s = s.r_rad_s;
-  h.omega_rad_s = s.turn_rate_deg_s * rad_per_deg;
-  h.omega_filtered_rad_s = h.omega_rad_s;
-  h.omega_b_2v = s.tas_m_s > 1.0 ? h.omega_rad_s * p.reference.span_m / (2.0 * s.tas_m_s) : 0.0;
-  h.controls = surfaces_of(c, p.gearing);
-  h.load_factor = s.load_factor;
-  h.quaternion = {1.0, 0.0, 0.0, 0.0};
-  r.phase = s.phase;
-  r.aoa_units = aoa_units(p.instruments, s.alpha_deg);
-  r.ias_kt = s.ias_kt;
-  r.altitude_ft = s.altitude_m / m_per_ft;
-  r.turn_needle = turn_needle(p.instruments, s.turn_rate_deg_s);
-  r.uncovered_controls = s.uncovered_controls;
-  return r;
-}
-
 void check(const TrainerFlightInputs& in) {
   if (in.context.parameters == nullptr) throw std::invalid_argument("trainer flight: no parameters");
   if (!(in.frame_s > 0.0 && in.frame_s <= 0.1))
@@ -228,6 +197,37 @@ void note_uncovered(const TrainerState& s, double& since, bool& said, TrainerFli
 
 }  // namespace
 
+TrainerRow trainer_row(const TrainerState& s, const PilotControls& c, const TrainerParameters& p) {
+  TrainerRow r;
+  TimeHistoryRow& h = r.row;
+  h.t_s = s.t_s;
+  h.north_m = s.north_m;
+  h.east_m = s.east_m;
+  h.altitude_m = s.altitude_m;
+  h.velocity_m_s = s.tas_m_s;
+  h.alpha_deg = s.alpha_deg;
+  h.beta_deg = s.beta_deg;
+  h.phi_deg = s.phi_deg;
+  h.theta_deg = s.theta_deg;
+  h.psi_deg = s.psi_deg;
+  h.p_rad_s = s.p_rad_s;
+  h.q_rad_s = s.q_rad_s;
+  h.r_rad_s = s.r_rad_s;
+  h.omega_rad_s = s.turn_rate_deg_s * rad_per_deg;
+  h.omega_filtered_rad_s = h.omega_rad_s;
+  h.omega_b_2v = s.tas_m_s > 1.0 ? h.omega_rad_s * p.reference.span_m / (2.0 * s.tas_m_s) : 0.0;
+  h.controls = surfaces_of(c, p.gearing);
+  h.load_factor = s.load_factor;
+  h.quaternion = {1.0, 0.0, 0.0, 0.0};
+  r.phase = s.phase;
+  r.aoa_units = aoa_units(p.instruments, s.alpha_deg);
+  r.ias_kt = s.ias_kt;
+  r.altitude_ft = s.altitude_m / m_per_ft;
+  r.turn_needle = turn_needle(p.instruments, s.turn_rate_deg_s);
+  r.uncovered_controls = s.uncovered_controls;
+  return r;
+}
+
 TrainerFlight fly_trainer(const TrainerFlightInputs& in) {
   check(in);
   const TrainerParameters& p = *in.context.parameters;
@@ -241,7 +241,7 @@ TrainerFlight fly_trainer(const TrainerFlightInputs& in) {
   double uncovered_since = -1.0;
   bool uncovered_said = false;
   PilotControls c = pilot.frame(s, turns, aoa_units(p.instruments, s.alpha_deg), in.frame_s, out);
-  out.rows.push_back(row_of(s, c, p));
+  out.rows.push_back(trainer_row(s, c, p));
   for (std::size_t i = 0; i < frames; ++i) {
     c = pilot.frame(s, turns, aoa_units(p.instruments, s.alpha_deg), in.frame_s, out);
     const TrainerPhase before = s.phase;
@@ -251,7 +251,7 @@ TrainerFlight fly_trainer(const TrainerFlightInputs& in) {
     if (out.departure_at_s || s.phase == TrainerPhase::entry) turns += s.turn_rate_deg_s * in.frame_s / 360.0;
     note_changes(s, before, uncovered_before, out);
     note_uncovered(s, uncovered_since, uncovered_said, out);
-    if ((i + 1) % every == 0) out.rows.push_back(row_of(s, c, p));
+    if ((i + 1) % every == 0) out.rows.push_back(trainer_row(s, c, p));
     if (before == TrainerPhase::recovery && s.phase == TrainerPhase::normal) stopped_at = s.t_s;
     if (stopped_at && in.stop_after_recovery_s && s.t_s >= *stopped_at + *in.stop_after_recovery_s) break;
     if (s.altitude_m <= 0.0) break;

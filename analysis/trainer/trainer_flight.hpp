@@ -86,6 +86,9 @@ struct TrainerFlight {
   std::size_t steps_fired = 0;
 };
 
+// A state as a history row (the surfaces the controls give, the instruments).
+TrainerRow trainer_row(const TrainerState& s, const PilotControls& c, const TrainerParameters& p);
+
 // Throws std::invalid_argument on inputs that cannot be flown (frame or duration not
 // positive, a start below the stall speed).
 TrainerFlight fly_trainer(const TrainerFlightInputs& in);

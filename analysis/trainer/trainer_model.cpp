@@ -289,6 +289,10 @@ TrainerState start_trainer(const TrainerContext& ctx, const TrainerStart& start,
   return s;
 }
 
+void shift_trainer_time(TrainerState& s, double delta_s) {
+  for (double* t : {&s.t_s, &s.t0_s, &s.t_star_s, &s.t_dev_s, &s.t_prime_s, &s.gyration_end_s}) *t += delta_s;
+}
+
 void step_trainer_hosted(const TrainerContext& ctx, TrainerState& s, const PilotControls& c,
                          const HostFlightState& host, double dt_s) {
   if (s.phase != TrainerPhase::normal) {

@@ -147,6 +147,11 @@ struct HostFlightState {
 void step_trainer_hosted(const TrainerContext& ctx, TrainerState& s, const PilotControls& controls,
                          const HostFlightState& host, double dt_s);
 
+// Moves every time a state holds by Δt (the clock, departure, t*, the developed
+// spin, t', the gyration's end): a copy kept at the spin entry, shifted to now, is the
+// same flight resumed from there without the history's clock going back.
+void shift_trainer_time(TrainerState& s, double delta_s);
+
 // The cockpit's readings of a state.
 double aoa_units(const InstrumentScaling& k, double alpha_deg);
 double turn_needle(const InstrumentScaling& k, double turn_rate_deg_s);  // −1 … +1, pegged at the ends
