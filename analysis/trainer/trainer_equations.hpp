@@ -16,8 +16,6 @@ double uniform01(TrainerState& s);
 double sine(double t, double t_ref, double period_s);
 double smoothstep(double x);  // 0 below 0, 1 above 1, 3x² − 2x³ between
 double wrap_deg(double a);    // to (−180, 180]
-double tas_of_ias_m_s(double ias_kt, double altitude_m);
-double ias_kt_of_tas(double tas_m_s, double altitude_m);
 
 // The phases of the spin, one frame each (the equations are in spin_phases.cpp).
 // The begin_ functions are called at the end of a frame: `now_s` is its end time.

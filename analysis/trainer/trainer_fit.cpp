@@ -10,11 +10,6 @@
 
 namespace rotary::analysis {
 
-double ias_kt_of(double tas_m_s, double altitude_m) {
-  const double rho = isa(std::clamp(altitude_m, -1000.0, 20000.0)).density_kg_m3;
-  return tas_m_s * kt_per_m_s * std::sqrt(rho / 1.225);
-}
-
 namespace {
 
 // A fitted value as the narrow range a flight draws from: ±`fraction` of it (the
@@ -81,7 +76,7 @@ ModeParameters developed_mode(const TrainerFitInputs& in, const PhaseMetrics& de
   m.theta_deg = spec_of(dev.theta_deg, spt);
   m.alpha_deg = spec_of(dev.alpha_deg, spt);
   const double altitude = mean_altitude(in.spin_trace, dev);
-  const double k = ias_kt_of(1.0, altitude);  // kt of IAS per m/s of TAS there
+  const double k = ias_kt_of_tas(1.0, altitude);  // kt of IAS per m/s of TAS there
   Oscillation ias = dev.velocity_m_s;
   ias.mean *= k;
   ias.amplitude *= k;
@@ -171,7 +166,7 @@ TrainerParameters fit_trainer(const TrainerFitInputs& in) {
           m.recovery_alpha_deg = around(value_at(f.trace->t_s, f.trace->alpha_deg, stop), 0.02);
           const double v = value_at(f.trace->t_s, f.trace->velocity_m_s, stop);
           m.recovery_ias_kt =
-              positive_around(ias_kt_of(v, value_at(f.trace->t_s, f.trace->altitude_m, stop)), 0.02, 1.0);
+              positive_around(ias_kt_of_tas(v, value_at(f.trace->t_s, f.trace->altitude_m, stop)), 0.02, 1.0);
         }
       }
     } else if (f.covered && f.metrics) {

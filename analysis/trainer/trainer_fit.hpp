@@ -53,7 +53,4 @@ bool left_data(const SpinMetrics& m);
 // more than half outside the aerodynamic data.
 TrainerParameters fit_trainer(const TrainerFitInputs& in);
 
-// The indicated airspeed of a true airspeed at an altitude (no compressibility).
-double ias_kt_of(double tas_m_s, double altitude_m);
-
 }  // namespace rotary::analysis

@@ -68,6 +68,16 @@ const RecoveryRule* recovery_rule(const ModeParameters& m, const PilotControls& 
   return nullptr;
 }
 
+double tas_of_ias_m_s(double ias_kt, double altitude_m) {
+  const double rho = isa(std::clamp(altitude_m, -1000.0, 20000.0)).density_kg_m3;
+  return ias_kt / kt_per_m_s * std::sqrt(1.225 / rho);
+}
+
+double ias_kt_of_tas(double tas_m_s, double altitude_m) {
+  const double rho = isa(std::clamp(altitude_m, -1000.0, 20000.0)).density_kg_m3;
+  return tas_m_s * kt_per_m_s * std::sqrt(rho / 1.225);
+}
+
 namespace trainer_detail {
 
 void seed_rng(TrainerState& s, std::uint64_t seed) {
@@ -103,16 +113,6 @@ double smoothstep(double x) {
 }
 
 double wrap_deg(double a) { return -std::remainder(-a, 360.0); }
-
-double tas_of_ias_m_s(double ias_kt, double altitude_m) {
-  const double rho = isa(std::clamp(altitude_m, -1000.0, 20000.0)).density_kg_m3;
-  return ias_kt / kt_per_m_s * std::sqrt(1.225 / rho);
-}
-
-double ias_kt_of_tas(double tas_m_s, double altitude_m) {
-  const double rho = isa(std::clamp(altitude_m, -1000.0, 20000.0)).density_kg_m3;
-  return tas_m_s * kt_per_m_s * std::sqrt(rho / 1.225);
-}
 
 const ModeParameters& mode_of(const TrainerContext& ctx, const TrainerState& s) {
   const ModeParameters* m = ctx.parameters->mode(s.mode);

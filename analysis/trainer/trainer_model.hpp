@@ -159,6 +159,11 @@ double turn_needle(const InstrumentScaling& k, double turn_rate_deg_s);  // −1
 // What the parameters say the controls do to a spin to the side `ksign`.
 const RecoveryRule* recovery_rule(const ModeParameters& m, const PilotControls& c, double ksign);
 
+// Indicated airspeed and true airspeed at an altitude (ISA; IAS = TAS·√(ρ/ρ₀), no
+// compressibility: under 3 % below 250 KIAS at the trainers' altitudes).
+double tas_of_ias_m_s(double ias_kt, double altitude_m);
+double ias_kt_of_tas(double tas_m_s, double altitude_m);
+
 inline constexpr double kt_per_m_s = 1.0 / 0.514444;
 inline constexpr double m_per_ft = 0.3048;
 

@@ -124,8 +124,8 @@ PlannedFlight planned(store::Connection& c, const GenerationPlan& p, std::string
   boost::json::object req = base_request(p, duration_s);
   req["controls"] = knots;
   if (recovery_at) req["recovery_at_s"] = *recovery_at;
-  (void)simulations::prepare_simulation(c, req);  // the same checks as POST /api/v1/simulations
   PlannedFlight f;
+  f.prepared = simulations::prepare_simulation(c, req);  // the same checks as POST /api/v1/simulations
   f.role = std::move(role);
   f.knots = std::move(knots);
   f.request = std::move(req);

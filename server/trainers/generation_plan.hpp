@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "analysis/trainer/trainer_fit.hpp"
+#include "server/simulations/simulation_request.hpp"
 #include "server/store/records.hpp"
 #include "server/store/sqlite.hpp"
 
@@ -21,6 +22,7 @@ struct PlannedFlight {
   boost::json::value request;            // POST /api/v1/simulations's body
   boost::json::value knots;              // its "controls"
   std::optional<double> recovery_at_s;
+  simulations::PreparedSimulation prepared;  // the request made ready once, when planned
 };
 
 struct GenerationPlan {

@@ -22,7 +22,7 @@ constexpr double turns_to_recover = 0.5;
 analysis::TrainerFlightSpec spec_of(const GenerationPlan& plan, const PlannedFlight& f,
                                     const analysis::ControlGearing& g) {
   analysis::TrainerFlightSpec s;
-  s.start.ias_kt = analysis::ias_kt_of(plan.velocity_m_s, plan.altitude_m);
+  s.start.ias_kt = analysis::ias_kt_of_tas(plan.velocity_m_s, plan.altitude_m);
   s.start.altitude_ft = plan.altitude_m / analysis::m_per_ft;
   s.steps = script_of_knots(f.knots, "controls", g, f.recovery_at_s);
   s.duration_s = f.request.at("duration_s").to_number<double>();
@@ -59,7 +59,7 @@ analysis::TrainerFitInputs fit_inputs(const GenerationPlan& plan, const std::vec
   in.mass_case = plan.mass_case;
   in.gearing = plan.gearing;
   for (const auto& f : flown) {
-    const auto metrics = simulations::metrics_of(f.rows, f.plan->recovery_at_s);
+    const auto& metrics = f.metrics;
     const auto trace = simulations::spin_trace_of(f.rows);
     const std::string source = "simulation " + std::to_string(f.simulation_id);
     if (f.plan->role == "spin") {
@@ -117,7 +117,7 @@ boost::json::object write_card(const GenerationPlan& plan, const std::vector<Flo
   for (const auto& [role, spec] : specs) flights[role] = to_json(spec);
   boost::json::array items;
   for (const auto& f : flown) {
-    const auto m = simulations::metrics_of(f.rows, f.plan->recovery_at_s);
+    const auto& m = f.metrics;
     const std::string sim = " (simulation " + std::to_string(f.simulation_id) + ")";
     if (f.plan->role == "spin") {
       const auto* d = m.phase("developed");
@@ -149,8 +149,7 @@ boost::json::object write_card(const GenerationPlan& plan, const std::vector<Flo
   }
   boost::json::array not_checkable;
   for (const auto& f : flown) {
-    if (f.plan->role == "spin" || !analysis::left_data(simulations::metrics_of(f.rows, f.plan->recovery_at_s)))
-      continue;
+    if (f.plan->role == "spin" || !analysis::left_data(f.metrics)) continue;
     not_checkable.push_back({{"item", f.plan->role},
                              {"phrase", "recovery with " + f.plan->role},
                              {"why", "the 6-DOF's recovery (simulation " + std::to_string(f.simulation_id) +
@@ -190,7 +189,7 @@ GeneratedTrainer build_generated_trainer(const GenerationPlan& plan, const std::
   for (const auto& f : flown) {
     const auto spec = spec_of(plan, *f.plan, out.document.parameters.gearing);
     specs[f.plan->role] = spec;
-    const auto six = simulations::metrics_of(f.rows, f.plan->recovery_at_s);
+    const auto& six = f.metrics;
     const auto tr = analysis::trainer_metrics(analysis::fly_spec(ctx, spec, 1));
     if (f.plan->role == "spin") {
       const auto* a = six.phase("developed");

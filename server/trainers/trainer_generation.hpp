@@ -21,6 +21,7 @@ struct FlownFlight {
   const PlannedFlight* plan = nullptr;
   store::Id simulation_id = 0;
   std::vector<simulations::HistoryRow> rows;
+  analysis::SpinMetrics metrics;  // of the rows, with the plan's recovery input
 };
 
 struct GeneratedTrainer {

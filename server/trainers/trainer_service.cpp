@@ -69,8 +69,7 @@ std::vector<store::Id> TrainerService::submit_flights(store::Id job_id, const Ge
   std::vector<store::Id> ids;
   boost::json::object roles;
   for (const auto& f : plan.flights) {
-    auto prepared = store_.read([&](store::Connection& c) { return simulations::prepare_simulation(c, f.request); });
-    ids.push_back(sims_.submit(std::move(prepared), json::to_json_text(f.request), std::nullopt));
+    ids.push_back(sims_.submit(f.prepared, json::to_json_text(f.request), std::nullopt));
     roles[f.role] = ids.back();
   }
   store_.write([&](store::Connection& c) { store::set_trainer_job_running(c, job_id, json::to_json_text(roles)); });
@@ -109,12 +108,12 @@ void TrainerService::run(store::Id job_id, const GenerationPlan& plan) {
           throw std::runtime_error("simulation " + std::to_string(ids[i]) + " (" + plan.flights[i].role + ") " +
                                    std::string(store::name(r->state)) + (r->error ? ": " + *r->error : ""));
         }
-        flown.push_back({&plan.flights[i], ids[i],
-                         simulations::unpack_history(store::simulation_history(c, ids[i]), r->history_rows)});
+        auto rows = simulations::unpack_history(store::simulation_history(c, ids[i]), r->history_rows);
+        auto metrics = simulations::metrics_of(rows, plan.flights[i].recovery_at_s);
+        flown.push_back({&plan.flights[i], ids[i], std::move(rows), std::move(metrics)});
       }
     });
-    const auto sixdof = store_.read(
-        [&](store::Connection& c) { return simulations::prepare_simulation(c, plan.flights.front().request).inputs; });
+    const auto& sixdof = plan.flights.front().prepared.inputs;
     analysis::SixDofParameters p{
         sixdof.reference, sixdof.mass_case, sixdof.aero, sixdof.filter_time_constant_s, {}, {}};
     const GeneratedTrainer g = build_generated_trainer(plan, flown, p);
