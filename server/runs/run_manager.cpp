@@ -368,18 +368,20 @@ acquisition::Ack RunManager::complete(const std::string& rig_id, CompletedPoint&
     }
   }
   if (out.zero) (closing ? a->ctx.zeros.closing : a->ctx.zeros.opening) = out.zero;
-  {
-    std::lock_guard l(a->m);
-    a->points_done = out.run_point.seq + 1;
-    a->current.reset();
-  }
-  a->cv.notify_all();
+  // Announced before the run thread is told the point is done: it may then store and
+  // announce the run's end, which must not overtake the last point's events.
   events_.publish("point", json::to_json_text(point_event(out, a->ctx.run)));
   if (out.point && a->ctx.run.dataset_id && options_.dataset_changed) options_.dataset_changed(*a->ctx.run.dataset_id);
   if (rereduced) {
     if (a->ctx.run.dataset_id && options_.dataset_changed) options_.dataset_changed(*a->ctx.run.dataset_id);
     events_.publish("reduced", json::to_json_text(reduced_event(id, a->ctx.run.dataset_id, *rereduced)));
   }
+  {
+    std::lock_guard l(a->m);
+    a->points_done = out.run_point.seq + 1;
+    a->current.reset();
+  }
+  a->cv.notify_all();
   ack.status = AckStatus::stored;
   ack.test_point_id = out.run_point.test_point_id ? static_cast<std::uint64_t>(*out.run_point.test_point_id) : 0;
   ack.message = acquisition::flag_names(out.run_point.flags);
