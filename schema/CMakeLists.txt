@@ -13,5 +13,6 @@ rotary_embed_files(rotary_schema
     0008_run_point_time.sql
     0009_rig_secret.sql
     0010_idempotency_key.sql
-    0011_trainer.sql)
+    0011_trainer.sql
+    0012_trainer_session.sql)
 add_library(rotary::schema ALIAS rotary_schema)

@@ -23,6 +23,7 @@ rotary_library(api
     handlers_runs.cpp
     handlers_simulations.cpp
     handlers_system.cpp
+    handlers_trainer_sessions.cpp
     handlers_trainers.cpp
     handlers_web.cpp
     http_types.cpp

@@ -83,6 +83,7 @@ void add_export_routes(std::vector<Route>& routes);
 void add_simulation_routes(std::vector<Route>& routes);
 void add_oscillation_routes(std::vector<Route>& routes);
 void add_trainer_routes(std::vector<Route>& routes);
+void add_trainer_session_routes(std::vector<Route>& routes);
 void add_web_routes(std::vector<Route>& routes);  // last: "/{file}" matches any one segment
 
 }  // namespace rotary::api

@@ -14,6 +14,7 @@
 #include "server/store/require.hpp"
 #include "server/store/store.hpp"
 #include "server/store/trainer_repository.hpp"
+#include "server/store/trainer_session_repository.hpp"
 #include "server/trainers/trainer_card_json.hpp"
 #include "server/trainers/trainer_flight_request.hpp"
 #include "server/trainers/trainer_service.hpp"
@@ -71,6 +72,37 @@ Response show_trainer(Services& s, const RouteContext& ctx) {
     o["provenance"] = r.provenance_json ? boost::json::parse(*r.provenance_json) : boost::json::value(nullptr);
     o["card"] = r.card_json ? boost::json::parse(*r.card_json) : boost::json::value(nullptr);
     return json_response(200, o);
+  });
+}
+
+// An acceptance card kept with its trainer, for the cockpit page to offer its items.
+Response add_card(Services& s, const RouteContext& ctx) {
+  const Id id = ctx.id("id");
+  const auto body = parse_json_body(ctx.http);
+  const auto card = trainers::read_trainer_card(body);
+  const std::string text = json::to_json_text(body);
+  const Id card_id = s.store.write([&](store::Connection& c) {
+    (void)store::require(store::find_trainer(c, id), "trainer", id);
+    return store::insert_trainer_card(c, id, card.card.name, text,
+                                      ctx.principal ? std::optional<Id>(ctx.principal->token_id) : std::nullopt);
+  });
+  return created({{"id", card_id}, {"name", card.card.name}}, "/api/v1/trainers/" + std::to_string(id) + "/cards");
+}
+
+Response list_cards(Services& s, const RouteContext& ctx) {
+  const Id id = ctx.id("id");
+  return s.store.read([&](store::Connection& c) {
+    const auto trainer = store::require(store::find_trainer(c, id), "trainer", id);
+    boost::json::array cards;
+    if (trainer.card_json) {
+      auto card = boost::json::parse(*trainer.card_json);
+      const auto name = card.as_object().if_contains("name");
+      cards.push_back({{"id", "generated"}, {"name", name ? *name : boost::json::value("generated")}, {"card", card}});
+    }
+    for (const auto& r : store::trainer_cards(c, id)) {
+      cards.push_back({{"id", r.id}, {"name", r.name}, {"card", boost::json::parse(r.card_json)}});
+    }
+    return json_response(200, boost::json::object{{"cards", std::move(cards)}});
   });
 }
 
@@ -178,6 +210,9 @@ void add_trainer_routes(std::vector<Route>& routes) {
                     "A trainer: parameters, provenance and card (generated trainers)", show_trainer});
   routes.push_back({Method::post, "/api/v1/trainers/{id}/acceptance", any, default_body_limit,
                     "Fly a trainer card's items for every seed", acceptance});
+  routes.push_back({Method::post, "/api/v1/trainers/{id}/cards", definers, default_body_limit,
+                    "Keep an acceptance card with its trainer (its items to practise)", add_card});
+  routes.push_back({Method::get, "/api/v1/trainers/{id}/cards", any, 0, "A trainer's cards", list_cards});
   routes.push_back({Method::post, "/api/v1/aircraft/{id}/trainer", engineers, default_body_limit,
                     "Generate a trainer from the aircraft's 6-DOF on its data (a job)", generate});
   routes.push_back({Method::get, "/api/v1/trainer-jobs/{id}", any, 0, "A trainer generation job", show_job});

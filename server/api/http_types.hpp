@@ -47,6 +47,29 @@ class EventFeed {
   virtual void close() = 0;
 };
 
+// Why a WebSocket's server end is told the connection is over.
+enum class SocketClose { client_closed, vanished, server_stopping };
+
+// A request upgraded to a WebSocket, at its server end: the session hands it every
+// text message the client sends and writes, in order, what next() gives, waking on
+// on_ready. Sans-IO: the network is the session's (server/net), the rest is here.
+class SocketPeer {
+ public:
+  virtual ~SocketPeer() = default;
+  // The handshake is done: the connection is open.
+  virtual void on_open() = 0;
+  // A message from the client (text, or binary taken as text); answers, if any, come
+  // through next().
+  virtual void on_message(std::string_view text) = 0;
+  // Appends the messages ready to send; false once the peer has ended, after its
+  // last messages: the session then closes the connection.
+  virtual bool next(std::vector<std::string>& out) = 0;
+  // Called from any thread when next() has something, or the end, to give. Must not block.
+  virtual void on_ready(std::function<void()> waker) = 0;
+  // The connection is over (or is being closed by the server): called once.
+  virtual void on_close(SocketClose why) = 0;
+};
+
 struct Response {
   int status = 200;
   std::string content_type = "application/json";
@@ -54,6 +77,7 @@ struct Response {
   std::string body;
   BodyWriter stream;                  // when set, the body is streamed (chunked) and `body` is unused
   std::shared_ptr<EventFeed> events;  // when set, an endless stream of events
+  std::shared_ptr<SocketPeer> socket;  // when set, the request is upgraded to a WebSocket
   std::string route;                  // the route pattern that answered, for metrics ("" if none)
 
   Response& with_header(std::string name, std::string value) {

@@ -16,6 +16,7 @@ std::vector<Route> api_routes() {
   add_export_routes(routes);
   add_simulation_routes(routes);
   add_trainer_routes(routes);
+  add_trainer_session_routes(routes);
   add_oscillation_routes(routes);
   add_web_routes(routes);
   return routes;

@@ -19,7 +19,8 @@ class SimulationService;
 }
 namespace rotary::trainers {
 class TrainerService;
-}
+class SessionService;
+}  // namespace rotary::trainers
 
 namespace rotary::api {
 
@@ -42,6 +43,7 @@ struct Services {
   const WebRoot* web = nullptr;                  // the dashboard's files; none: / answers 404
   ExportLimit* exports = nullptr;                // none: exports are not limited (tests)
   trainers::TrainerService* trainers = nullptr;  // trainer generation; none: 503
+  trainers::SessionService* sessions = nullptr;  // real-time trainer sessions; none: 503
 };
 
 }  // namespace rotary::api

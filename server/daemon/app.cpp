@@ -30,6 +30,7 @@
 #include "server/store/store.hpp"
 #include "server/store/token_repository.hpp"
 #include "server/trainers/trainer_flight_request.hpp"
+#include "server/trainers/session_service.hpp"
 #include "server/trainers/trainer_service.hpp"
 
 namespace rotary::daemon {
@@ -84,10 +85,11 @@ class Daemon {
         run_manager_(store_, hub_, logs.acquisition, run_options()),
         sims_(store_, hub_, logs.main, simulation_options()),
         trainers_(store_, sims_, hub_, logs.main),
+        sessions_(store_, hub_, logs.main),
         web_(o.web_dir),
         exports_(static_cast<std::size_t>(o.max_exports)),
         services_{store_, tokens_,       metrics_, logs.main, ROTARY_VERSION, &run_manager_,
-                  &hub_,  &predictions_, &sims_,   &web_,     &exports_,      &trainers_},
+                  &hub_,  &predictions_, &sims_,   &web_,     &exports_,      &trainers_, &sessions_},
         router_(services_, api::api_routes()),
         io_(o.io_threads),
         http_(io_, router_, http_options(), request_logger(), logs.http),
@@ -168,6 +170,7 @@ class Daemon {
   runs::RunManager run_manager_;
   simulations::SimulationService sims_;
   trainers::TrainerService trainers_;
+  trainers::SessionService sessions_;
   const api::WebRoot web_;
   api::ExportLimit exports_;
   api::Services services_;
@@ -220,6 +223,7 @@ bool Daemon::start_services() {
   sims_.start();
   if (const auto n = trainers_.fail_interrupted()) logs_.main->info("{} trainer jobs left unfinished are failed", n);
   trainers_.start();
+  sessions_.start();
   std::uint16_t port = 0;
   try {
     port = http_.start();
@@ -268,6 +272,7 @@ int Daemon::run() {
   acquisition_.drain();
   run_manager_.stop();
   predictions_.stop();
+  sessions_.stop();  // what the sockets' closing left live is ended and kept
   trainers_.stop();
   sims_.stop();
   dir_.remove_port();

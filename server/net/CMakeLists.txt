@@ -8,8 +8,9 @@ rotary_library(net
     http_session.cpp
     io_runtime.cpp
     listener.cpp
+    websocket_session.cpp
   PUBLIC rotary::api rotary::runs rotary::asio spdlog::spdlog)
 # The HTTP session is most of this folder's compile time (Beast's coroutine-driven
 # parsers and serializers): on its own it compiles beside the rest of the folder
 # instead of after it.
-set_source_files_properties(http_session.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
+set_source_files_properties(http_session.cpp websocket_session.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)

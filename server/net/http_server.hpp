@@ -29,6 +29,11 @@ struct HttpServerOptions {
   int handler_threads = 4;  // blocking handlers (SQLite) run here, not on io threads
   int stream_threads = 2;   // the pieces of streamed bodies (exports)
   std::size_t header_limit_bytes = 16 * 1024;
+  // WebSockets (trainer sessions): a client that answers no ping for this long is
+  // gone (pings go out at half of it), and a message over the limit closes (1009).
+  std::chrono::milliseconds websocket_idle_timeout{4'000};
+  std::chrono::milliseconds websocket_handshake_timeout{10'000};
+  std::size_t websocket_message_limit_bytes = 64 * 1024;
 };
 
 // One answered request, for the access log and the metrics. Views into the

@@ -19,6 +19,7 @@
 
 #include "server/api/problem.hpp"
 #include "server/net/asio_support.hpp"
+#include "server/net/websocket_session.hpp"
 
 namespace rotary::net {
 
@@ -81,7 +82,7 @@ class Session final : public Connection, public std::enable_shared_from_this<Ses
   asio::any_io_executor executor() override { return stream_.get_executor(); }
   asio::awaitable<void> run() override;
   // Closes now if waiting for a request, else after the one under way; an event
-  // stream ends at once.
+  // stream or a WebSocket ends at once.
   void request_close() override {
     asio::dispatch(stream_.get_executor(), [self = shared_from_this()] {
       self->closing_ = true;
@@ -117,7 +118,7 @@ class Session final : public Connection, public std::enable_shared_from_this<Ses
   bool closing_ = false;
   unsigned version_ = 11;                            // of the request being answered
   bool head_ = false;                                // answering HEAD: headers only
-  std::shared_ptr<asio::steady_timer> event_timer_;  // while serving an event stream
+  std::shared_ptr<asio::steady_timer> event_timer_;  // while serving an event stream or a WebSocket
 };
 
 asio::awaitable<void> Session::run() {
@@ -267,7 +268,10 @@ asio::awaitable<bool> Session::respond(Exchange& x) {
   };
   api::Response resp = co_await asio::co_spawn(ctx_->handlers, std::move(handle), asio::use_awaitable);
   bool keep = x.keep_alive_requested && !closing_ && !ctx_->stopping.load();
-  if (resp.events) {
+  if (resp.socket) {
+    co_await serve_websocket(stream_, x.req, resp.socket, *ctx_, {closing_, event_timer_});
+    keep = false;
+  } else if (resp.events) {
     co_await write_events(resp, x.req.request_id);
     keep = false;
   } else if (resp.stream) {

@@ -76,7 +76,7 @@ void add_integration(boost::json::object& metrics, const analysis::TimeHistory& 
 }
 
 void add_trainer_flight(boost::json::object& metrics, const analysis::TrainerFlight& f, long long trainer_id,
-                        std::uint64_t seed) {
+                        std::uint64_t seed, std::optional<std::string_view> stopped) {
   boost::json::array events;
   bool uncovered = false;
   for (const auto& e : f.events) {
@@ -98,7 +98,7 @@ void add_trainer_flight(boost::json::object& metrics, const analysis::TrainerFli
   const bool ground = !f.rows.empty() && f.rows.back().row.altitude_m <= 0.0;
   metrics["steps"] = f.frames;
   metrics["diverged_at_s"] = nullptr;
-  metrics["stopped"] = ground ? "ground" : "duration";
+  metrics["stopped"] = stopped ? *stopped : ground ? "ground" : "duration";
   metrics["stopped_outside"] = nullptr;
   metrics["envelope"] = {{"tables", boost::json::array()},
                          {"outside_s", 0.0},

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "analysis/simulation/sixdof.hpp"
@@ -25,9 +26,10 @@ void add_integration(boost::json::object& metrics, const analysis::TimeHistory& 
 // What a trainer flight adds (issue 16): "trainer": {trainer_id, seed, mode, side,
 // departure_at_s, recovery_at_s, frames, uncovered_controls, events: [{t_s, kind,
 // detail}]}, and "stopped" and "envelope" as a 6-DOF's (a trainer has no tables to
-// leave: outside_s 0).
+// leave: outside_s 0). `stopped`: why the flight ended ("ground" or "duration" for
+// a scripted flight; a session's end reason); none: from the flight's last row.
 void add_trainer_flight(boost::json::object& metrics, const analysis::TrainerFlight& f, long long trainer_id,
-                        std::uint64_t seed);
+                        std::uint64_t seed, std::optional<std::string_view> stopped = std::nullopt);
 // The recovery input of a stored simulation's metrics (a trainer flight's), if any.
 std::optional<double> trainer_recovery_at(const boost::json::value& metrics);
 

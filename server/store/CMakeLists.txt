@@ -17,4 +17,5 @@ rotary_library(store
     test_point_columns.cpp
     token_repository.cpp
     trainer_repository.cpp
+    trainer_session_repository.cpp
   PUBLIC rotary::analysis rotary::schema SQLite::SQLite3 Threads::Threads)

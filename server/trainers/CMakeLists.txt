@@ -9,5 +9,8 @@ rotary_library(trainers
     trainer_generation.cpp
     trainer_json.cpp
     trainer_service.cpp
+    session_peer.cpp
+    session_record.cpp
+    session_service.cpp
     trainer_session.cpp
   PUBLIC rotary::analysis rotary::simulations rotary::store rotary::events rotary::json Boost::json spdlog::spdlog)

@@ -221,15 +221,19 @@ boost::json::object to_json(const analysis::ScriptStep& s) {
   return o;
 }
 
+boost::json::object to_json(const analysis::TrainerStart& s) {
+  return {{"ias_kt", s.ias_kt}, {"altitude_ft", s.altitude_ft}, {"psi_deg", s.psi_deg}, {"trim_deg", s.trim_deg}};
+}
+
+boost::json::object to_json(const analysis::TrainerLoading& l) {
+  return {{"tanks", l.tanks}, {"external_fuel_lb", l.external_fuel_lb}};
+}
+
 boost::json::object to_json(const analysis::TrainerFlightSpec& f) {
   boost::json::array steps;
   for (const auto& s : f.steps) steps.push_back(to_json(s));
-  boost::json::object o{{"start",
-                         {{"ias_kt", f.start.ias_kt},
-                          {"altitude_ft", f.start.altitude_ft},
-                          {"psi_deg", f.start.psi_deg},
-                          {"trim_deg", f.start.trim_deg}}},
-                        {"loading", {{"tanks", f.loading.tanks}, {"external_fuel_lb", f.loading.external_fuel_lb}}},
+  boost::json::object o{{"start", to_json(f.start)},
+                        {"loading", to_json(f.loading)},
                         {"duration_s", f.duration_s},
                         {"steps", std::move(steps)}};
   o["stop_after_recovery_s"] = f.stop_after_recovery_s ? boost::json::value(*f.stop_after_recovery_s) : nullptr;

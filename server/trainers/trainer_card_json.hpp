@@ -21,5 +21,7 @@ analysis::TrainerCard read_trainer_card(const boost::json::value& v);
 boost::json::object to_json(const analysis::AcceptanceResult& r);
 boost::json::object to_json(const analysis::ScriptStep& s);
 boost::json::object to_json(const analysis::TrainerFlightSpec& f);
+boost::json::object to_json(const analysis::TrainerStart& s);
+boost::json::object to_json(const analysis::TrainerLoading& l);
 
 }  // namespace rotary::trainers

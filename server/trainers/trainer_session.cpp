@@ -10,11 +10,14 @@
 namespace rotary::trainers {
 
 std::string_view session_end_name(SessionEnd e) {
-  constexpr analysis::EnumNames<SessionEnd, 5> names{{{{SessionEnd::none, "none"},
+  constexpr analysis::EnumNames<SessionEnd, 8> names{{{{SessionEnd::none, "none"},
                                                        {SessionEnd::closed, "closed"},
                                                        {SessionEnd::ended, "ended"},
                                                        {SessionEnd::timeout, "timeout"},
-                                                       {SessionEnd::ground, "ground"}}}};
+                                                       {SessionEnd::ground, "ground"},
+                                                       {SessionEnd::vanished, "vanished"},
+                                                       {SessionEnd::shutdown, "shutdown"},
+                                                       {SessionEnd::expired, "expired"}}}};
   return names.name(e);
 }
 
@@ -23,6 +26,21 @@ namespace {
 boost::json::object error_frame(const std::string& field, const std::string& detail) {
   return {{"type", "error"}, {"field", field}, {"detail", detail}};
 }
+
+bool same_controls(const analysis::PilotControls& a, const analysis::PilotControls& b) {
+  return a.stick_longitudinal == b.stick_longitudinal && a.stick_lateral == b.stick_lateral && a.rudder == b.rudder &&
+         a.trim_deg == b.trim_deg;
+}
+
+boost::json::object controls_json(const analysis::PilotControls& c) {
+  return {{"stick_longitudinal", c.stick_longitudinal},
+          {"stick_lateral", c.stick_lateral},
+          {"rudder", c.rudder},
+          {"trim_deg", c.trim_deg}};
+}
+
+// Sequence numbers stay exact in a JSON number (a double).
+constexpr double max_seq = 9007199254740991.0;  // 2^53 - 1
 
 }  // namespace
 
@@ -63,14 +81,20 @@ std::optional<boost::json::object> TrainerSession::on_control(std::string_view t
       }
       next.trim_deg = *t;
     }
+    std::optional<std::uint64_t> seq;
+    if (const auto q = r.optional_number("seq")) {
+      if (!(*q >= 0.0 && *q <= max_seq && std::floor(*q) == *q))
+        throw json::FieldError("seq", "must be a whole number from 0 to 2^53 - 1");
+      seq = static_cast<std::uint64_t>(*q);
+    }
     r.finish();
     controls_ = next;
+    if (seq) seq_ = seq;
     return std::nullopt;
   } catch (const json::FieldError& e) {
     return error_frame(e.field(), e.what());
   } catch (const json::SyntaxError& e) {
-    return error_frame("", "not JSON at line " + std::to_string(e.line()) + ", column " + std::to_string(e.column()) +
-                               ": " + e.what());
+    return error_frame("", e.what());  // "malformed JSON at line L, column C: …"
   }
 }
 
@@ -79,8 +103,13 @@ std::size_t TrainerSession::advance_to(double now_s) {
   const double until_s = now_s - paused_s_;
   while (end_ == SessionEnd::none && !frozen_ && state_.t_s + frame_s_ <= until_s + 1e-9) {
     const double altitude_before = state_.altitude_m;
-    const bool normal_before = state_.phase == analysis::TrainerPhase::normal;
+    const analysis::TrainerPhase before = state_.phase;
+    const bool normal_before = before == analysis::TrainerPhase::normal;
+    note_controls();
     analysis::step_trainer(ctx_, state_, controls_, frame_s_);
+    applied_seq_ = seq_;
+    notes_.after_frame(state_, before, log_);
+    if (state_.phase == analysis::TrainerPhase::recovery && !log_.recovery_at_s) log_.recovery_at_s = state_.t_s;
     vertical_speed_m_s_ = (state_.altitude_m - altitude_before) / frame_s_;
     if (state_.phase != analysis::TrainerPhase::normal || !normal_before)
       turns_ += state_.turn_rate_deg_s * frame_s_ / 360.0;
@@ -89,6 +118,7 @@ std::size_t TrainerSession::advance_to(double now_s) {
       entry_controls_ = controls_;
     }
     ++frames_;
+    log_.frames = frames_;
     ++n;
     if (frames_ % frames_per_row_ == 0) record();
     if (state_.altitude_m <= 0.0) end(SessionEnd::ground);
@@ -116,7 +146,38 @@ boost::json::object TrainerSession::state_frame() const {
           {"load_factor", s.load_factor},
           {"turns", turns_},
           {"frozen", frozen_},
-          {"uncovered_controls", s.uncovered_controls}};
+          {"uncovered_controls", s.uncovered_controls},
+          {"frame", frames_},
+          {"controls", controls_json(controls_)},
+          {"control_seq", applied_seq_ ? boost::json::value(*applied_seq_) : boost::json::value(nullptr)}};
+}
+
+// A knot where the controls the next frame flies differ from the last knot's: held
+// until the frame before, then reached (a replay ramps between knots).
+void TrainerSession::note_controls() {
+  if (!knots_.empty() && same_controls(knots_.back().controls, controls_)) return;
+  const double t = state_.t_s;
+  if (!knots_.empty() && t - frame_s_ > knots_.back().t_s + 1e-9) knots_.push_back({t - frame_s_, knots_.back().controls});
+  if (!knots_.empty() && t <= knots_.back().t_s + 1e-9) {
+    knots_.back().controls = controls_;
+    return;
+  }
+  knots_.push_back({t, controls_});
+}
+
+boost::json::array TrainerSession::control_knots() const {
+  boost::json::array out;
+  double trim = in_.start.trim_deg;
+  for (const auto& k : knots_) {
+    boost::json::object o{{"t_s", k.t_s},
+                          {"stick_longitudinal", k.controls.stick_longitudinal},
+                          {"stick_lateral", k.controls.stick_lateral},
+                          {"rudder", k.controls.rudder}};
+    if (k.controls.trim_deg != trim || out.empty()) o["trim_deg"] = k.controls.trim_deg;
+    trim = k.controls.trim_deg;
+    out.push_back(std::move(o));
+  }
+  return out;
 }
 
 void TrainerSession::set_frozen(bool frozen, double now_s) {
@@ -136,6 +197,8 @@ bool TrainerSession::reset_to_entry() {
   state_ = again;
   controls_ = entry_controls_;
   turns_ = 0.0;
+  ++resets_;
+  log_.events.push_back({state_.t_s, "reset", "the instructor reset the flight to the spin's entry"});
   record();
   return true;
 }

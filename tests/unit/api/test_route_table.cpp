@@ -74,6 +74,17 @@ const std::map<std::string, std::set<Role>>& expected_policy() {
       {"POST /api/v1/trainers/{id}/acceptance", all},
       {"POST /api/v1/aircraft/{id}/trainer", engineers},
       {"GET /api/v1/trainer-jobs/{id}", all},
+      {"POST /api/v1/trainers/{id}/cards", operators},
+      {"GET /api/v1/trainers/{id}/cards", all},
+      {"POST /api/v1/trainer-sessions", all},
+      {"GET /api/v1/trainer-sessions", all},
+      {"GET /api/v1/trainer-sessions/{id}", all},
+      {"GET /api/v1/trainer-sessions/{id}/stream", all},
+      {"POST /api/v1/trainer-sessions/{id}/watch", operators},
+      {"GET /api/v1/trainer-sessions/{id}/watch", all},
+      {"POST /api/v1/trainer-sessions/{id}/freeze", operators},
+      {"POST /api/v1/trainer-sessions/{id}/reset", operators},
+      {"POST /api/v1/trainer-sessions/{id}/end", all},
       {"POST /api/v1/aircraft/{id}/oscillation-tables", operators_and_engineers},
       {"GET /api/v1/aircraft/{id}/oscillation-tables", all},
       {"GET /api/v1/oscillation-tables/{id}", all},
@@ -116,9 +127,11 @@ TEST_F(RouteTable, RolesAreEnforcedOnEveryRoute) {
   for (const auto& r : router_.routes()) {
     const auto& allowed = expected_policy().at(key(r));
     const bool is_public = r.permission.kind == api::Permission::Kind::public_;
-    // Public: health, and the dashboard's files (the page loads before sign-in).
+    // Public: health, and the dashboard's files (the page loads before sign-in); the
+    // trainer sessions' WebSockets are opened with a ticket, not a token.
     const bool web_file = !r.pattern.starts_with("/api/") && r.pattern != "/metrics";
-    EXPECT_EQ(is_public, r.pattern == "/api/v1/health" || web_file) << key(r);
+    const bool ticketed = r.pattern.ends_with("/stream") || (r.pattern.ends_with("/watch") && r.method == Method::get);
+    EXPECT_EQ(is_public, r.pattern == "/api/v1/health" || web_file || ticketed) << key(r);
     for (auto role : {Role::admin, Role::operator_, Role::engineer}) {
       const auto resp = call({r.method, concrete(r.pattern), role, "", "", true});
       if (allowed.contains(role)) {
@@ -132,6 +145,8 @@ TEST_F(RouteTable, RolesAreEnforcedOnEveryRoute) {
     const auto anonymous = call({r.method, concrete(r.pattern), std::nullopt, "", "", true});
     if (web_file) {
       expect_problem(anonymous, 404);  // no --web-dir in these tests
+    } else if (ticketed) {
+      expect_problem(anonymous, 426);  // not a WebSocket upgrade: told to upgrade
     } else if (is_public) {
       EXPECT_EQ(anonymous.status, 200) << key(r);
     } else {
