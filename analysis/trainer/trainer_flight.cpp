@@ -166,35 +166,6 @@ void check(const TrainerFlightInputs& in) {
   if (!(in.output_interval_s > 0.0)) throw std::invalid_argument("trainer flight: output_interval_s must be positive");
 }
 
-void note_changes(const TrainerState& s, TrainerPhase before, bool uncovered_before, TrainerFlight& out) {
-  if (s.phase != before) {
-    out.events.push_back({s.t_s, "phase", std::string(trainer_phase_name(s.phase))});
-    if (s.phase == TrainerPhase::entry && !out.departure_at_s) {
-      out.departure_at_s = s.t_s;
-      out.mode = s.mode;
-      out.ksign = s.ksign;
-    }
-  }
-  (void)uncovered_before;
-}
-
-// A combination the parameters do not cover, said once it has been held half a
-// second (controls passing through one while they move are not news).
-// `since` < 0: covered now.
-void note_uncovered(const TrainerState& s, double& since, bool& said, TrainerFlight& out) {
-  if (!s.uncovered_controls) {
-    since = -1.0;
-    said = false;
-    return;
-  }
-  if (since < 0.0) since = s.t_s;
-  if (!said && s.t_s - since >= 0.5) {
-    said = true;
-    out.events.push_back({since, "uncovered_controls",
-                          "the parameters do not say what these controls do to this spin: it goes on unchanged"});
-  }
-}
-
 }  // namespace
 
 TrainerRow trainer_row(const TrainerState& s, const PilotControls& c, const TrainerParameters& p) {
@@ -238,25 +209,46 @@ TrainerFlight fly_trainer(const TrainerFlightInputs& in) {
   const auto frames = static_cast<std::size_t>(std::ceil(in.duration_s / in.frame_s - 1e-9));
   double turns = 0.0;
   std::optional<double> stopped_at;
-  double uncovered_since = -1.0;
-  bool uncovered_said = false;
+  FlightNotes notes;
   PilotControls c = pilot.frame(s, turns, aoa_units(p.instruments, s.alpha_deg), in.frame_s, out);
   out.rows.push_back(trainer_row(s, c, p));
   for (std::size_t i = 0; i < frames; ++i) {
     c = pilot.frame(s, turns, aoa_units(p.instruments, s.alpha_deg), in.frame_s, out);
     const TrainerPhase before = s.phase;
-    const bool uncovered_before = s.uncovered_controls;
     step_trainer(in.context, s, c, in.frame_s);
     ++out.frames;
     if (out.departure_at_s || s.phase == TrainerPhase::entry) turns += s.turn_rate_deg_s * in.frame_s / 360.0;
-    note_changes(s, before, uncovered_before, out);
-    note_uncovered(s, uncovered_since, uncovered_said, out);
+    notes.after_frame(s, before, out);
     if ((i + 1) % every == 0) out.rows.push_back(trainer_row(s, c, p));
     if (before == TrainerPhase::recovery && s.phase == TrainerPhase::normal) stopped_at = s.t_s;
     if (stopped_at && in.stop_after_recovery_s && s.t_s >= *stopped_at + *in.stop_after_recovery_s) break;
     if (s.altitude_m <= 0.0) break;
   }
   return out;
+}
+
+void FlightNotes::after_frame(const TrainerState& s, TrainerPhase before, TrainerFlight& out) {
+  if (s.phase != before) {
+    out.events.push_back({s.t_s, "phase", std::string(trainer_phase_name(s.phase))});
+    if (s.phase == TrainerPhase::entry && !out.departure_at_s) {
+      out.departure_at_s = s.t_s;
+      out.mode = s.mode;
+      out.ksign = s.ksign;
+    }
+  }
+  // A combination the parameters do not cover, said once it has been held half a
+  // second (controls passing through one while they move are not news).
+  if (!s.uncovered_controls) {
+    uncovered_since_s_ = -1.0;
+    uncovered_said_ = false;
+    return;
+  }
+  if (uncovered_since_s_ < 0.0) uncovered_since_s_ = s.t_s;
+  if (!uncovered_said_ && s.t_s - uncovered_since_s_ >= 0.5) {
+    uncovered_said_ = true;
+    out.events.push_back({uncovered_since_s_, "uncovered_controls",
+                          "the parameters do not say what these controls do to this spin: it goes on unchanged"});
+  }
 }
 
 SpinTrace trainer_trace(const TrainerFlight& f) {

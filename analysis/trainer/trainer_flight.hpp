@@ -86,6 +86,19 @@ struct TrainerFlight {
   std::size_t steps_fired = 0;
 };
 
+// What a flight notes as it goes: its phase changes, its departure (mode and side),
+// a combination of controls the parameters do not cover once it has been held half a
+// second. Called after every frame; a flight flown elsewhere frame by frame (a
+// real-time session) keeps its notes the same way.
+class FlightNotes {
+ public:
+  void after_frame(const TrainerState& s, TrainerPhase before, TrainerFlight& out);
+
+ private:
+  double uncovered_since_s_ = -1.0;  // < 0: covered now
+  bool uncovered_said_ = false;
+};
+
 // A state as a history row (the surfaces the controls give, the instruments).
 TrainerRow trainer_row(const TrainerState& s, const PilotControls& c, const TrainerParameters& p);
 
