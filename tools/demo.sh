@@ -229,9 +229,13 @@ print(next((t["id"] for t in json.load(sys.stdin)["trainers"] if t["name"].start
 if [ -z "$ta4j_id" ]; then
   ta4j_id=$("${ctl[@]}" --json trainer load data/trainers/ta4j.json | python3 -c 'import json,sys; print(json.load(sys.stdin)["id"])')
 fi
+# The cards are kept with the trainer too, so the page's Trainer tab offers their
+# items to practise in a real-time session (docs/TRAINER_SESSIONS.md).
+kept_cards=$("${ctl[@]}" --json trainer cards --trainer "$ta4j_id" | python3 -c 'import json,sys; print(len(json.load(sys.stdin)["cards"]))')
 for table in a2 a3; do
   echo "rotary: TA-4J trainer $ta4j_id: Table ${table^^} acceptance, 20 seeds"
   "${ctl[@]}" trainer acceptance --trainer "$ta4j_id" --card "data/cards/ta4j-table-$table.json" --seeds 20
+  [ "$kept_cards" != 0 ] || "${ctl[@]}" trainer card --trainer "$ta4j_id" "data/cards/ta4j-table-$table.json"
 done
 echo "rotary: a trainer generated from the GTM T2's data (6-DOF flights, fit, residuals, its own card)"
 "${ctl[@]}" trainer generate --aircraft "$gtm_id"

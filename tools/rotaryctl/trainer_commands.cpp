@@ -1,12 +1,14 @@
 // rotaryctl trainer: spin-trainer parameter sets (load, list, show), their acceptance
 // cards flown for a number of seeds, and trainers generated from an aircraft's 6-DOF
-// flights on its data (a job: its simulations, the fit, the residuals).
+// flights on its data (a job: its simulations, the fit, the residuals); cards kept
+// with a trainer for its sessions, and the real-time sessions flown.
 #include <boost/json.hpp>
 
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <set>
 #include <thread>
 
 #include "tools/rotaryctl/cli.hpp"
@@ -19,6 +21,7 @@ namespace {
 
 constexpr const char* trainer_usage =
     "trainer [list] | load FILE.json | show ID [--parameters-out FILE] [--card-out FILE] | job ID\n"
+    "  | card --trainer ID FILE.json | cards --trainer ID | sessions [--ended]\n"
     "  | acceptance --trainer ID --card FILE|generated [--seeds N]\n"
     "  | generate --aircraft ID [--mass-case ID] [--direction right|left] [--altitude M] [--velocity M_S]\n"
     "             [--name NAME] [--aero-datasets ID,ID | --aero-configuration ID [--oscillation-tables ID,ID]]\n"
@@ -168,6 +171,54 @@ int acceptance(Session& s, Args& a) {
     print_acceptance(v);
   }
   return v.at("passed").as_bool() ? 0 : exit_api;
+}
+
+// ---- cards kept with a trainer, and the real-time sessions -------------------------
+
+int add_card(Session& s, Args& a) {
+  const auto trainer = a.take_flag("--trainer");
+  const std::string file = a.take_positional("trainer card JSON file");
+  a.finish();
+  if (!trainer) throw CliError(exit_usage, "trainer card --trainer ID FILE.json");
+  const std::string id = std::to_string(integer("--trainer", *trainer));
+  const auto v = s.call("POST", "/api/v1/trainers/" + id + "/cards", read_file(file), "application/json");
+  if (s.options().json) return print_json(v), 0;
+  std::cout << "card " << num(v.at("id")) << " of trainer " << id << ": " << text(v.at("name")) << "\n";
+  return 0;
+}
+
+int cards(Session& s, Args& a) {
+  const auto trainer = a.take_flag("--trainer");
+  a.finish();
+  if (!trainer) throw CliError(exit_usage, "trainer cards --trainer ID");
+  const auto v = s.call("GET", "/api/v1/trainers/" + std::to_string(integer("--trainer", *trainer)) + "/cards");
+  if (s.options().json) return print_json(v), 0;
+  std::vector<std::vector<std::string>> rows{{"ID", "NAME", "ITEMS"}};
+  for (const auto& c : v.at("cards").as_array()) {
+    std::string items;
+    for (const auto& it : member(c.at("card"), "items").as_array()) items += (items.empty() ? "" : ", ") + text(it.at("id"));
+    rows.push_back({text(c.at("id")), text(c.at("name")), items});
+  }
+  print_table(rows);
+  return 0;
+}
+
+int sessions(Session& s, Args& a) {
+  const bool ended = a.take_switch("--ended");
+  a.finish();
+  const auto v = s.call("GET", std::string("/api/v1/trainer-sessions") + (ended ? "?ended=true" : ""));
+  if (s.options().json) return print_json(v), 0;
+  std::vector<std::vector<std::string>> rows{
+      {"ID", "STATE", "TRAINER", "PILOT", "T_S", "PHASE", "FROZEN", "END", "SIMULATION", "VERDICT"}};
+  for (const auto& x : v.at("sessions").as_array()) {
+    const auto& verdict = member(x, "verdict");
+    rows.push_back({num(x.at("id")), text(x.at("state")), text(x.at("trainer_name")), text(member(x.at("pilot"), "name")),
+                    num(x.at("t_s"), 1), text(x.at("phase")), text(x.at("frozen")), text(x.at("end_reason")),
+                    text(x.at("simulation_id")),
+                    verdict.is_object() ? (verdict.at("passed").as_bool() ? "passed" : "failed") : "-"});
+  }
+  print_table(rows);
+  return 0;
 }
 
 // ---- trainers -------------------------------------------------------------------
@@ -363,18 +414,20 @@ namespace rotary::ctl {
 
 int trainer_cmd(const GlobalOptions& options, Args& a, const std::string& sub) {
   // Defining a trainer is an operator's (or admin's) part, generating one an engineer's; reading is anyone's.
-  if (sub != "load" && sub != "list" && sub != "show" && sub != "acceptance" && sub != "generate" && sub != "job") {
-    throw CliError(exit_usage, trainer::trainer_usage);
-  }
-  if (sub == "load") {
+  static const std::set<std::string> subs{"load", "list", "show", "acceptance", "generate", "job",
+                                          "card", "cards", "sessions"};
+  if (!subs.contains(sub)) throw CliError(exit_usage, trainer::trainer_usage);
+  if (sub == "load" || sub == "card") {
     Session s(options, "operator");
-    return trainer::load(s, a);
+    return sub == "load" ? trainer::load(s, a) : trainer::add_card(s, a);
   }
   Session s(options, "engineer");
   if (sub == "list") return trainer::list(s, a);
   if (sub == "show") return trainer::show(s, a);
   if (sub == "acceptance") return trainer::acceptance(s, a);
   if (sub == "generate") return trainer::generate(s, a);
+  if (sub == "cards") return trainer::cards(s, a);
+  if (sub == "sessions") return trainer::sessions(s, a);
   return trainer::job(s, a);
 }
 
