@@ -68,8 +68,8 @@ std::optional<trainers::SessionCardItem> card_of(store::Connection& c, const sto
     const Id cid = k.integer("card_id");
     const auto rec = store::find_trainer_card(c, cid);
     if (!rec || rec->trainer_id != trainer.id) {
-      throw json::FieldError("card.card_id", "trainer " + std::to_string(trainer.id) + " has no card " +
-                                                 std::to_string(cid));
+      throw json::FieldError("card.card_id",
+                             "trainer " + std::to_string(trainer.id) + " has no card " + std::to_string(cid));
     }
     text = rec->card_json;
     card_id = cid;
@@ -104,8 +104,8 @@ trainers::SessionSetup read_setup(store::Connection& c, const boost::json::value
   if (const auto* st = r.optional_value("start")) in.start = trainers::read_start(*st, "start");
   in.frame_hz = ranged(r, "frame_hz", 60.0, 10.0, 120.0);
   r.finish();
-  if (ctx.principal) s.pilot = {ctx.principal->token_id, ctx.principal->name,
-                                std::string(store::role_name(ctx.principal->role))};
+  if (ctx.principal)
+    s.pilot = {ctx.principal->token_id, ctx.principal->name, std::string(store::role_name(ctx.principal->role))};
   return s;
 }
 
@@ -133,9 +133,8 @@ boost::json::object session_view(const store::TrainerSessionRecord& r, const std
 
 boost::json::object view_of(Services& s, Id id) {
   const auto live = sessions(s).status(id);
-  const auto rec = s.store.read([&](store::Connection& c) {
-    return store::require(store::find_trainer_session(c, id), "trainer session", id);
-  });
+  const auto rec = s.store.read(
+      [&](store::Connection& c) { return store::require(store::find_trainer_session(c, id), "trainer session", id); });
   return session_view(rec, live);
 }
 
@@ -221,8 +220,9 @@ Response watch_ticket(Services& s, const RouteContext& ctx) {
     (void)view_of(s, id);  // 404 when there is no such session
     throw conflict("trainer session " + std::to_string(id) + " is not live");
   }
-  return created({{"ticket", *ticket}, {"ticket_expires_in_s", ticket_ttl_s}, {"stream", stream_path(id, "watch", *ticket)}},
-                 "/api/v1/trainer-sessions/" + std::to_string(id));
+  return created(
+      {{"ticket", *ticket}, {"ticket_expires_in_s", ticket_ttl_s}, {"stream", stream_path(id, "watch", *ticket)}},
+      "/api/v1/trainer-sessions/" + std::to_string(id));
 }
 
 Response watch_stream(Services& s, const RouteContext& ctx) {

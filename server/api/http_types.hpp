@@ -75,10 +75,10 @@ struct Response {
   std::string content_type = "application/json";
   std::vector<Header> headers;
   std::string body;
-  BodyWriter stream;                  // when set, the body is streamed (chunked) and `body` is unused
-  std::shared_ptr<EventFeed> events;  // when set, an endless stream of events
+  BodyWriter stream;                   // when set, the body is streamed (chunked) and `body` is unused
+  std::shared_ptr<EventFeed> events;   // when set, an endless stream of events
   std::shared_ptr<SocketPeer> socket;  // when set, the request is upgraded to a WebSocket
-  std::string route;                  // the route pattern that answered, for metrics ("" if none)
+  std::string route;                   // the route pattern that answered, for metrics ("" if none)
 
   Response& with_header(std::string name, std::string value) {
     headers.push_back({std::move(name), std::move(value)});

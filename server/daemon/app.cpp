@@ -29,8 +29,8 @@
 #include "server/store/migrations.hpp"
 #include "server/store/store.hpp"
 #include "server/store/token_repository.hpp"
-#include "server/trainers/trainer_flight_request.hpp"
 #include "server/trainers/session_service.hpp"
+#include "server/trainers/trainer_flight_request.hpp"
 #include "server/trainers/trainer_service.hpp"
 
 namespace rotary::daemon {
@@ -88,8 +88,8 @@ class Daemon {
         sessions_(store_, hub_, logs.main),
         web_(o.web_dir),
         exports_(static_cast<std::size_t>(o.max_exports)),
-        services_{store_, tokens_,       metrics_, logs.main, ROTARY_VERSION, &run_manager_,
-                  &hub_,  &predictions_, &sims_,   &web_,     &exports_,      &trainers_, &sessions_},
+        services_{store_,        tokens_, metrics_, logs.main, ROTARY_VERSION, &run_manager_, &hub_,
+                  &predictions_, &sims_,  &web_,    &exports_, &trainers_,     &sessions_},
         router_(services_, api::api_routes()),
         io_(o.io_threads),
         http_(io_, router_, http_options(), request_logger(), logs.http),

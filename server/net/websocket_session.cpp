@@ -96,11 +96,10 @@ asio::awaitable<void> serve_websocket(beast::tcp_stream& stream, const api::Requ
   stream.expires_never();
   const auto& o = ctx.options;
   ws.set_option(websocket::stream_base::timeout{o.websocket_handshake_timeout, o.websocket_idle_timeout, true});
-  ws.set_option(websocket::stream_base::decorator(
-      [id = req.request_id](websocket::response_type& res) {
-        res.set(http::field::server, "rotaryd");
-        res.set("x-request-id", id);
-      }));
+  ws.set_option(websocket::stream_base::decorator([id = req.request_id](websocket::response_type& res) {
+    res.set(http::field::server, "rotaryd");
+    res.set("x-request-id", id);
+  }));
   ws.read_message_max(o.websocket_message_limit_bytes);
   ws.text(true);
   auto [aec] = co_await ws.async_accept(handshake_request(req), use_tuple);

@@ -30,7 +30,10 @@ analysis::TestCard items_of_flight(const analysis::TrainerCard& c, const std::st
 // as knots (a simulation flies at most 600 s: a longer session replays its first 600).
 boost::json::object replay_request(const TrainerSession& s, const SessionFacts& f) {
   return {{"dynamics",
-           {{"kind", "trainer"}, {"trainer_id", f.trainer_id}, {"seed", f.seed}, {"loading", trainers::to_json(f.loading)}}},
+           {{"kind", "trainer"},
+            {"trainer_id", f.trainer_id},
+            {"seed", f.seed},
+            {"loading", trainers::to_json(f.loading)}}},
           {"start", trainers::to_json(f.start)},
           {"controls", s.control_knots()},
           {"duration_s", std::clamp(s.state().t_s, 1.0 / 60.0, 600.0)},

@@ -45,8 +45,7 @@ double seconds_between(Clock::time_point from, Clock::time_point to) {
 }  // namespace
 
 struct SessionService::Live {
-  Live(store::Id i, SessionSetup s, std::unique_ptr<TrainerSession> session, std::string t,
-       Clock::time_point expires)
+  Live(store::Id i, SessionSetup s, std::unique_ptr<TrainerSession> session, std::string t, Clock::time_point expires)
       : id(i),
         facts{i, s.trainer_id, s.inputs.seed, s.inputs.loading, s.inputs.start},
         aircraft_id(s.aircraft_id),
@@ -140,7 +139,8 @@ SessionService::Created SessionService::create(SessionSetup setup) {
   auto session = std::make_unique<TrainerSession>(setup.inputs);
   const store::Id id = store_.write(
       [&](store::Connection& c) { return store::insert_trainer_session(c, trainer_id, setup_text, token); });
-  auto live = std::make_shared<Live>(id, std::move(setup), std::move(session), ticket, Clock::now() + options_.ticket_ttl);
+  auto live =
+      std::make_shared<Live>(id, std::move(setup), std::move(session), ticket, Clock::now() + options_.ticket_ttl);
   {
     std::lock_guard lock(mutex_);
     live_[id] = live;
@@ -248,9 +248,8 @@ void SessionService::begin_flying(const std::shared_ptr<Live>& s) {
   {
     std::lock_guard lock(mutex_);
     step_wake_ = true;
-    keep_jobs_.push_back([this, id = s->id] {
-      store_.write([&](store::Connection& c) { store::set_trainer_session_flying(c, id); });
-    });
+    keep_jobs_.push_back(
+        [this, id = s->id] { store_.write([&](store::Connection& c) { store::set_trainer_session_flying(c, id); }); });
   }
   step_cv_.notify_all();
   keep_cv_.notify_all();
@@ -402,9 +401,11 @@ void SessionService::keep(Live& s, SessionEnd why) {
     log_->error("trainer session {}: could not be kept: {}", s.id, e.what());
   }
   if (simulation_id) {
-    events_.publish("simulation", json::to_json_text(boost::json::object{
-                                      {"id", *simulation_id}, {"state", "completed"}, {"kind", "trainer"},
-                                      {"rows", kept->rows}, {"session_id", s.id}}));
+    events_.publish("simulation", json::to_json_text(boost::json::object{{"id", *simulation_id},
+                                                                         {"state", "completed"},
+                                                                         {"kind", "trainer"},
+                                                                         {"rows", kept->rows},
+                                                                         {"session_id", s.id}}));
   }
   const std::string last = json::to_json_text(
       boost::json::object{{"type", "end"}, {"reason", reason}, {"simulation_id", json::or_null(simulation_id)}});

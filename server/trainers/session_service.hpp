@@ -36,9 +36,9 @@
 namespace rotary::trainers {
 
 struct SessionServiceOptions {
-  std::size_t max_live = 16;                        // sessions waiting or flying at once
-  std::chrono::milliseconds ticket_ttl{30'000};     // a ticket opens its socket within this
-  std::size_t max_watchers = 8;                     // per session
+  std::size_t max_live = 16;                     // sessions waiting or flying at once
+  std::chrono::milliseconds ticket_ttl{30'000};  // a ticket opens its socket within this
+  std::size_t max_watchers = 8;                  // per session
 };
 
 class TooManySessions : public std::runtime_error {
@@ -138,8 +138,8 @@ class SessionService {
   std::condition_variable kept_cv_;  // a session was kept
   std::deque<std::function<void()>> keep_jobs_;
   bool stopping_ = false;
-  bool step_wake_ = false;         // a session began flying: the stepping thread plans again
-  std::size_t creating_ = 0;       // sessions being created, counted against max_live
+  bool step_wake_ = false;    // a session began flying: the stepping thread plans again
+  std::size_t creating_ = 0;  // sessions being created, counted against max_live
   std::thread stepper_;
   std::thread keeper_;
 };

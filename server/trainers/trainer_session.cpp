@@ -157,7 +157,8 @@ boost::json::object TrainerSession::state_frame() const {
 void TrainerSession::note_controls() {
   if (!knots_.empty() && same_controls(knots_.back().controls, controls_)) return;
   const double t = state_.t_s;
-  if (!knots_.empty() && t - frame_s_ > knots_.back().t_s + 1e-9) knots_.push_back({t - frame_s_, knots_.back().controls});
+  if (!knots_.empty() && t - frame_s_ > knots_.back().t_s + 1e-9)
+    knots_.push_back({t - frame_s_, knots_.back().controls});
   if (!knots_.empty() && t <= knots_.back().t_s + 1e-9) {
     knots_.back().controls = controls_;
     return;

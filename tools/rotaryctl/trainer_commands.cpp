@@ -196,7 +196,8 @@ int cards(Session& s, Args& a) {
   std::vector<std::vector<std::string>> rows{{"ID", "NAME", "ITEMS"}};
   for (const auto& c : v.at("cards").as_array()) {
     std::string items;
-    for (const auto& it : member(c.at("card"), "items").as_array()) items += (items.empty() ? "" : ", ") + text(it.at("id"));
+    for (const auto& it : member(c.at("card"), "items").as_array())
+      items += (items.empty() ? "" : ", ") + text(it.at("id"));
     rows.push_back({text(c.at("id")), text(c.at("name")), items});
   }
   print_table(rows);
@@ -212,9 +213,9 @@ int sessions(Session& s, Args& a) {
       {"ID", "STATE", "TRAINER", "PILOT", "T_S", "PHASE", "FROZEN", "END", "SIMULATION", "VERDICT"}};
   for (const auto& x : v.at("sessions").as_array()) {
     const auto& verdict = member(x, "verdict");
-    rows.push_back({num(x.at("id")), text(x.at("state")), text(x.at("trainer_name")), text(member(x.at("pilot"), "name")),
-                    num(x.at("t_s"), 1), text(x.at("phase")), text(x.at("frozen")), text(x.at("end_reason")),
-                    text(x.at("simulation_id")),
+    rows.push_back({num(x.at("id")), text(x.at("state")), text(x.at("trainer_name")),
+                    text(member(x.at("pilot"), "name")), num(x.at("t_s"), 1), text(x.at("phase")), text(x.at("frozen")),
+                    text(x.at("end_reason")), text(x.at("simulation_id")),
                     verdict.is_object() ? (verdict.at("passed").as_bool() ? "passed" : "failed") : "-"});
   }
   print_table(rows);
@@ -414,8 +415,8 @@ namespace rotary::ctl {
 
 int trainer_cmd(const GlobalOptions& options, Args& a, const std::string& sub) {
   // Defining a trainer is an operator's (or admin's) part, generating one an engineer's; reading is anyone's.
-  static const std::set<std::string> subs{"load", "list", "show", "acceptance", "generate", "job",
-                                          "card", "cards", "sessions"};
+  static const std::set<std::string> subs{"load", "list", "show",  "acceptance", "generate",
+                                          "job",  "card", "cards", "sessions"};
   if (!subs.contains(sub)) throw CliError(exit_usage, trainer::trainer_usage);
   if (sub == "load" || sub == "card") {
     Session s(options, "operator");
