@@ -5,6 +5,8 @@ import { openEvents } from './events.js';
 import { mountRuns } from './runs/panel.js';
 import { redrawTimings } from './redraw_timings.js';
 import { mountSimulations } from './simulations/panel.js';
+import { mountInstructor } from './trainer/instructor.js';
+import { mountTrainer } from './trainer/panel.js';
 import { mountSignIn, mountSignOut } from './ui/sign_in.js';
 import { streamStatus } from './ui/stream_status.js';
 import { mountTabs } from './ui/tabs.js';
@@ -29,7 +31,11 @@ function start(api, session) {
   mountRuns(q('runs-panel'), context);
   mountDatasetView(q('dataset-root'), { ...context, recordRedraw });
   mountSimulations(q('simulation-panel'), context);
-  mountTabs(['runs', 'dataset', 'simulations']);
+  mountTrainer(q('trainer-panel'), context);
+  // The instructor's screen is for operators and admins: an engineer has no tab.
+  const instructs = session.role === 'operator' || session.role === 'admin';
+  if (instructs) mountInstructor(document.querySelector('[data-slot=instructor]'), context);
+  mountTabs(['runs', 'dataset', 'simulations', 'trainer', ...(instructs ? ['instructor'] : [])]);
   mountSignOut(() => events.close());
 }
 

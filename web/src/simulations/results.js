@@ -28,7 +28,10 @@ export function watchCardChecks(api, cardInput, cardBox, shownId) {
 
 // One simulation's results on the page: show(id) reads its state, and once it is
 // completed its metrics and history. Answers can come back out of order (a state
-// read, then the `completed` event's read): only the latest call may change the page.
+// read, then the `completed` event's read): only the latest call may change the page,
+// except that a call finding its simulation's results already loading leaves the
+// drawing to the call loading them (which draws if its simulation is still the one
+// asked for last: superseded by a call for the same one, it used to draw nothing).
 export function resultsView({ api, q, list, figuresSlot }) {
   const status = q('sim-status');
   const metricsBox = q('sim-metrics');
@@ -37,6 +40,7 @@ export function resultsView({ api, q, list, figuresSlot }) {
   const figures = createTimeFigures(figuresSlot);
   let loadedFor = null; // id whose results are loaded (or loading)
   let latest = 0;
+  let latestId = null; // the simulation the latest call asked for
 
   function clear() {
     loadedFor = null;
@@ -49,6 +53,7 @@ export function resultsView({ api, q, list, figuresSlot }) {
 
   async function show(id) {
     const ticket = ++latest;
+    latestId = id;
     q('sim-select').value = String(id);
     const s = list.remember(await api.get(`/api/v1/simulations/${id}`));
     if (ticket !== latest) return;
@@ -62,7 +67,7 @@ export function resultsView({ api, q, list, figuresSlot }) {
       metricsBox.replaceChildren(...metricsView(s.metrics));
       cardInput.disabled = false;
       const history = await api.get(`/api/v1/simulations/${id}/history?format=json`);
-      if (ticket === latest) figures.draw(history);
+      if (latestId === id) figures.draw(history);
     } catch (e) {
       loadedFor = null;
       throw e;

@@ -4,8 +4,9 @@ import { fmt } from '../ui/format.js';
 
 const range = (o, digits = 1) => `${fmt(o.mean, digits)} [${fmt(o.min, digits)}, ${fmt(o.max, digits)}]`;
 
-// rows: [{cells (texts), data (the row's data-* attributes)}].
-function table(head, rows, rowTestid) {
+// rows: [{cells (texts), data (the row's data-* attributes)}]. The Trainer tab's
+// verdict is such a table too.
+export function table(head, rows, rowTestid) {
   const t = document.createElement('table');
   const tr = t.createTHead().insertRow();
   for (const h of head) {

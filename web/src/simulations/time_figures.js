@@ -1,6 +1,8 @@
 // The 6-DOF panel's figures against time (the contract's sim-fig-alpha,
 // sim-fig-rates, sim-fig-altitude): charts of figures/chart.js, one y axis per
-// unit, fed with a simulation's history.
+// unit, fed with a simulation's history. The Trainer tab draws a trainer
+// flight's history on the same figures under its own test ids (trainer-fig-…),
+// with a figure of its cockpit instruments added.
 import { createChart } from '../figures/chart.js';
 import { QUANTITY_COLOURS } from '../figures/series_style.js';
 import { fmt } from '../ui/format.js';
@@ -9,12 +11,12 @@ import { historyColumns, outsideStretches } from '../transforms.js';
 // Each figure's y axes [scale, label] (a second one, of another unit, on the
 // right) and its series [history column, label with unit, scale].
 const FIGURES = [
-  { testid: 'sim-fig-alpha', title: 'Angle of attack and sideslip', axes: [['deg', 'angle (deg)']],
+  { id: 'alpha', title: 'Angle of attack and sideslip', axes: [['deg', 'angle (deg)']],
     series: [['alpha_deg', 'α (deg)', 'deg'], ['beta_deg', 'β (deg)', 'deg']] },
-  { testid: 'sim-fig-rates', title: 'Body rates and spin rate', axes: [['rad/s', 'body rate (rad/s)'], ['nd', 'Ω̄ = Ωb/2V (–)']],
+  { id: 'rates', title: 'Body rates and spin rate', axes: [['rad/s', 'body rate (rad/s)'], ['nd', 'Ω̄ = Ωb/2V (–)']],
     series: [['p_rad_s', 'p (rad/s)', 'rad/s'], ['q_rad_s', 'q (rad/s)', 'rad/s'], ['r_rad_s', 'r (rad/s)', 'rad/s'],
       ['omega_b_2v', 'Ω̄ (–)', 'nd']] },
-  { testid: 'sim-fig-altitude', title: 'Altitude and attitude', axes: [['m', 'altitude (m)'], ['deg', 'attitude (deg)']],
+  { id: 'altitude', title: 'Altitude and attitude', axes: [['m', 'altitude (m)'], ['deg', 'attitude (deg)']],
     series: [['altitude_m', 'h (m)', 'm'], ['theta_deg', 'θ (deg)', 'deg'], ['phi_deg', 'φ (deg)', 'deg']] },
 ];
 
@@ -30,9 +32,9 @@ function outsideNote(stretches) {
     `${fmt(first, 1)} s): ${tables.join(', ')}.`;
 }
 
-function timeChart(spec) {
+function timeChart(spec, prefix) {
   const chart = createChart({
-    testid: spec.testid,
+    testid: `${prefix}-fig-${spec.id}`,
     title: spec.title,
     xLabel: TIME,
     yAxes: spec.axes.map(([scale, label]) => ({ scale, label })),
@@ -57,10 +59,11 @@ function timeChart(spec) {
   return { root: chart.root, draw };
 }
 
-// The three figures, put in `slot`; draw(history) draws a GET …/history?format=json
-// answer on all of them, clear() an empty one.
-export function createTimeFigures(slot) {
-  const charts = FIGURES.map(timeChart);
+// The three figures, put in `slot`, with test ids `${prefix}-fig-alpha` … and any
+// `extra` figures (specs as FIGURES') after them; draw(history) draws a GET
+// …/history?format=json answer on all of them, clear() an empty one.
+export function createTimeFigures(slot, { prefix = 'sim', extra = [] } = {}) {
+  const charts = [...FIGURES, ...extra].map((spec) => timeChart(spec, prefix));
   slot.append(...charts.map((c) => c.root));
   const drawAll = (columns) => {
     const stretches = outsideStretches(columns);

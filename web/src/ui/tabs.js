@@ -1,6 +1,7 @@
 // The panels as tabs: one shown at a time, chosen by the location's hash (#runs,
-// #dataset, #simulations) so that a reload or a link keeps the panel; a hidden
-// panel's elements exist but are not visible.
+// #dataset, #simulations, #trainer, #instructor) so that a reload or a link keeps
+// the panel; a hidden panel's elements exist but are not visible. A tab the role
+// has not (the instructor's, for an engineer) is not offered.
 
 function showPanel(panels, name) {
   const panel = panels.includes(name) ? name : panels[0];
@@ -15,6 +16,10 @@ function showPanel(panels, name) {
 export function mountTabs(panels) {
   document.querySelector('nav.tabs').hidden = false;
   for (const button of document.querySelectorAll('nav.tabs button')) {
+    if (!panels.includes(button.dataset.panel)) {
+      button.remove();
+      continue;
+    }
     button.addEventListener('click', () => {
       location.hash = button.dataset.panel;
     });
