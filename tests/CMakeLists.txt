@@ -51,6 +51,7 @@ rotary_unit_test(rotary_store_tests
   SOURCES
     unit/store/test_sqlite_migrations.cpp
     unit/store/test_store.cpp
+    unit/store/test_trainer_session_repository.cpp
   LIBRARIES rotary::store SQLite::SQLite3)
 
 # Runs: event hub, ingest of rig streams, admission, the run manager on an
@@ -81,6 +82,8 @@ rotary_unit_test(rotary_trainers_tests
     unit/trainers/test_trainer_json.cpp
     unit/trainers/test_trainer_model.cpp
     unit/trainers/test_trainer_recovery.cpp
+    unit/trainers/test_session_peer.cpp
+    unit/trainers/test_session_record.cpp
     unit/trainers/test_trainer_session.cpp
   LIBRARIES rotary::trainers)
 
@@ -130,9 +133,13 @@ add_executable(rotary_integration_tests
   integration/test_runs.cpp
   integration/test_storage.cpp
   integration/test_trainer_generation.cpp
+  integration/test_trainer_sessions.cpp
   integration/test_trainers.cpp)
+# rotary::asio: Beast's WebSocket client (test_trainer_sessions.cpp), its implementation
+# compiled once there (separate compilation).
 target_link_libraries(rotary_integration_tests PRIVATE
-  rotary_test_support rotary::client rotary::acquisition rotary::analysis rotary::store GTest::gtest_main)
+  rotary_test_support rotary::client rotary::asio rotary::acquisition rotary::analysis rotary::store
+  GTest::gtest_main)
 target_compile_definitions(rotary_integration_tests PRIVATE ROTARY_RIG_SIM_PATH="$<TARGET_FILE:rotary-rig-sim>"
   ROTARYCTL_PATH="$<TARGET_FILE:rotaryctl>")
 add_dependencies(rotary_integration_tests rotary-rig-sim rotaryctl)

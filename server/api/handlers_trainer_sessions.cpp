@@ -270,10 +270,15 @@ Response end(Services& s, const RouteContext& ctx) {
   if (!instructor && !(ctx.principal && rec.token_id == ctx.principal->token_id)) {
     throw ApiError(403, "forbidden", "Forbidden", "only the session's pilot or an instructor may end it");
   }
-  if (!sessions(s).end(id, trainers::SessionEnd::ended)) {
-    throw conflict("trainer session " + std::to_string(id) + " has ended already", {{"session", before}});
+  switch (sessions(s).end(id, trainers::SessionEnd::ended)) {
+    case SessionService::EndOutcome::kept:
+      return json_response(200, view_of(s, id));
+    case SessionService::EndOutcome::ending:  // not kept yet: the session's record will say when
+      return json_response(202, view_of(s, id));
+    case SessionService::EndOutcome::not_live:
+      break;
   }
-  return json_response(200, view_of(s, id));
+  throw conflict("trainer session " + std::to_string(id) + " has ended already", {{"session", before}});
 }
 
 }  // namespace

@@ -30,10 +30,13 @@ http::request<http::empty_body> handshake_request(const api::Request& req) {
   return out;
 }
 
-// Once, whichever side ends first.
+// The peer is told once, whichever side ends first; when the reading side ends (the
+// client closed or is gone), the writing side is woken to end too.
 struct CloseOnce {
   api::SocketPeer& peer;
+  asio::steady_timer& wake;
   bool done = false;
+  bool reader_gone = false;
   void operator()(api::SocketClose why) {
     if (done) return;
     done = true;
@@ -46,7 +49,11 @@ asio::awaitable<void> read_loop(Socket& ws, api::SocketPeer& peer, CloseOnce& cl
   for (;;) {
     auto [ec, n] = co_await ws.async_read(buffer, use_tuple);
     if (ec) {
-      close(ec == websocket::error::closed ? api::SocketClose::client_closed : api::SocketClose::vanished);
+      // A message over the limit is the client's doing: Beast has closed with 1009.
+      const bool closed = ec == websocket::error::closed || ec == websocket::error::message_too_big;
+      close(closed ? api::SocketClose::client_closed : api::SocketClose::vanished);
+      close.reader_gone = true;
+      close.wake.cancel();
       co_return;
     }
     const auto data = buffer.cdata();
@@ -58,29 +65,38 @@ asio::awaitable<void> read_loop(Socket& ws, api::SocketPeer& peer, CloseOnce& cl
 asio::awaitable<void> write_loop(Socket& ws, api::SocketPeer& peer, CloseOnce& close, asio::steady_timer& wake,
                                  bool& ready, HttpContext& ctx, const bool& closing) {
   std::vector<std::string> out;
+  bool told_stopping = false;
   for (;;) {
     ready = false;
     out.clear();
     const bool live = peer.next(out);
     for (const auto& m : out) {
+      if (close.reader_gone) co_return;
       auto [ec, n] = co_await ws.async_write(asio::buffer(m), use_tuple);
       if (ec) {
         close(api::SocketClose::vanished);
         co_return;  // the read fails too once the socket is gone
       }
     }
+    if (close.reader_gone) co_return;  // the client closed or is gone: nothing to write to
     if (!live) {
       // The client may be gone already: nothing more to tell it either way.
       (void)co_await ws.async_close(websocket::close_code::normal, use_tuple);
       co_return;
     }
-    if (closing || ctx.stopping.load()) {
+    if ((closing || ctx.stopping.load()) && !told_stopping) {
+      told_stopping = true;
       close(api::SocketClose::server_stopping);  // the peer ends: its last messages, then false
       continue;
     }
     if (ready) continue;
-    wake.expires_after(std::chrono::seconds(30));
-    co_await wake.async_wait(use_tuple);
+    // Told to stop, the peer has a moment to give its last messages; then the socket closes.
+    wake.expires_after(told_stopping ? std::chrono::seconds(2) : std::chrono::seconds(30));
+    auto [ec] = co_await wake.async_wait(use_tuple);
+    if (told_stopping && !ec) {
+      (void)co_await ws.async_close(websocket::close_code::going_away, use_tuple);
+      co_return;
+    }
   }
 }
 
@@ -89,8 +105,15 @@ asio::awaitable<void> write_loop(Socket& ws, api::SocketPeer& peer, CloseOnce& c
 asio::awaitable<void> serve_websocket(beast::tcp_stream& stream, const api::Request& req,
                                       std::shared_ptr<api::SocketPeer> peer, HttpContext& ctx,
                                       WebSocketControl control) {
-  CloseOnce close{*peer};
+  auto wake = std::make_shared<asio::steady_timer>(stream.get_executor());
+  CloseOnce close{*peer, *wake};
   Socket ws(stream);
+  // A small send buffer: what a slow client has not taken waits in the peer, which
+  // keeps only the newest state frame, not in the kernel (by default it grows to
+  // megabytes: minutes of frames). 4 KiB (the kernel doubles it) is still ~0.3 s of
+  // state frames at 60 Hz, ample for a link that keeps up.
+  boost::system::error_code sec;
+  stream.socket().set_option(asio::socket_base::send_buffer_size(4096), sec);
   // The WebSocket's own timeouts: a handshake, and a client that stops answering the
   // pings sent after half the idle time is gone at the idle time.
   stream.expires_never();
@@ -109,7 +132,6 @@ asio::awaitable<void> serve_websocket(beast::tcp_stream& stream, const api::Requ
     co_return;
   }
   peer->on_open();
-  auto wake = std::make_shared<asio::steady_timer>(stream.get_executor());
   control.wake = wake;
   // The waker runs on the peer's thread (the trainer's stepping thread): it only
   // posts to our strand, where it notes that messages are ready and ends the wait.

@@ -16,6 +16,9 @@ namespace rotary::simulations {
 analysis::SpinMetrics metrics_of(const std::vector<HistoryRow>& rows, std::optional<double> recovery_at_s) {
   analysis::SpinMetricsInputs in;
   in.trace = spin_trace_of(rows);
+  // Too short a trace to measure (a history that diverged at once, a trainer flight
+  // that ended on its departure's row) is no spin, said the same way.
+  if (in.trace.t_s.size() < 2) return {};
   in.recovery_start_s = recovery_at_s;
   return analysis::spin_metrics(in);
 }

@@ -42,7 +42,8 @@ class QueueFull : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-// The metrics of a history, with the recovery input where the request put it.
+// The metrics of a history, with the recovery input where the request put it; none
+// (a default SpinMetrics) when the history is too short to measure.
 analysis::SpinMetrics metrics_of(const std::vector<HistoryRow>& rows, std::optional<double> recovery_at_s);
 
 class SimulationService {

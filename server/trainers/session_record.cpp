@@ -29,15 +29,27 @@ analysis::TestCard items_of_flight(const analysis::TrainerCard& c, const std::st
 // What a replay flies: the request of a trainer flight with the session's controls
 // as knots (a simulation flies at most 600 s: a longer session replays its first 600).
 boost::json::object replay_request(const TrainerSession& s, const SessionFacts& f) {
-  return {{"dynamics",
-           {{"kind", "trainer"},
-            {"trainer_id", f.trainer_id},
-            {"seed", f.seed},
-            {"loading", trainers::to_json(f.loading)}}},
-          {"start", trainers::to_json(f.start)},
-          {"controls", s.control_knots()},
-          {"duration_s", std::clamp(s.state().t_s, 1.0 / 60.0, 600.0)},
-          {"stop_after_recovery_s", nullptr}};
+  auto knots = s.control_knots();
+  boost::json::object o{{"dynamics",
+                         {{"kind", "trainer"},
+                          {"trainer_id", f.trainer_id},
+                          {"seed", f.seed},
+                          {"loading", trainers::to_json(f.loading)}}},
+                        {"start", trainers::to_json(f.start)},
+                        {"duration_s", std::clamp(s.state().t_s, 1.0 / 60.0, 600.0)},
+                        {"stop_after_recovery_s", nullptr}};
+  // The recovery input: the last change of the controls at or before the model's
+  // recovery began (a replay marks the first knot at or after recovery_at_s).
+  if (const auto rec = s.notes().recovery_at_s) {
+    double at = -1.0;
+    for (const auto& k : knots) {
+      const double t = k.as_object().at("t_s").to_number<double>();
+      if (t <= *rec + 1e-9) at = t;
+    }
+    if (at >= 0.0) o["recovery_at_s"] = at;
+  }
+  o["controls"] = std::move(knots);
+  return o;
 }
 
 }  // namespace
@@ -76,8 +88,7 @@ KeptSession keep_session(const TrainerSession& session, const SessionFacts& fact
                          const std::optional<SessionCardItem>& card) {
   const auto& rows = session.history();
   const auto& notes = session.notes();
-  const analysis::SpinMetrics spin =
-      rows.size() >= 2 ? simulations::metrics_of(rows, notes.recovery_at_s) : analysis::SpinMetrics{};
+  const analysis::SpinMetrics spin = simulations::metrics_of(rows, notes.recovery_at_s);
   boost::json::object metrics = simulations::to_json(spin);
   simulations::add_trainer_flight(metrics, notes, facts.trainer_id, facts.seed, session_end_name(session.ended()));
   KeptSession out;

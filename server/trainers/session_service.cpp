@@ -223,7 +223,9 @@ std::shared_ptr<SessionPeer> SessionService::watcher_peer(const std::shared_ptr<
   hooks.message = [](SessionPeer& peer, std::string_view) {
     peer.reply(R"({"type":"error","field":"","detail":"a watcher's socket is read-only"})");
   };
-  hooks.close = [weak](SessionPeer& peer, PeerGone) {
+  // A watcher that leaves is let go; one the server is closing is told so and closed.
+  hooks.close = [weak](SessionPeer& peer, PeerGone why) {
+    if (why == PeerGone::server_stopping) peer.finish(R"({"type":"end","reason":"shutdown","simulation_id":null})");
     auto l = weak.lock();
     if (!l) return;
     std::lock_guard lock(l->m);
@@ -290,13 +292,12 @@ SessionService::ResetOutcome SessionService::reset(store::Id id) {
   return s->core->reset_to_entry() ? ResetOutcome::reset : ResetOutcome::no_entry;
 }
 
-bool SessionService::end(store::Id id, SessionEnd why, std::chrono::milliseconds wait) {
+SessionService::EndOutcome SessionService::end(store::Id id, SessionEnd why, std::chrono::milliseconds wait) {
   auto s = find(id);
-  if (!s) return false;
+  if (!s) return EndOutcome::not_live;
   request_end(s, why);
   std::unique_lock lock(mutex_);
-  kept_cv_.wait_for(lock, wait, [&] { return !live_.contains(id); });
-  return true;
+  return kept_cv_.wait_for(lock, wait, [&] { return !live_.contains(id); }) ? EndOutcome::kept : EndOutcome::ending;
 }
 
 // One thread steps every flying session at its own frame rate: it sleeps until the
@@ -381,8 +382,13 @@ void SessionService::keep(Live& s, SessionEnd why) {
     std::lock_guard lock(s.m);
     s.core->end(why);
     reason = std::string(session_end_name(s.core->ended()));
-    if (s.state == TrainerSessionState::flying) kept = keep_session(*s.core, s.facts, s.card);
-    s.state = TrainerSessionState::ended;
+    // Whatever goes wrong in keeping it, the session still ends: stored as ended,
+    // its sockets told, out of the live sessions.
+    try {
+      if (s.state == TrainerSessionState::flying) kept = keep_session(*s.core, s.facts, s.card);
+    } catch (const std::exception& e) {
+      log_->error("trainer session {}: its flight could not be measured and is not kept: {}", s.id, e.what());
+    }
   }
   std::optional<store::Id> simulation_id;
   try {
@@ -410,7 +416,9 @@ void SessionService::keep(Live& s, SessionEnd why) {
   const std::string last = json::to_json_text(
       boost::json::object{{"type", "end"}, {"reason", reason}, {"simulation_id", json::or_null(simulation_id)}});
   {
+    // Ended only now: until its record says how, the session shows as it was.
     std::lock_guard lock(s.m);
+    s.state = TrainerSessionState::ended;
     if (s.pilot) s.pilot->finish(last);
     for (const auto& w : s.watchers) w->finish(last);
   }

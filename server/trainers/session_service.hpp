@@ -108,8 +108,9 @@ class SessionService {
   bool freeze(store::Id id, bool frozen);
   enum class ResetOutcome { reset, no_entry, not_live };
   ResetOutcome reset(store::Id id);
-  // Ends the session and waits until it is kept (or `wait` passes); false: not live.
-  bool end(store::Id id, SessionEnd why, std::chrono::milliseconds wait = std::chrono::milliseconds(5000));
+  // Ends the session and waits until it is kept (or `wait` passes: ending).
+  enum class EndOutcome { kept, ending, not_live };
+  EndOutcome end(store::Id id, SessionEnd why, std::chrono::milliseconds wait = std::chrono::milliseconds(10'000));
 
  private:
   struct Live;
