@@ -2,7 +2,7 @@
 // three-pointer altimeter and the figures in a window (a spin loses ~1 300 ft a
 // turn, the 100-ft hand spins: the window is what is read).
 import { altimeterHands, polar, ticks } from './geometry.js';
-import { MARK, face, needle, offFlag, readoutBox, text } from './dial.js';
+import { MARK, face, needle, offFlag, readoutBox, text, tick } from './dial.js';
 
 function figures(ctx, size) {
   const c = size / 2;
@@ -11,13 +11,7 @@ function figures(ctx, size) {
   for (const i of ticks(0, 49, 1)) {
     const a = (i / 50) * 2 * Math.PI;
     const major = i % 5 === 0;
-    const [x0, y0] = polar(c, c, r, a);
-    const [x1, y1] = polar(c, c, r - (major ? size * 0.08 : size * 0.04), a);
-    ctx.lineWidth = major ? 2 : 1;
-    ctx.beginPath();
-    ctx.moveTo(x0, y0);
-    ctx.lineTo(x1, y1);
-    ctx.stroke();
+    tick(ctx, c, r, a, major ? size * 0.08 : size * 0.04, major ? 2 : 1);
     if (major) text(ctx, String(i / 5), ...polar(c, c, r - size * 0.16, a), size * 0.09, MARK);
   }
 }

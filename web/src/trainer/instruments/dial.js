@@ -48,6 +48,17 @@ export function text(ctx, s, x, y, px, colour, weight = '600') {
 
 // Ticks every `minor` and numbered ones every `major` on `dial` (geometry.js's
 // dials); label(v) the number printed at a major tick ('' for none).
+// A tick mark inward from radius r at angle a about the centre (c, c).
+export function tick(ctx, c, r, a, length, width) {
+  const [x0, y0] = polar(c, c, r, a);
+  const [x1, y1] = polar(c, c, r - length, a);
+  ctx.lineWidth = width;
+  ctx.beginPath();
+  ctx.moveTo(x0, y0);
+  ctx.lineTo(x1, y1);
+  ctx.stroke();
+}
+
 export function scale(ctx, size, dial, { major, minor, label = String }) {
   const c = size / 2;
   const r = c - 8;
@@ -55,13 +66,7 @@ export function scale(ctx, size, dial, { major, minor, label = String }) {
   for (const v of ticks(dial.min, dial.max, minor)) {
     const a = dialAngle(v, dial);
     const isMajor = Math.abs(v / major - Math.round(v / major)) < 1e-6;
-    const [x0, y0] = polar(c, c, r, a);
-    const [x1, y1] = polar(c, c, r - (isMajor ? size * 0.08 : size * 0.045), a);
-    ctx.lineWidth = isMajor ? 2 : 1;
-    ctx.beginPath();
-    ctx.moveTo(x0, y0);
-    ctx.lineTo(x1, y1);
-    ctx.stroke();
+    tick(ctx, c, r, a, isMajor ? size * 0.08 : size * 0.045, isMajor ? 2 : 1);
     const printed = isMajor ? label(v) : '';
     if (printed) text(ctx, printed, ...polar(c, c, r - size * 0.16, a), size * 0.085, MARK);
   }
