@@ -132,11 +132,17 @@ add_executable(rotary_integration_tests
   integration/test_daemon_api.cpp
   integration/test_runs.cpp
   integration/test_storage.cpp
+  # Trainer sessions, in this order: the restarts (in ..._instructor.cpp) are the last
+  # of the TrainerSessionTest suite, which shares one daemon.
+  integration/test_trainer_session_tickets.cpp
+  integration/test_trainer_session_flight.cpp
+  integration/test_trainer_session_instructor.cpp
+  # These two share trainer_service_fixture.hpp, whose helpers are not all inline: they
+  # link only while the two are in one unity batch (8 files), so they stay last.
   integration/test_trainer_generation.cpp
-  integration/test_trainer_sessions.cpp
   integration/test_trainers.cpp)
-# rotary::asio: Beast's WebSocket client (test_trainer_sessions.cpp), its implementation
-# compiled once there (separate compilation).
+# rotary::asio: Beast's WebSocket client (the test_trainer_session_*.cpp files), its
+# implementation compiled once there (separate compilation).
 target_link_libraries(rotary_integration_tests PRIVATE
   rotary_test_support rotary::client rotary::asio rotary::acquisition rotary::analysis rotary::store
   GTest::gtest_main)

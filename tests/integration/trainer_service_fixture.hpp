@@ -27,15 +27,15 @@ namespace rotary::test::trainer_api {
 using namespace std::chrono_literals;
 
 inline boost::json::value json_file(const std::filesystem::path& p) { return boost::json::parse(read_text(p)); }
-boost::json::value ta4j_parameters() { return json_file(source_dir() / "data" / "trainers" / "ta4j.json"); }
+inline boost::json::value ta4j_parameters() { return json_file(source_dir() / "data" / "trainers" / "ta4j.json"); }
 inline boost::json::value table_card(const std::string& table) {
   return json_file(source_dir() / "data" / "cards" / ("ta4j-table-" + table + ".json"));
 }
-double number(const boost::json::value& v) { return v.to_number<double>(); }
+inline double number(const boost::json::value& v) { return v.to_number<double>(); }
 
 // Whether every member `given` has is in `stored` with the same value (numbers as
 // numbers: 20 and 20.0 are the same); the first difference in `why`.
-bool holds(const boost::json::value& given, const boost::json::value& stored, const std::string& path,
+inline bool holds(const boost::json::value& given, const boost::json::value& stored, const std::string& path,
            std::string& why) {
   if (given.is_number()) {
     if (stored.is_number() && number(given) == number(stored)) return true;
