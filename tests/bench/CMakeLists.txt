@@ -33,3 +33,10 @@ add_executable(rotary_bench_trainer_frame bench_trainer_frame.cpp)
 target_link_libraries(rotary_bench_trainer_frame PRIVATE rotary::trainers benchmark::benchmark)
 target_compile_definitions(rotary_bench_trainer_frame PRIVATE ROTARY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 rotary_configure_test_target(rotary_bench_trainer_frame)
+
+# Real-time trainer sessions (issue 17): a load tool, not a Google benchmark — N
+# sessions over WebSocket at once, the state frames' arrival jitter and the control
+# → state latency. run_trainer_session_bench.sh starts a daemon and runs it.
+add_executable(rotary_trainer_session_load trainer_session_load.cpp)
+target_link_libraries(rotary_trainer_session_load PRIVATE rotary::client rotary::asio Boost::json)
+rotary_configure_test_target(rotary_trainer_session_load)

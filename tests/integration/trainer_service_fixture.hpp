@@ -36,7 +36,7 @@ inline double number(const boost::json::value& v) { return v.to_number<double>()
 // Whether every member `given` has is in `stored` with the same value (numbers as
 // numbers: 20 and 20.0 are the same); the first difference in `why`.
 inline bool holds(const boost::json::value& given, const boost::json::value& stored, const std::string& path,
-           std::string& why) {
+                  std::string& why) {
   if (given.is_number()) {
     if (stored.is_number() && number(given) == number(stored)) return true;
     why = path + ": " + boost::json::serialize(stored) + " stored, " + boost::json::serialize(given) + " given";
