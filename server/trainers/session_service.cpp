@@ -1,8 +1,13 @@
 #include "server/trainers/session_service.hpp"
 
+#include <pthread.h>
 #include <spdlog/spdlog.h>
+#include <sys/resource.h>
+#include <sys/syscall.h>
+#include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
 #include <random>
 
 #include "server/json/json_text.hpp"
@@ -42,6 +47,28 @@ double seconds_between(Clock::time_point from, Clock::time_point to) {
   return std::chrono::duration<double>(to - from).count();
 }
 
+// The frames must come on time beside the daemon's bulk work (a run's reduction and
+// predictions, the store's writer, simulations) on a machine of two cores: the
+// stepping thread, which works a few microseconds a frame, asks for a real-time
+// priority, else a raised one. Neither needs more than CAP_SYS_NICE or an RTPRIO
+// limit (systemd: LimitRTPRIO=10); without them it runs at the normal priority.
+void raise_stepping_priority(spdlog::logger& log) {
+  pthread_setname_np(pthread_self(), "rotary-stepper");
+  sched_param p{};
+  p.sched_priority = 10;
+  if (pthread_setschedparam(pthread_self(), SCHED_FIFO, &p) == 0) {
+    log.info("trainer sessions: the stepping thread runs at real-time priority (SCHED_FIFO {})", p.sched_priority);
+    return;
+  }
+  if (setpriority(PRIO_PROCESS, static_cast<id_t>(syscall(SYS_gettid)), -10) == 0) {
+    log.info("trainer sessions: the stepping thread runs at nice -10 (real-time priority not permitted)");
+    return;
+  }
+  log.warn(
+      "trainer sessions: the stepping thread runs at normal priority (neither real-time nor a negative nice is "
+      "permitted: give rotaryd CAP_SYS_NICE or an RTPRIO limit for steadier frames on a busy machine)");
+}
+
 }  // namespace
 
 struct SessionService::Live {
@@ -51,7 +78,7 @@ struct SessionService::Live {
         aircraft_id(s.aircraft_id),
         card(std::move(s.card)),
         pilot_token(s.pilot.token_id),
-        period(std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / s.inputs.frame_hz))),
+        frame_hz(s.inputs.frame_hz),
         core(std::move(session)),
         ticket(std::move(t)),
         ticket_expires(expires) {}
@@ -61,7 +88,7 @@ struct SessionService::Live {
   const std::optional<store::Id> aircraft_id;
   const std::optional<SessionCardItem> card;
   const std::optional<store::Id> pilot_token;
-  const Clock::duration period;
+  const double frame_hz;
   std::atomic<bool> ending{false};  // its end is queued: the stepping thread leaves it
 
   std::mutex m;  // what follows
@@ -71,7 +98,17 @@ struct SessionService::Live {
   Clock::time_point ticket_expires;
   std::vector<std::pair<std::string, Clock::time_point>> watch_tickets;
   Clock::time_point started{};
-  std::uint64_t ticks = 0;  // state frames sent: the next is due at started + (ticks + 1) · period
+  std::uint64_t ticks = 0;  // frames due so far: the next at due(ticks + 1)
+
+  // Frame k is due k / frame_hz after the start, rounded to the clock's tick (not k
+  // times a rounded period: that drifts from the model's frames, 0.7 ns a frame).
+  [[nodiscard]] Clock::time_point due(std::uint64_t k) const {
+    return started + std::chrono::duration_cast<Clock::duration>(
+                         std::chrono::duration<double>(static_cast<double>(k) / frame_hz));
+  }
+  [[nodiscard]] std::uint64_t ticks_by(Clock::time_point now) const {
+    return static_cast<std::uint64_t>(std::floor(seconds_between(started, now) * frame_hz + 1e-6));
+  }
   std::shared_ptr<SessionPeer> pilot;
   std::vector<std::shared_ptr<SessionPeer>> watchers;
 };
@@ -304,6 +341,7 @@ SessionService::EndOutcome SessionService::end(store::Id id, SessionEnd why, std
 // earliest frame due, steps what is due, and hands out the state frames. Waiting
 // sessions whose ticket expired unused are ended here too.
 void SessionService::stepping_loop() {
+  if (options_.raise_priority) raise_stepping_priority(*log_);
   std::unique_lock lock(mutex_);
   while (!stopping_) {
     std::vector<std::shared_ptr<Live>> all;
@@ -329,16 +367,16 @@ Clock::time_point SessionService::step(const std::shared_ptr<Live>& s, Clock::ti
     if (s->state == TrainerSessionState::waiting) {
       if (s->ticket_expires < now) ended = SessionEnd::expired;
     } else if (s->state == TrainerSessionState::flying) {
-      due = s->started + static_cast<Clock::rep>(s->ticks + 1) * s->period;
+      due = s->due(s->ticks + 1);
       if (due <= now) {
         s->core->advance_to(seconds_between(s->started, now));
         auto frame = std::make_shared<const std::string>(json::to_json_text(s->core->state_frame()));
         s->pilot->offer_state(frame);
         for (const auto& w : s->watchers) w->offer_state(frame);
         // A thread held up past several frames steps them all (the model keeps real
-        // time) but sends one frame, and the next is due a whole period on.
-        s->ticks = static_cast<std::uint64_t>((now - s->started) / s->period);
-        due = s->started + static_cast<Clock::rep>(s->ticks + 1) * s->period;
+        // time) but sends one frame, and the next is due at the next whole frame.
+        s->ticks = s->ticks_by(now);
+        due = s->due(s->ticks + 1);
         ended = s->core->ended();
       }
     }

@@ -39,6 +39,7 @@ struct SessionServiceOptions {
   std::size_t max_live = 16;                     // sessions waiting or flying at once
   std::chrono::milliseconds ticket_ttl{30'000};  // a ticket opens its socket within this
   std::size_t max_watchers = 8;                  // per session
+  bool raise_priority = true;                    // the stepping thread asks for a real-time priority
 };
 
 class TooManySessions : public std::runtime_error {

@@ -100,8 +100,11 @@ std::optional<boost::json::object> TrainerSession::on_control(std::string_view t
 
 std::size_t TrainerSession::advance_to(double now_s) {
   std::size_t n = 0;
-  const double until_s = now_s - paused_s_;
-  while (end_ == SessionEnd::none && !frozen_ && state_.t_s + frame_s_ <= until_s + 1e-9) {
+  // The frames owed, counted whole from the start: not from t_s, which sums rounding
+  // errors (40 ns in 30 minutes) that would leave a frame due exactly now unstepped
+  // now and stepped twice at the next call. A millionth of a frame early is on time.
+  const double owed = std::floor((now_s - paused_s_) * in_.frame_hz + 1e-6);
+  while (end_ == SessionEnd::none && !frozen_ && static_cast<double>(frames_) < owed) {
     const double altitude_before = state_.altitude_m;
     const analysis::TrainerPhase before = state_.phase;
     const bool normal_before = before == analysis::TrainerPhase::normal;
@@ -186,7 +189,8 @@ void TrainerSession::set_frozen(bool frozen, double now_s) {
   if (frozen) {
     frozen_at_s_ = now_s;
   } else {
-    paused_s_ += std::max(0.0, now_s - frozen_at_s_);
+    // In whole frames: the frames stay due at the caller's ticks.
+    paused_s_ += std::round(std::max(0.0, now_s - frozen_at_s_) * in_.frame_hz) / in_.frame_hz;
   }
   frozen_ = frozen;
 }

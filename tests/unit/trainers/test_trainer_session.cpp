@@ -40,6 +40,31 @@ TEST(TrainerSession, StepsWholeFramesToTheCallersClock) {
   EXPECT_NEAR(s.state().t_s, 1.5, 1e-9);
 }
 
+// The caller ticks at k / frame_hz, rounded to its clock's nanoseconds: every tick of
+// a long session steps exactly one frame (the model's t_s sums rounding errors;
+// counting frames from t_s left a frame due at a tick unstepped, and the next tick
+// stepped two). Also after a freeze that began and ended mid-frame. Flown from
+// 60 000 ft at idle until the ground (about 14 minutes) or the 30 minutes.
+TEST(TrainerSession, EveryTickOfALongSessionStepsExactlyOneFrame) {
+  auto in = inputs();
+  in.start.altitude_ft = 60000.0;
+  TrainerSession s(in);
+  const auto tick_s = [](std::uint64_t k) { return std::floor(static_cast<double>(k) / 60.0 * 1e9) * 1e-9; };
+  std::size_t not_one = 0;
+  std::size_t ticks = 0;
+  for (std::uint64_t k = 1; k <= 108'000 && s.ended() == SessionEnd::none; ++k) {
+    if (k > 20'000 && k < 20'600) continue;  // frozen: the caller's clock goes on
+    if (k == 20'600) s.set_frozen(false, tick_s(k) - 0.6 / 60.0);
+    const auto stepped = s.advance_to(tick_s(k));
+    if (s.ended() == SessionEnd::none && stepped != 1) ++not_one;
+    ++ticks;
+    if (k == 20'000) s.set_frozen(true, tick_s(k) + 0.3 / 60.0);
+  }
+  EXPECT_EQ(not_one, 0u) << "of " << ticks << " ticks";
+  EXPECT_GT(ticks, 45'000u) << "the session was to fly over 12 minutes (it ended: "
+                            << trainers::session_end_name(s.ended()) << ")";
+}
+
 TEST(TrainerSession, TheLatestControlsWinAndAFrameMayGiveSomeOfThem) {
   TrainerSession s(inputs());
   EXPECT_EQ(field_of(s.on_control(R"({"rudder": 0.5, "stick_lateral": -0.25})")), "(applied)");
