@@ -156,10 +156,13 @@ TEST_F(TrainerSessionTest, AnInstructorWatchesFreezesAndResetsTheSession) {
   const auto kept = simulation(v.at("simulation_id").as_int64());
   const auto& session = kept.at("metrics").at("session");
   EXPECT_EQ(session.at("resets").as_int64(), 1);
-  // Frozen from the freeze to the unfreeze, each applied while its request was out.
+  // Frozen from the freeze to the unfreeze, each applied while its request was out,
+  // counted in whole frames (the frames stay due at the stepper's ticks): half a
+  // frame either way, and 1 ms for the clocks.
   const auto secs = [](Clock::duration d) { return std::chrono::duration<double>(d).count(); };
-  EXPECT_GE(num(session.at("frozen_s")), secs(unfreeze_sent - freeze_answered) - 1e-3);
-  EXPECT_LE(num(session.at("frozen_s")), secs(unfreeze_answered - freeze_sent) + 1e-3);
+  const double half_frame_s = 0.5 / 60.0;
+  EXPECT_GE(num(session.at("frozen_s")), secs(unfreeze_sent - freeze_answered) - half_frame_s - 1e-3);
+  EXPECT_LE(num(session.at("frozen_s")), secs(unfreeze_answered - freeze_sent) + half_frame_s + 1e-3);
   // The watcher hears the end.
   const auto end = read_until(
       watcher, [](const object& m) { return is_type(m, "end"); }, 3s);
