@@ -5,6 +5,7 @@
 #include "server/api/metrics.hpp"
 #include "server/store/dataset_repository.hpp"
 #include "server/store/store.hpp"
+#include "server/trainers/session_service.hpp"
 
 namespace rotary::api {
 namespace {
@@ -45,9 +46,27 @@ Response metrics(Services& s, const RouteContext&) {
   const auto points = s.store.read([](store::Connection& c) { return store::count_points(c); });
   Response r;
   r.content_type = "text/plain; version=0.0.4; charset=utf-8";
-  r.body = s.metrics.render(
-      {{"rotary_points_stored", "Test points in the database.", static_cast<double>(points)},
-       {"rotary_active_tokens", "API tokens that are not revoked.", static_cast<double>(s.tokens.size())}});
+  std::vector<Metrics::Gauge> gauges{
+      {"rotary_points_stored", "Test points in the database.", static_cast<double>(points)},
+      {"rotary_active_tokens", "API tokens that are not revoked.", static_cast<double>(s.tokens.size())}};
+  if (s.sessions != nullptr) {
+    const auto t = s.sessions->stats();
+    const auto count = [](std::uint64_t v) { return static_cast<double>(v); };
+    gauges.insert(
+        gauges.end(),
+        {{"rotary_trainer_sessions_live", "Trainer sessions waiting or flying.", static_cast<double>(t.live)},
+         {"rotary_trainer_frames_sent", "State frames stepped and handed to the pilots' sockets.",
+          count(t.frames_sent)},
+         {"rotary_trainer_frames_late_1ms", "State frames stepped over 1 ms after they fell due.", count(t.late_1ms)},
+         {"rotary_trainer_frames_late_2ms", "State frames stepped over 2 ms after they fell due.", count(t.late_2ms)},
+         {"rotary_trainer_ticks_caught_up", "Ticks that stepped more than one frame (the stepper fell behind).",
+          count(t.caught_up)},
+         {"rotary_trainer_frames_conflated", "State frames replaced before a slow client took them (ended sessions).",
+          count(t.conflated)},
+         {"rotary_trainer_frame_lateness_max_seconds", "The latest a frame was stepped after it fell due.",
+          t.max_lateness_s}});
+  }
+  r.body = s.metrics.render(gauges);
   return r;
 }
 

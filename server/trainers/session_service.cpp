@@ -369,7 +369,8 @@ Clock::time_point SessionService::step(const std::shared_ptr<Live>& s, Clock::ti
     } else if (s->state == TrainerSessionState::flying) {
       due = s->due(s->ticks + 1);
       if (due <= now) {
-        s->core->advance_to(seconds_between(s->started, now));
+        const auto stepped = s->core->advance_to(seconds_between(s->started, now));
+        note_step(seconds_between(due, now), stepped);
         auto frame = std::make_shared<const std::string>(json::to_json_text(s->core->state_frame()));
         s->pilot->offer_state(frame);
         for (const auto& w : s->watchers) w->offer_state(frame);
@@ -383,6 +384,30 @@ Clock::time_point SessionService::step(const std::shared_ptr<Live>& s, Clock::ti
   }
   if (ended != SessionEnd::none) request_end(s, ended);
   return due;
+}
+
+void SessionService::note_step(double lateness_s, std::size_t stepped) {
+  auto& c = counters_;
+  c.frames_sent.fetch_add(1, std::memory_order_relaxed);
+  if (lateness_s > 1e-3) c.late_1ms.fetch_add(1, std::memory_order_relaxed);
+  if (lateness_s > 2e-3) c.late_2ms.fetch_add(1, std::memory_order_relaxed);
+  if (stepped > 1) c.caught_up.fetch_add(1, std::memory_order_relaxed);
+  const auto ns = static_cast<std::int64_t>(lateness_s * 1e9);
+  if (ns > c.max_lateness_ns.load(std::memory_order_relaxed)) c.max_lateness_ns.store(ns, std::memory_order_relaxed);
+}
+
+SteppingStats SessionService::stats() const {
+  const auto& c = counters_;
+  SteppingStats out;
+  out.frames_sent = c.frames_sent.load();
+  out.late_1ms = c.late_1ms.load();
+  out.late_2ms = c.late_2ms.load();
+  out.caught_up = c.caught_up.load();
+  out.conflated = c.conflated.load();
+  out.max_lateness_s = static_cast<double>(c.max_lateness_ns.load()) * 1e-9;
+  std::lock_guard lock(mutex_);
+  out.live = live_.size();
+  return out;
 }
 
 void SessionService::request_end(const std::shared_ptr<Live>& s, SessionEnd why) {
@@ -457,7 +482,10 @@ void SessionService::keep(Live& s, SessionEnd why) {
     // Ended only now: until its record says how, the session shows as it was.
     std::lock_guard lock(s.m);
     s.state = TrainerSessionState::ended;
-    if (s.pilot) s.pilot->finish(last);
+    if (s.pilot) {
+      s.pilot->finish(last);
+      counters_.conflated.fetch_add(s.pilot->conflated());
+    }
     for (const auto& w : s.watchers) w->finish(last);
   }
   {

@@ -11,6 +11,7 @@
 
 #include <boost/json/object.hpp>
 
+#include <atomic>
 #include <chrono>
 #include <condition_variable>
 #include <cstdint>
@@ -72,6 +73,18 @@ struct LiveStatus {
   std::size_t watchers = 0;
 };
 
+// The stepping thread's own account (for /metrics): how late frames were stepped
+// after they fell due, and what the clients missed.
+struct SteppingStats {
+  std::size_t live = 0;           // sessions waiting or flying
+  std::uint64_t frames_sent = 0;  // state frames handed to the pilots' sockets
+  std::uint64_t late_1ms = 0;     // of them, stepped over 1 ms after due
+  std::uint64_t late_2ms = 0;     // … over 2 ms
+  std::uint64_t caught_up = 0;    // ticks that had to step more than one frame
+  std::uint64_t conflated = 0;    // state frames replaced before a client took them (ended sessions)
+  double max_lateness_s = 0.0;
+};
+
 // The setup as stored and shown: {trainer_name, pilot, seed, loading, start, frame_hz, card}.
 boost::json::object setup_json(const SessionSetup& s);
 
@@ -104,6 +117,7 @@ class SessionService {
   std::shared_ptr<SessionPeer> open_watcher(store::Id id, std::string_view ticket);
 
   [[nodiscard]] std::optional<LiveStatus> status(store::Id id) const;
+  [[nodiscard]] SteppingStats stats() const;
   [[nodiscard]] std::vector<store::Id> live_ids() const;
   // False: not live here.
   bool freeze(store::Id id, bool frozen);
@@ -121,6 +135,7 @@ class SessionService {
   // time it is due.
   std::chrono::steady_clock::time_point step(const std::shared_ptr<Live>& s, std::chrono::steady_clock::time_point now);
   void request_end(const std::shared_ptr<Live>& s, SessionEnd why);
+  void note_step(double lateness_s, std::size_t stepped);
   void keep(Live& s, SessionEnd why);
   void begin_flying(const std::shared_ptr<Live>& s);
   void on_control(Live& s, SessionPeer& from, std::string_view text);
@@ -139,6 +154,12 @@ class SessionService {
   std::condition_variable keep_cv_;  // an end or a store job to do, or stop
   std::condition_variable kept_cv_;  // a session was kept
   std::deque<std::function<void()>> keep_jobs_;
+  // The stepping thread's counters: atomics, so that it takes no lock to count (a
+  // lock a normal-priority thread holds while preempted would delay its frames).
+  struct Counters {
+    std::atomic<std::uint64_t> frames_sent{0}, late_1ms{0}, late_2ms{0}, caught_up{0}, conflated{0};
+    std::atomic<std::int64_t> max_lateness_ns{0};
+  } counters_;
   bool stopping_ = false;
   bool step_wake_ = false;    // a session began flying: the stepping thread plans again
   std::size_t creating_ = 0;  // sessions being created, counted against max_live

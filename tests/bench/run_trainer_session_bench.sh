@@ -214,6 +214,10 @@ PY
   wait "$tool_pid" || echo "  (the load tool exited with $?)"
   wait "$watcher" 2>/dev/null || true
   python3 "$tmp/cpu.py" snap "$tmp/cpu.b" "$daemon_pid" rotaryd="$daemon_pid" ${rig_pid:+rig-sim=$rig_pid}
+  # The server's own account since the daemon started (all cases so far): frames
+  # stepped late after they fell due, ticks that caught up, frames conflated.
+  echo "  server (since start): $(curl -s -H "Authorization: Bearer $admin" "http://127.0.0.1:$port/metrics" |
+    awk '/^rotary_trainer_/ { printf "%s %s; ", substr($1, 16), $2 }')" > "$tmp/server_stats"
   local done_=0
   if [ -n "$rig_pid" ]; then
     done_=$(run_points "$run_id")
@@ -250,6 +254,7 @@ print("  perf sched, woken -> running (ms): " + "; ".join(
   cat "$tmp/out"
   python3 "$tmp/cpu.py" diff "$tmp/cpu.a" "$tmp/cpu.b" "$tmp/threads"
   echo "  load tool cpu $(cat "$tmp/tool_cpu")"
+  cat "$tmp/server_stats"
   cat "$tmp/perf_out"
 }
 

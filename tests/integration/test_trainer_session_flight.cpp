@@ -66,6 +66,16 @@ TEST_F(TrainerSessionTest, StateFramesArriveAtTheFrameRateAndTheSessionKeepsReal
   EXPECT_FALSE(frames.back().at("frozen").as_bool());
   EXPECT_TRUE(frames.back().at("control_seq").is_null()) << "no control frame sent yet";
   EXPECT_NEAR(num(frames.back().at("ias_kt")), 150.0, 10.0) << "two seconds after a 150 KIAS start";
+  // The stepper's own account on /metrics: the frames it sent, at least those read here.
+  {
+    auto c = http("engineer");
+    const auto m = c.get("/metrics");
+    ASSERT_EQ(m.status, 200);
+    const auto at = m.body.find("\nrotary_trainer_frames_sent ");
+    ASSERT_NE(at, std::string::npos) << m.body;
+    EXPECT_GE(std::stod(m.body.substr(at + 28)), static_cast<double>(frames.size()));
+    EXPECT_NE(m.body.find("\nrotary_trainer_frame_lateness_max_seconds "), std::string::npos);
+  }
   const auto v = view(id_of(s));
   EXPECT_EQ(v.at("state"), "flying");
   EXPECT_GE(num(v.at("t_s")), num(frames.back().at("t_s")));
