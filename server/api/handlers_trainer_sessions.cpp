@@ -192,7 +192,13 @@ ApiError refused_ticket() {
                   "the ticket is wrong, expired or used (POST /api/v1/trainer-sessions gives one, valid 30 s)");
 }
 
-Response upgraded(std::shared_ptr<trainers::SessionPeer> peer) {
+// A socket opened with its ticket: the upgrade asked for, then the ticket checked (and
+// used up) by `open`, the pilot's or a watcher's.
+using OpenSocket = std::shared_ptr<trainers::SessionPeer> (SessionService::*)(Id, std::string_view);
+Response open_socket(Services& s, const RouteContext& ctx, OpenSocket open) {
+  require_upgrade(ctx);
+  auto peer = (sessions(s).*open)(ctx.id("id"), ctx.query("ticket").value_or(""));
+  if (!peer) throw refused_ticket();
   Response r;
   r.status = 101;
   r.content_type.clear();
@@ -200,13 +206,7 @@ Response upgraded(std::shared_ptr<trainers::SessionPeer> peer) {
   return r;
 }
 
-Response pilot_stream(Services& s, const RouteContext& ctx) {
-  require_upgrade(ctx);
-  auto& service = sessions(s);
-  auto peer = service.open_pilot(ctx.id("id"), ctx.query("ticket").value_or(""));
-  if (!peer) throw refused_ticket();
-  return upgraded(std::move(peer));
-}
+Response pilot_stream(Services& s, const RouteContext& ctx) { return open_socket(s, ctx, &SessionService::open_pilot); }
 
 Response watch_ticket(Services& s, const RouteContext& ctx) {
   const Id id = ctx.id("id");
@@ -226,11 +226,7 @@ Response watch_ticket(Services& s, const RouteContext& ctx) {
 }
 
 Response watch_stream(Services& s, const RouteContext& ctx) {
-  require_upgrade(ctx);
-  auto& service = sessions(s);
-  auto peer = service.open_watcher(ctx.id("id"), ctx.query("ticket").value_or(""));
-  if (!peer) throw refused_ticket();
-  return upgraded(std::move(peer));
+  return open_socket(s, ctx, &SessionService::open_watcher);
 }
 
 Response freeze(Services& s, const RouteContext& ctx) {
@@ -264,8 +260,9 @@ Response reset(Services& s, const RouteContext& ctx) {
 // Its pilot, or an instructor.
 Response end(Services& s, const RouteContext& ctx) {
   const Id id = ctx.id("id");
-  const auto before = view_of(s, id);
-  const auto rec = s.store.read([&](store::Connection& c) { return *store::find_trainer_session(c, id); });
+  const auto rec = s.store.read(
+      [&](store::Connection& c) { return store::require(store::find_trainer_session(c, id), "trainer session", id); });
+  const auto before = session_view(rec, sessions(s).status(id));
   const bool instructor = ctx.principal && (ctx.principal->role == role_admin || ctx.principal->role == role_operator);
   if (!instructor && !(ctx.principal && rec.token_id == ctx.principal->token_id)) {
     throw ApiError(403, "forbidden", "Forbidden", "only the session's pilot or an instructor may end it");

@@ -12,6 +12,7 @@
 #include <thread>
 #include <vector>
 
+#include "tests/integration/csv_history.hpp"
 #include "tests/integration/trainer_session_fixture.hpp"
 
 namespace rotary::test::trainer_sessions {
@@ -180,32 +181,8 @@ TEST_F(TrainerSessionTest, AMessageOver64KiBClosesTheSocketWithTooBig) {
 // ---------------------------------------------------------------------------------
 // The end, and the session kept.
 
-// A CSV history: the header's columns and the rows' numbers (the phase a name).
-struct Csv {
-  std::vector<std::string> columns;
-  std::vector<std::vector<std::string>> rows;
-  [[nodiscard]] std::size_t column(const std::string& name) const {
-    const auto it = std::find(columns.begin(), columns.end(), name);
-    return it == columns.end() ? columns.size() : static_cast<std::size_t>(it - columns.begin());
-  }
-};
-std::vector<std::string> split(const std::string& line) {
-  std::vector<std::string> out;
-  std::stringstream in(line);
-  std::string field;
-  while (std::getline(in, field, ',')) out.push_back(field);
-  return out;
-}
-Csv parse_csv(const std::string& text) {
-  Csv csv;
-  std::istringstream in(text);
-  std::string line;
-  if (std::getline(in, line)) csv.columns = split(line);
-  while (std::getline(in, line)) {
-    if (!line.empty()) csv.rows.push_back(split(line));
-  }
-  return csv;
-}
+using test::Csv;
+using test::parse_csv;
 
 // Closing the socket ends the session (closed) and it is kept: a completed trainer
 // simulation with the trainer columns at 20 rows/s and the session in its metrics,

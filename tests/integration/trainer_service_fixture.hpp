@@ -18,6 +18,7 @@
 #include <thread>
 #include <vector>
 
+#include "tests/integration/csv_history.hpp"
 #include "tests/support/daemon_process.hpp"
 #include "tests/support/test_paths.hpp"
 #include "tools/client/http_client.hpp"
@@ -107,38 +108,8 @@ inline boost::json::object flight_request(std::int64_t trainer, std::int64_t see
       {"stop_after_recovery_s", flight.at("stop_after_recovery_s")}};
 }
 
-// A CSV history: the header's columns and the rows' fields (no field of a trainer's
-// history is quoted).
-struct Csv {
-  std::vector<std::string> columns;
-  std::vector<std::vector<std::string>> rows;
-  [[nodiscard]] std::size_t column(const std::string& name) const {
-    const auto it = std::find(columns.begin(), columns.end(), name);
-    if (it == columns.end()) throw std::runtime_error("no column " + name);
-    return static_cast<std::size_t>(it - columns.begin());
-  }
-};
-
-inline std::vector<std::string> split(const std::string& line) {
-  std::vector<std::string> out;
-  std::size_t from = 0;
-  for (std::size_t comma; (comma = line.find(',', from)) != std::string::npos; from = comma + 1) {
-    out.push_back(line.substr(from, comma - from));
-  }
-  out.push_back(line.substr(from));
-  return out;
-}
-
-inline Csv parse_csv(const std::string& text) {
-  Csv csv;
-  std::istringstream in(text);
-  std::string line;
-  if (std::getline(in, line)) csv.columns = split(line);
-  while (std::getline(in, line)) {
-    if (!line.empty()) csv.rows.push_back(split(line));
-  }
-  return csv;
-}
+using test::Csv;
+using test::parse_csv;
 
 class TrainerServiceTest : public ::testing::Test {
  protected:
